@@ -1,0 +1,50 @@
+# The README's two commands: `make demo` and `make test`. Both create or update .venv first.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+# Headless rendering (videos) needs an EGL or OSMesa OpenGL driver from Debian.
+DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3
+export MUJOCO_GL ?= egl
+
+.PHONY: demo test lint format bench system-deps clean
+
+$(STAMP): pyproject.toml
+	@test -d $(VENV) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[dev,cluster]"
+	@touch $(STAMP)
+
+system-deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = "0" ]; then \
+	    echo "installing Debian packages for headless rendering:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else \
+	    echo "warning: missing Debian packages$$missing (videos need them); run as root: apt-get install$$missing"; \
+	  fi; \
+	fi
+
+demo: system-deps $(STAMP)
+	$(VENV)/bin/steepwalk run groove50 --video
+
+test: system-deps $(STAMP)
+	$(VENV)/bin/ruff check steepwalk tests
+	$(VENV)/bin/ruff format --check steepwalk tests
+	$(PY) -m pytest -q
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check steepwalk tests
+
+format: $(STAMP)
+	$(VENV)/bin/ruff format steepwalk tests
+	$(VENV)/bin/ruff check --fix steepwalk tests
+
+bench: $(STAMP)
+	$(VENV)/bin/steepwalk bench
+
+clean:
+	rm -rf $(VENV) build *.egg-info

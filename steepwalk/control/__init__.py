@@ -1,0 +1,1 @@
+"""Motion control: centroidal PD laws, the GRF QP, regularisers, torque mapping, baselines."""

@@ -1,0 +1,1 @@
+"""What the robot knows: leg odometry, foot forces from joint torques, contact detection."""

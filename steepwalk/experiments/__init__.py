@@ -1,0 +1,1 @@
+"""Scenarios, the runner, metrics, logs, plots, videos, benchmarks, reports and sweeps."""

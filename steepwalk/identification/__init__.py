@@ -1,0 +1,1 @@
+"""Model identification: CoM from static poses, friction estimation."""

@@ -1,0 +1,1 @@
+"""Motion generation: splines, support triangles, swing trajectories, the static-walk machine."""

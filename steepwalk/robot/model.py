@@ -1,0 +1,145 @@
+"""The controller's rigid-body model of HyQ: Pinocchio with a free-flyer root.
+
+Conventions (Pinocchio's, stated once here):
+
+* configuration ``q`` (19,): base position in world (m), base orientation as a unit quaternion
+  ``(x, y, z, w)``, then the 12 joint angles (rad) in :data:`steepwalk.robot.legs.JOINT_NAMES`
+  order;
+* velocity ``v`` (18,): base linear velocity **in the base frame** (m/s), base angular velocity
+  **in the base frame** (rad/s), then the 12 joint rates (rad/s);
+* foot Jacobians are returned in the ``LOCAL_WORLD_ALIGNED`` sense: linear velocity of the foot
+  centre, expressed in world axes, as a function of ``v``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from steepwalk.robot.legs import FOOT_LINKS, LEGS, N_JOINTS, URDF_JOINT_NAMES
+from steepwalk.robot.urdf import hyq_urdf_path
+
+NQ = 7 + N_JOINTS
+NV = 6 + N_JOINTS
+
+
+def quat_xyzw_from_matrix(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion ``(x, y, z, w)`` of a rotation matrix."""
+    return pin.Quaternion(np.asarray(R, dtype=float)).coeffs().copy()
+
+
+class HyqModel:
+    """Pinocchio model of HyQ built from the example-robot-data URDF.
+
+    Args:
+        extra_trunk_mass_kg: mass added to (or, negative, removed from) the trunk at its CoM,
+            for model-error studies; 0 is the URDF.
+        com_offset_in_base_m: shift of the trunk's CoM in the base frame (m), for studies of a
+            wrong CoM (the paper's 2.7 cm CAD error); zeros is the URDF.
+
+    Attributes:
+        model: the ``pinocchio.Model``.
+        data: its ``pinocchio.Data``, updated by :meth:`update`.
+        mass_kg: total mass.
+        foot_frame_ids: Pinocchio frame id of each foot, in :data:`LEGS` order.
+        effort_limit_nm: joint torque limits (12,), Nm (150 Nm on every joint).
+        q_lower_rad, q_upper_rad: joint position limits (12,), rad.
+    """
+
+    def __init__(
+        self,
+        extra_trunk_mass_kg: float = 0.0,
+        com_offset_in_base_m: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 0.0),
+    ) -> None:
+        model = pin.buildModelFromUrdf(str(hyq_urdf_path()), pin.JointModelFreeFlyer())
+        names = [model.names[i] for i in range(2, model.njoints)]
+        if tuple(names) != URDF_JOINT_NAMES:  # pragma: no cover - guards a URDF change
+            raise RuntimeError(f"unexpected HyQ joint order {names}; expected {URDF_JOINT_NAMES}")
+        offset = np.asarray(com_offset_in_base_m, dtype=float)
+        if extra_trunk_mass_kg != 0.0 or np.any(offset != 0.0):
+            trunk = model.inertias[1]
+            new_mass = trunk.mass + extra_trunk_mass_kg
+            if new_mass <= 0:
+                raise ValueError(
+                    f"extra_trunk_mass_kg={extra_trunk_mass_kg} leaves a trunk of {new_mass} kg; "
+                    "it must stay positive"
+                )
+            # Shift the whole-robot CoM by `offset` by moving the trunk's CoM by
+            # offset * m_total / m_trunk (the legs stay as they are).
+            m_total = sum(model.inertias[i].mass for i in range(1, model.njoints))
+            m_total += extra_trunk_mass_kg
+            lever = trunk.lever + offset * m_total / new_mass
+            model.inertias[1] = pin.Inertia(new_mass, lever, trunk.inertia)
+        self.model = model
+        self.data = model.createData()
+        self.mass_kg = float(pin.computeTotalMass(model))
+        self.foot_frame_ids = tuple(model.getFrameId(FOOT_LINKS[leg]) for leg in LEGS)
+        self.effort_limit_nm = np.array(model.effortLimit[6:], dtype=float)
+        self.q_lower_rad = np.array(model.lowerPositionLimit[7:], dtype=float)
+        self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)
+        self._J = np.zeros((6, NV))
+
+    # -- configuration helpers -------------------------------------------------------------
+    @staticmethod
+    def configuration(
+        p_base_in_world: np.ndarray, R_base_to_world: np.ndarray, q_joints: np.ndarray
+    ) -> np.ndarray:
+        """Assemble the 19-vector ``q`` from base pose and joint angles."""
+        q = np.empty(NQ)
+        q[:3] = p_base_in_world
+        q[3:7] = quat_xyzw_from_matrix(R_base_to_world)
+        q[7:] = q_joints
+        return q
+
+    def neutral(self) -> np.ndarray:
+        """Pinocchio's neutral configuration (base at the origin, zero joint angles)."""
+        return pin.neutral(self.model)
+
+    # -- kinematics -------------------------------------------------------------------------
+    def update(self, q: np.ndarray, with_jacobians: bool = True) -> None:
+        """Run forward kinematics, frame placements, CoM and (optionally) joint Jacobians."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        pin.centerOfMass(self.model, self.data, q, False)
+        if with_jacobians:
+            pin.computeJointJacobians(self.model, self.data, q)
+
+    def com_in_world(self) -> np.ndarray:
+        """Whole-body CoM (3,), m, world frame, at the last :meth:`update`."""
+        return self.data.com[0].copy()
+
+    def foot_position_in_world(self, leg_index: int) -> np.ndarray:
+        """Centre of one foot sphere (3,), m, world frame, at the last :meth:`update`."""
+        return self.data.oMf[self.foot_frame_ids[leg_index]].translation.copy()
+
+    def foot_positions_in_world(self, out: np.ndarray | None = None) -> np.ndarray:
+        """Centres of the four foot spheres (4, 3), m, world frame, in :data:`LEGS` order."""
+        if out is None:
+            out = np.empty((len(LEGS), 3))
+        for i, fid in enumerate(self.foot_frame_ids):
+            out[i] = self.data.oMf[fid].translation
+        return out
+
+    def foot_jacobian_in_world(self, leg_index: int) -> np.ndarray:
+        """Linear Jacobian (3, 18) of one foot centre, world axes; needs ``update(..)`` first."""
+        self._J[:] = 0.0
+        pin.getFrameJacobian(
+            self.model,
+            self.data,
+            self.foot_frame_ids[leg_index],
+            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
+            self._J,
+        )
+        return self._J[:3].copy()
+
+    def foot_jacobians_in_world(self, out: np.ndarray | None = None) -> np.ndarray:
+        """Linear Jacobians (4, 3, 18) of the four foot centres, world axes."""
+        if out is None:
+            out = np.empty((len(LEGS), 3, NV))
+        for i in range(len(LEGS)):
+            out[i] = self.foot_jacobian_in_world(i)
+        return out
+
+    def gravity_torques(self, q: np.ndarray) -> np.ndarray:
+        """Generalised gravity vector g(q) (18,), N and Nm, of ``M vdot + h = tau + J^T f``."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()

@@ -1,0 +1,1 @@
+"""The simulated world: the Backend boundary, the MuJoCo backend, terrains, contact settings."""

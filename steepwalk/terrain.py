@@ -1,0 +1,99 @@
+"""Terrain geometry shared by the world and the controller (no simulator in here).
+
+The simulator builds its terrain from the true :class:`TerrainGeometry`; the controller gets its
+own copy from the scenario, possibly with an error in the inclination (``slope_error_deg``), and
+takes contact normals from it. Nothing is ever read back from the simulator.
+
+Geometry (world frame, z up, walking along +x):
+
+* ``flat``: the plane z = 0, normal (0, 0, 1).
+* ``slope``: the plane z = x tan(theta) rising along +x, normal (-sin theta, 0, cos theta).
+* ``groove``: the horizontal V of the paper, z = |y| tan(theta); the left wall (y > 0) has normal
+  (0, -sin theta, cos theta), the right wall (y < 0) has normal (0, sin theta, cos theta). The
+  free space is the intersection of the half-spaces above the walls, so each wall is a plane.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Face:
+    """One planar face ``{p : normal . p = offset}`` of a terrain; free space is above it."""
+
+    name: str
+    normal: np.ndarray
+    offset_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class TerrainGeometry:
+    """Piecewise-planar terrain.
+
+    Args:
+        kind: ``flat``, ``slope`` or ``groove``.
+        theta_rad: inclination of the slope or of each groove wall, rad.
+        length_m: extent along x (for rendering and for the walk's goal), m.
+    """
+
+    kind: str
+    theta_rad: float
+    length_m: float = 4.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("flat", "slope", "groove"):
+            raise ValueError(f"terrain kind {self.kind!r}: valid kinds are flat, slope, groove")
+        if not (-math.pi / 2 < self.theta_rad < math.pi / 2):
+            raise ValueError(f"theta_rad={self.theta_rad}: must lie in (-pi/2, pi/2)")
+
+    @classmethod
+    def from_degrees(cls, kind: str, theta_deg: float, length_m: float = 4.0) -> TerrainGeometry:
+        """Build from an inclination in degrees."""
+        return cls(kind, math.radians(theta_deg), length_m)
+
+    @property
+    def faces(self) -> tuple[Face, ...]:
+        """The planar faces; a point is in free space when it is above all of them."""
+        s, c = math.sin(self.theta_rad), math.cos(self.theta_rad)
+        if self.kind == "flat":
+            return (Face("ground", np.array([0.0, 0.0, 1.0])),)
+        if self.kind == "slope":
+            return (Face("slope", np.array([-s, 0.0, c])),)
+        return (
+            Face("left_wall", np.array([0.0, -s, c])),
+            Face("right_wall", np.array([0.0, s, c])),
+        )
+
+    def face_index(self, p_in_world: np.ndarray) -> int:
+        """Index of the face closest to (or under) a point."""
+        if self.kind != "groove":
+            return 0
+        return 0 if p_in_world[1] >= 0.0 else 1
+
+    def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
+        """Unit normal (3,) of the face under ``p_in_world``, pointing into free space."""
+        return self.faces[self.face_index(p_in_world)].normal.copy()
+
+    def signed_distance(self, p_in_world: np.ndarray) -> float:
+        """Distance of a point from the terrain, m: positive in free space."""
+        p = np.asarray(p_in_world, dtype=float)
+        return float(min(f.normal @ p - f.offset_m for f in self.faces))
+
+    def height_at(self, x_m: float, y_m: float) -> float:
+        """Terrain height z under (x, y), m."""
+        t = math.tan(self.theta_rad)
+        if self.kind == "flat":
+            return 0.0
+        if self.kind == "slope":
+            return x_m * t
+        return abs(y_m) * t
+
+    def project_to_surface(self, p_in_world: np.ndarray) -> np.ndarray:
+        """Closest point of the face under ``p`` (orthogonal projection onto that face)."""
+        p = np.asarray(p_in_world, dtype=float)
+        f = self.faces[self.face_index(p)]
+        return p - (f.normal @ p - f.offset_m) * f.normal
