@@ -77,7 +77,6 @@ class HyqModel:
         self.effort_limit_nm = np.array(model.effortLimit[6:], dtype=float)
         self.q_lower_rad = np.array(model.lowerPositionLimit[7:], dtype=float)
         self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)
-        self._J = np.zeros((6, NV))
 
     # -- configuration helpers -------------------------------------------------------------
     @staticmethod
@@ -122,15 +121,13 @@ class HyqModel:
 
     def foot_jacobian_in_world(self, leg_index: int) -> np.ndarray:
         """Linear Jacobian (3, 18) of one foot centre, world axes; needs ``update(..)`` first."""
-        self._J[:] = 0.0
-        pin.getFrameJacobian(
+        J = pin.getFrameJacobian(
             self.model,
             self.data,
             self.foot_frame_ids[leg_index],
             pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
-            self._J,
         )
-        return self._J[:3].copy()
+        return J[:3]
 
     def foot_jacobians_in_world(self, out: np.ndarray | None = None) -> np.ndarray:
         """Linear Jacobians (4, 3, 18) of the four foot centres, world axes."""
