@@ -1,0 +1,113 @@
+"""Ground-truth metrics of a run: what ``summary.json`` reports.
+
+Everything here reads the simulator's ground truth (for logs and metrics only; the controller
+never sees it). Definitions, as in the ``summary.json`` contract:
+
+* ``distance_m``: forward (world +x) travel of the trunk since the start.
+* ``max_stance_slip_m``: largest displacement of any foot while in stance, measured from where
+  it was when that stance began (planned stance and true contact).
+* ``max_base_tilt_deg``: largest angle between the trunk's z axis and the world's.
+* ``max_tangential_ratio``: largest ``|f_t| / f_n`` of a stance foot carrying at least 5 % of
+  the robot's weight, from the measured contact force and the true terrain normal.
+* Outcome ``fell``: the trunk 0.15 m below its nominal height above the terrain, or tilted more
+  than 30 deg. ``slipped``: a stance foot moved more than 5 cm.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from steepwalk.robot.legs import N_LEGS
+from steepwalk.terrain import TerrainGeometry
+
+FALL_DROP_M = 0.15
+FALL_TILT_DEG = 30.0
+SLIP_LIMIT_M = 0.05
+LOADED_FRACTION = 0.05
+
+
+class RunMetrics:
+    """Accumulates the ground-truth metrics of a run, one control cycle at a time.
+
+    Args:
+        terrain: the true terrain.
+        weight_n: the robot's true weight, N.
+        p_base0_in_world: the trunk's starting position, m.
+    """
+
+    def __init__(self, terrain: TerrainGeometry, weight_n: float, p_base0_in_world: np.ndarray):
+        self.terrain = terrain
+        self.weight_n = float(weight_n)
+        self.x0_m = float(p_base0_in_world[0])
+        self.h0_m = self._height_above_terrain(p_base0_in_world)
+        self.normals = np.array([terrain.normal_at(np.array([0.0, y, 0.0])) for y in (1, 1, -1, -1)])
+        self._in_stance = np.zeros(N_LEGS, dtype=bool)
+        self._stance_start = np.zeros((N_LEGS, 3))
+        self.distance_m = 0.0
+        self.max_stance_slip_m = 0.0
+        self.slip_per_foot_m = np.zeros(N_LEGS)
+        self.max_base_tilt_deg = 0.0
+        self.max_tangential_ratio = 0.0
+        self.min_height_drop_m = 0.0
+        self.max_height_drop_m = 0.0
+        self.outcome: str | None = None
+        self.reason = ""
+        self.current_slip_m = np.zeros(N_LEGS)
+        self.tangential_ratio = np.zeros(N_LEGS)
+
+    def _height_above_terrain(self, p: np.ndarray) -> float:
+        return float(p[2] - self.terrain.height_at(float(p[0]), float(p[1])))
+
+    def update(
+        self,
+        time_s: float,
+        p_base_in_world: np.ndarray,
+        R_base_to_world: np.ndarray,
+        p_feet_in_world: np.ndarray,
+        f_feet_in_world: np.ndarray,
+        foot_in_contact: np.ndarray,
+        planned_stance: np.ndarray,
+    ) -> str | None:
+        """Add one cycle; return ``fell`` or ``slipped`` when that happened, else None."""
+        self.distance_m = float(p_base_in_world[0]) - self.x0_m
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R_base_to_world[2, 2])))))
+        self.max_base_tilt_deg = max(self.max_base_tilt_deg, tilt)
+        drop = self.h0_m - self._height_above_terrain(p_base_in_world)
+        self.max_height_drop_m = max(self.max_height_drop_m, drop)
+
+        stance = planned_stance & foot_in_contact
+        started = stance & ~self._in_stance
+        self._stance_start[started] = p_feet_in_world[started]
+        self._in_stance[:] = stance
+        self.current_slip_m[:] = 0.0
+        if stance.any():
+            d = np.linalg.norm(p_feet_in_world[stance] - self._stance_start[stance], axis=1)
+            self.current_slip_m[stance] = d
+            np.maximum(self.slip_per_foot_m, self.current_slip_m, out=self.slip_per_foot_m)
+            self.max_stance_slip_m = float(self.slip_per_foot_m.max())
+
+        normals = np.array([self.terrain.normal_at(p) for p in p_feet_in_world])
+        fn = np.einsum("ij,ij->i", f_feet_in_world, normals)
+        ft = np.linalg.norm(f_feet_in_world - fn[:, None] * normals, axis=1)
+        loaded = stance & (fn >= LOADED_FRACTION * self.weight_n)
+        self.tangential_ratio[:] = 0.0
+        self.tangential_ratio[loaded] = ft[loaded] / fn[loaded]
+        if loaded.any():
+            self.max_tangential_ratio = max(
+                self.max_tangential_ratio, float(self.tangential_ratio.max())
+            )
+
+        if self.outcome is None:
+            if drop > FALL_DROP_M or tilt > FALL_TILT_DEG:
+                self.outcome = "fell"
+                self.reason = f"t={time_s:.2f}s: trunk dropped {drop:.3f} m, tilted {tilt:.1f} deg"
+            elif self.max_stance_slip_m > SLIP_LIMIT_M:
+                self.outcome = "slipped"
+                self.reason = (
+                    f"t={time_s:.2f}s: a stance foot moved {self.max_stance_slip_m:.3f} m"
+                )
+            if self.outcome is not None:
+                self.outcome_time_s = time_s
+        return self.outcome

@@ -1,0 +1,60 @@
+"""The time-series log of a run: named arrays in ``log.npz``, with their units.
+
+Rows are appended at a fixed decimation of the control loop into preallocated arrays (grown by
+doubling), so logging costs a few array copies per logged cycle. ``save`` writes whatever was
+recorded so far, so an interrupted run still leaves a readable log. Every array's unit is in the
+``units`` entry of the archive (a JSON object).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+class RunLog:
+    """Columns of equal length, declared once with their shapes and units.
+
+    Args:
+        channels: ``{name: (shape, unit)}``, shape of one row (``()`` for scalars).
+        capacity: initial number of rows.
+    """
+
+    def __init__(self, channels: dict[str, tuple[tuple[int, ...], str]], capacity: int = 4096):
+        self.units = {name: unit for name, (_, unit) in channels.items()}
+        self._data = {
+            name: np.zeros((capacity, *shape)) for name, (shape, _) in channels.items()
+        }
+        self.n = 0
+
+    def append(self, **values: np.ndarray | float) -> None:
+        """Append one row; every declared channel must be given."""
+        if self.n == len(next(iter(self._data.values()))):
+            for name, arr in self._data.items():
+                self._data[name] = np.concatenate([arr, np.zeros_like(arr)])
+        for name, arr in self._data.items():
+            arr[self.n] = values[name]
+        self.n += 1
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self._data[name][: self.n]
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The recorded rows of every channel."""
+        return {name: arr[: self.n] for name, arr in self._data.items()}
+
+    def save(self, path: Path) -> None:
+        """Write ``log.npz`` (arrays plus a ``units`` JSON entry) atomically."""
+        path = Path(path)
+        tmp = path.with_suffix(".tmp.npz")
+        np.savez_compressed(tmp, units=np.array(json.dumps(self.units)), **self.arrays())
+        tmp.replace(path)
+
+
+def load_log(path: Path) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+    """Read a ``log.npz``: the arrays and their units."""
+    with np.load(path) as z:
+        units = json.loads(str(z["units"]))
+        return {k: z[k] for k in z.files if k != "units"}, units

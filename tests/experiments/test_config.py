@@ -1,0 +1,112 @@
+"""Scenario configuration: Table 1 defaults, overrides, and clear errors for bad input."""
+
+import pytest
+
+from steepwalk.experiments.config import (
+    ConfigError,
+    ControllerConfig,
+    GaitConfig,
+    Scenario,
+    apply_overrides,
+    available_scenarios,
+    load_scenario,
+)
+
+
+def test_defaults_are_table_1():
+    """The dataclass defaults are the paper's Table 1 values."""
+    c, g = ControllerConfig(), GaitConfig()
+    assert c.mu == 0.5
+    assert c.kp_com_n_m == (1000.0, 1000.0, 500.0)
+    assert c.kd_com_ns_m == (200.0, 200.0, 0.0)
+    assert c.kp_base_nm_rad == (1000.0, 1000.0, 1000.0)
+    assert c.kd_base_nms_rad == (200.0, 200.0, 200.0)
+    assert c.kp_swing_nm_rad == 300.0 and c.kd_swing_nms_rad == 6.0
+    assert c.wrench_weights == (5, 5, 10, 10, 10, 10)
+    assert c.w_tau == (5e-3, 50e-3, 2e-3)
+    assert c.alpha == 0.01
+    assert g.sequence == ("RH", "RF", "LH", "LF")
+    assert (g.t_move_com_s, g.t_load_s, g.t_swing_s) == (4.0, 2.5, 2.0)
+    assert g.step_length_offset_m == 0.11 and g.step_height_m == 0.1
+    assert g.stability_margin_m == 0.09 and g.height_m == 0.6
+
+
+def test_every_scenario_file_loads():
+    """Every TOML file under configs/ is a valid scenario."""
+    names = available_scenarios()
+    for required in ("groove50", "stand50", "flat", "slope20", "groove60", "groove60-nolimits"):
+        assert required in names
+    for name in names:
+        assert isinstance(load_scenario(name), Scenario)
+
+
+def test_overrides_apply_and_convert_types():
+    """--set values are converted to the field's type, tuples and booleans included."""
+    s = load_scenario(
+        "groove50",
+        [
+            "terrain.theta_deg=40",
+            "controller.mu=0.7",
+            "robot.torque_limits=off",
+            "gait.sequence=LF,RF,LH,RH",
+            "controller.torque_limit_rows=true",
+            "gait.n_cycles=2",
+        ],
+    )
+    assert s.terrain.theta_deg == 40.0
+    assert s.controller.mu == 0.7
+    assert s.robot.torque_limits == "off"
+    assert s.gait.sequence == ("LF", "RF", "LH", "RH")
+    assert s.controller.torque_limit_rows is True
+    assert s.gait.n_cycles == 2
+
+
+@pytest.mark.parametrize(
+    ("override", "names"),
+    [
+        ("terrain.mu=-0.5", ["terrain.mu", "-0.5"]),
+        ("controller.mu=0", ["controller.mu", "0.0"]),
+        ("terrain.theta_deg=90", ["terrain.theta_deg", "90"]),
+        ("terrain.theta_deg=95", ["terrain.theta_deg", "[0, 90)"]),
+        ("gait.sequence=LF,XX", ["gait.sequence", "XX", "LF"]),
+        ("controller.f_min_n=9000", ["controller.f_min_n", "f_max_n"]),
+        ("terrain.colour=red", ["terrain.colour", "valid keys", "theta_deg"]),
+        ("ground.mu=1", ["ground", "valid sections", "terrain"]),
+        ("terrain.kind=stairs", ["terrain.kind", "stairs", "groove"]),
+        ("robot.torque_limits=maybe", ["robot.torque_limits", "'on'", "'off'"]),
+        ("terrain.mu=abc", ["terrain.mu", "abc", "number"]),
+        ("gait.n_cycles=1.5", ["gait.n_cycles", "integer"]),
+        ("terrain.mu", ["section.key=value"]),
+    ],
+)
+def test_bad_values_are_rejected_with_a_clear_message(override, names):
+    """Each invalid value raises ConfigError naming the key, the value and what is valid."""
+    with pytest.raises(ConfigError) as info:
+        load_scenario("groove50", [override])
+    for name in names:
+        assert name in str(info.value)
+
+
+def test_malformed_toml_is_rejected(tmp_path):
+    """A malformed scenario file raises ConfigError naming the file."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[terrain\nkind = 'groove'\n")
+    with pytest.raises(ConfigError, match="malformed TOML"):
+        load_scenario(str(bad))
+
+
+def test_unknown_section_and_scenario_are_rejected(tmp_path):
+    """Unknown sections in a file and unknown scenario names are named in the error."""
+    f = tmp_path / "x.toml"
+    f.write_text("[terrian]\nmu = 1.0\n")
+    with pytest.raises(ConfigError, match="terrian"):
+        load_scenario(str(f))
+    with pytest.raises(ConfigError, match="groove50"):
+        load_scenario("no-such-scenario")
+
+
+def test_apply_overrides_leaves_the_original_untouched():
+    """Scenarios are frozen: overrides return a new scenario."""
+    base = Scenario()
+    new = apply_overrides(base, ["terrain.mu=0.8"])
+    assert base.terrain.mu == 1.0 and new.terrain.mu == 0.8
