@@ -1,0 +1,153 @@
+"""Visual meshes of HyQ for MuJoCo: the URDF's COLLADA (.dae) files converted to binary STL.
+
+MuJoCo cannot read COLLADA, so each ``.dae`` the URDF references (trunk, hip assembly, upper
+leg, lower leg) is converted once to binary STL in a cache folder and reused while it is newer
+than its source. The conversion reads the ``.dae`` with coal's assimp-based ``MeshLoader``
+(coal ships with the ``pin`` wheel, so nothing else is needed).
+
+Frames and units: the HyQ ``.dae`` files declare ``<unit meter="1"/>`` and ``Z_UP``; coal's
+loader bakes every COLLADA node transform into the vertices (the trunk mesh is made of seven
+nodes, some scaled by 1e-3) and applies no up-axis rotation for ``Z_UP`` files, so the STL
+vertices are in metres in the URDF link frame. The link's ``<visual><origin>`` (e.g. the
+``rpy="pi 0 0"`` flip of the right hip assemblies) is *not* applied here: the MJCF places the
+geom with it, exactly as the URDF does.
+
+The meshes are only visual: collisions use primitive geoms (see :mod:`steepwalk.robot.mjcf`).
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from steepwalk.robot.urdf import resolve_package_uri
+
+CACHE_ENV_VAR = "STEEPWALK_CACHE"
+"""Environment variable overriding the cache root (meshes go in ``$STEEPWALK_CACHE/meshes``)."""
+
+_STL_HEADER = b"steepwalk: HyQ visual mesh converted from COLLADA (metres, URDF link frame)"
+
+
+def cache_dir() -> Path:
+    """Folder of the converted meshes.
+
+    ``$STEEPWALK_CACHE/meshes`` when the variable is set, else ``~/.cache/steepwalk/meshes``.
+    """
+    root = os.environ.get(CACHE_ENV_VAR)
+    base = Path(root).expanduser() if root else Path.home() / ".cache" / "steepwalk"
+    return base / "meshes"
+
+
+def load_dae(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
+    """Read a COLLADA mesh with coal (assimp).
+
+    Args:
+        path: the ``.dae`` file.
+
+    Returns:
+        ``(vertices, triangles)``: vertices (n, 3) in metres in the file's frame with all node
+        transforms applied, and triangles (m, 3) of vertex indices (int32).
+
+    Raises:
+        RuntimeError: if coal cannot be imported or reads no triangles.
+    """
+    try:
+        import coal
+    except ImportError as exc:  # pragma: no cover - pin always brings coal
+        raise RuntimeError("converting the HyQ meshes needs coal (it ships with `pin`)") from exc
+    model = coal.MeshLoader().load(str(path))
+    with warnings.catch_warnings():
+        # coal marks some accessors deprecated; the bulk `vertices()` is the fast one.
+        warnings.simplefilter("ignore", DeprecationWarning)
+        vertices = np.array(model.vertices(), dtype=float).reshape(-1, 3)
+        tris = model.tri_indices
+        triangles = np.array(
+            [[t[0], t[1], t[2]] for t in (tris(i) for i in range(model.num_tris))], dtype=np.int32
+        ).reshape(-1, 3)
+    if len(triangles) == 0:
+        raise RuntimeError(f"coal read no triangles from {path}")
+    return vertices, triangles
+
+
+def write_binary_stl(path: str | os.PathLike, vertices: np.ndarray, triangles: np.ndarray) -> None:
+    """Write a binary STL file (facet normals from the right-hand rule), atomically.
+
+    Degenerate (zero-area) triangles are dropped: MuJoCo's mesh compiler rejects some of them.
+
+    Args:
+        path: output file; written to a temporary file first, then renamed over it.
+        vertices: (n, 3) vertex positions, m.
+        triangles: (m, 3) vertex indices.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64)
+    corners = v[t]  # (m, 3, 3)
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    norms = np.linalg.norm(normals, axis=1)
+    keep = norms > 1e-14
+    corners, normals = corners[keep], normals[keep] / norms[keep, None]
+    record = np.dtype([("n", "<f4", (3,)), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    data = np.zeros(len(corners), dtype=record)
+    data["n"] = normals
+    data["v"] = corners
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".stl.tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(_STL_HEADER.ljust(80, b" ")[:80])
+            f.write(struct.pack("<I", len(data)))
+            f.write(data.tobytes())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def read_binary_stl(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
+    """Read a binary STL file.
+
+    Returns:
+        ``(corners, normals)``: triangle corners (m, 3, 3) and unit facet normals (m, 3).
+    """
+    raw = Path(path).read_bytes()
+    (count,) = struct.unpack_from("<I", raw, 80)
+    record = np.dtype([("n", "<f4", (3,)), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    data = np.frombuffer(raw, dtype=record, count=count, offset=84)
+    return data["v"].astype(float), data["n"].astype(float)
+
+
+def stl_path_for(uri: str, folder: Path | None = None) -> Path:
+    """Cache path of the STL of a URDF mesh URI (``leg/upperleg.dae`` -> ``leg_upperleg.stl``)."""
+    src = resolve_package_uri(uri)
+    folder = cache_dir() if folder is None else folder
+    return folder / f"{src.parent.name}_{src.stem}.stl"
+
+
+def ensure_stl(uri: str, folder: Path | None = None) -> Path:
+    """Return the STL of one URDF mesh URI, converting it if missing or older than its source.
+
+    Args:
+        uri: a ``package://example-robot-data/...`` mesh URI of the URDF.
+        folder: cache folder; :func:`cache_dir` if None.
+
+    Returns:
+        Path of the binary STL.
+    """
+    src = resolve_package_uri(uri)
+    dst = stl_path_for(uri, folder)
+    if dst.is_file() and dst.stat().st_size > 84 and dst.stat().st_mtime >= src.stat().st_mtime:
+        return dst
+    vertices, triangles = load_dae(src)
+    write_binary_stl(dst, vertices, triangles)
+    return dst
+
+
+def ensure_meshes(uris: list[str] | tuple[str, ...], folder: Path | None = None) -> dict[str, Path]:
+    """Convert (or reuse) every mesh in ``uris``; return ``{uri: stl_path}``."""
+    return {uri: ensure_stl(uri, folder) for uri in dict.fromkeys(uris)}
