@@ -1,0 +1,229 @@
+"""Swing-leg foothold and trajectory (section 3.3, Fig. 5), world frame, m, s.
+
+Foothold. At the start of the swing the foothold is computed from the hip (the HAA joint origin
+in world), not from the foot, so that the feet do not drift apart: the anchor point
+``hip + step_length_offset_m * forward + lateral_offset_m * outward`` is projected onto the
+terrain face under the hip along the face normal ``n``; the foot-sphere centre target is that
+surface point plus ``(foot_radius - penetration) n``. ``forward`` is the trunk heading projected
+on the face (world +x when the trunk is level and aligned). With ``lateral_offset_m = 0`` this is
+the literal reading of the paper; on the 50 deg groove, though, the normal through the hip meets the
+wall some 0.4 m outside the hip, far wider than the stance the robot starts in, so the planner
+passes the lateral offset that maps the initial stance onto itself (see
+:func:`lateral_offset_for`), and every step lands at the initial stance width.
+
+Trajectory, in the plane normal to the terrain that contains the lift-off point and the target
+(spanned by ``n`` and the tangential direction ``e_t`` from lift-off to target). With ``s`` the
+distance along ``e_t`` and ``z`` the height along ``n`` above the target::
+
+    lift/transfer  [0, T1], T1 = (1 - swing_touchdown_fraction) t_sw:
+        z: minimum jerk from z_lift to z_top = max(step_height, z_lift) over [0, T1/2], then held;
+        s: minimum jerk from 0 to L over [0, T1]     -> ends at the via point target + z_top n
+    pre-touchdown  [T1, t_sw]: z: minimum jerk from z_top to 0, s = L  (straight along -n)
+    searching      t > t_sw: z = -search_speed (t - t_sw)   (constant speed along -n)
+
+Position, velocity and acceleration are continuous up to ``t_sw`` (every piece starts and ends at
+rest); the searching motion starts with a velocity step to ``search_speed`` as in the paper
+("constant velocity"). An early contact stops the leg: :meth:`SwingTrajectory.evaluate` with
+``hold_from_s`` returns the position at that time and zero velocity/acceleration afterwards. The
+searching motion ends at contact or when :func:`workspace_limit_reached` says so (out of reach,
+outside the joint limits, or the foot Jacobian's lowest singular value under a threshold).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from steepwalk.planning.spline import min_jerk
+from steepwalk.robot.leg_kinematics import LegKinematics
+from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX
+from steepwalk.terrain import TerrainGeometry
+
+
+def forward_on_face(heading_in_world: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Unit vector (3,) of ``heading_in_world`` projected on the plane normal to ``normal``."""
+    h = np.asarray(heading_in_world, dtype=float)
+    t = h - (h @ normal) * normal
+    norm = np.linalg.norm(t)
+    if norm < 1e-9:
+        raise ValueError(f"heading {h} is along the terrain normal {normal}: no forward direction")
+    return t / norm
+
+
+def foothold(
+    hip_in_world: np.ndarray,
+    terrain: TerrainGeometry,
+    step_length_offset_m: float,
+    *,
+    heading_in_world: np.ndarray = (1.0, 0.0, 0.0),
+    outward_in_world: np.ndarray = (0.0, 0.0, 0.0),
+    lateral_offset_m: float = 0.0,
+    foot_radius_m: float = FOOT_RADIUS_M,
+    penetration_m: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Foothold of a swing foot (see the module docstring).
+
+    Args:
+        hip_in_world: HAA joint origin (3,), m, world.
+        terrain: the (believed) terrain.
+        step_length_offset_m: ``stepLoff``, m, forward of the hip.
+        heading_in_world: trunk forward axis (3,), world (projected on the face).
+        outward_in_world: unit lateral direction away from the trunk (3,) for
+            ``lateral_offset_m`` (e.g. base +y for left legs, -y for right legs, in world).
+        lateral_offset_m: shift of the anchor along ``outward_in_world``, m.
+        foot_radius_m: foot sphere radius, m.
+        penetration_m: planned penetration of the foot into the terrain, m.
+
+    Returns:
+        ``(p_foot_target, p_surface, normal)``: foot-centre target, surface point and the unit
+        normal of the face under the hip, each (3,), world.
+    """
+    hip = np.asarray(hip_in_world, dtype=float)
+    # The face is the hip's (the anchor may cross the groove's mid-line with an inward offset).
+    face = terrain.faces[terrain.face_index(hip)]
+    normal = face.normal
+    fwd = forward_on_face(heading_in_world, normal)
+    anchor = hip + step_length_offset_m * fwd
+    anchor = anchor + lateral_offset_m * np.asarray(outward_in_world, dtype=float)
+    surface = anchor - (normal @ anchor - face.offset_m) * normal
+    return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
+
+
+def lateral_offset_for(
+    hip_in_world: np.ndarray,
+    p_foot_in_world: np.ndarray,
+    terrain: TerrainGeometry,
+    outward_in_world: np.ndarray,
+    foot_radius_m: float = FOOT_RADIUS_M,
+    penetration_m: float = 0.0,
+) -> float:
+    """Lateral offset (m) with which :func:`foothold` of this hip lands on this foot's width.
+
+    The landing point's component along ``outward_in_world`` is affine in the offset; this
+    solves it for the foot's component (with no forward offset), on the foot's face.
+    """
+    out = np.asarray(outward_in_world, dtype=float)
+    target = np.asarray(p_foot_in_world, dtype=float) @ out
+
+    def landing(lat: float) -> float:
+        return float(
+            foothold(
+                hip_in_world,
+                terrain,
+                0.0,
+                outward_in_world=out,
+                lateral_offset_m=lat,
+                foot_radius_m=foot_radius_m,
+                penetration_m=penetration_m,
+            )[0]
+            @ out
+        )
+
+    y0, y1 = landing(0.0), landing(1.0)
+    return (target - y0) / (y1 - y0)
+
+
+class SwingTrajectory:
+    """Swing trajectory from lift-off to the target, then the searching motion.
+
+    Args:
+        p_lift_in_world: foot-centre position at lift-off (3,), m.
+        p_target_in_world: foot-centre target (3,), m (from :func:`foothold`).
+        normal_in_world: unit terrain normal at the target (3,).
+        t_swing_s: t_sw, s.
+        step_height_m: stepH, m, along the normal above the target.
+        touchdown_fraction: share of t_sw spent in the pre-touchdown approach.
+        search_speed_m_s: speed of the searching motion along -normal, m/s.
+
+    Attributes:
+        t_apex_s: end of the lift/transfer part (T1), s; the via point is reached there.
+        p_via_in_world: the via point (3,), m.
+        tangent_in_world: unit tangential direction of the swing plane (3,) (zero if the target
+            is straight along the normal from the lift-off).
+    """
+
+    def __init__(
+        self,
+        p_lift_in_world: np.ndarray,
+        p_target_in_world: np.ndarray,
+        normal_in_world: np.ndarray,
+        t_swing_s: float,
+        step_height_m: float,
+        touchdown_fraction: float,
+        search_speed_m_s: float,
+    ) -> None:
+        if not 0.0 < touchdown_fraction < 1.0:
+            raise ValueError(f"touchdown_fraction = {touchdown_fraction}: must lie in (0, 1)")
+        if not t_swing_s > 0.0:
+            raise ValueError(f"t_swing_s = {t_swing_s}: must be > 0")
+        self.p_lift_in_world = np.array(p_lift_in_world, dtype=float)
+        self.p_target_in_world = np.array(p_target_in_world, dtype=float)
+        n = np.asarray(normal_in_world, dtype=float)
+        self.normal_in_world = n / np.linalg.norm(n)
+        self.t_swing_s = float(t_swing_s)
+        self.search_speed_m_s = float(search_speed_m_s)
+        delta = self.p_target_in_world - self.p_lift_in_world
+        z_lift = -float(delta @ self.normal_in_world)
+        tangential = delta + z_lift * self.normal_in_world
+        length = float(np.linalg.norm(tangential))
+        self.tangent_in_world = tangential / length if length > 1e-12 else np.zeros(3)
+        self.length_m = length
+        self.z_top_m = max(float(step_height_m), z_lift)
+        self.t_apex_s = (1.0 - touchdown_fraction) * self.t_swing_s
+        self._s = min_jerk(self.t_apex_s, 0.0, length)
+        self._z_lift = min_jerk(0.5 * self.t_apex_s, z_lift, self.z_top_m)
+        self._z_down = min_jerk(self.t_swing_s - self.t_apex_s, self.z_top_m, 0.0)
+        self.p_via_in_world = self.p_target_in_world + self.z_top_m * self.normal_in_world
+
+    def plane_coordinates(self, t_s: float) -> tuple[tuple[float, float, float], ...]:
+        """``(s, sd, sdd)`` and ``(z, zd, zdd)`` in the swing plane at ``t_s`` (no hold)."""
+        t = max(float(t_s), 0.0)
+        s = self._s.evaluate(t)
+        if t <= self.t_apex_s:
+            z = self._z_lift.evaluate(t)
+        elif t <= self.t_swing_s:
+            z = self._z_down.evaluate(t - self.t_apex_s)
+        else:
+            z = (-self.search_speed_m_s * (t - self.t_swing_s), -self.search_speed_m_s, 0.0)
+        return s, z
+
+    def evaluate(
+        self, t_s: float, hold_from_s: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Foot-centre position, velocity, acceleration (3,) each, world, at ``t_s`` into the swing.
+
+        Args:
+            t_s: time since lift-off, s (beyond t_sw: the searching motion).
+            hold_from_s: if given and ``t_s >= hold_from_s``, the leg has stopped (contact or
+                workspace limit) at ``hold_from_s``: its position then, zero velocity and
+                acceleration.
+        """
+        held = hold_from_s is not None and t_s >= hold_from_s
+        (s, sd, sdd), (z, zd, zdd) = self.plane_coordinates(hold_from_s if held else t_s)
+        e_t, n = self.tangent_in_world, self.normal_in_world
+        p = self.p_target_in_world + (s - self.length_m) * e_t + z * n
+        if held:
+            return p, np.zeros(3), np.zeros(3)
+        return p, sd * e_t + zd * n, sdd * e_t + zdd * n
+
+
+def workspace_limit_reached(
+    kinematics: LegKinematics,
+    leg: str,
+    p_foot_in_base: np.ndarray,
+    min_singular_value: float,
+) -> bool:
+    """True if a foot target is out of reach, outside the joint limits, or near a singularity.
+
+    Args:
+        kinematics: the leg kinematics.
+        leg: the leg's name.
+        p_foot_in_base: the foot-centre target (3,), m, base frame.
+        min_singular_value: threshold on the lowest singular value of the foot Jacobian, m/rad.
+    """
+    i = LEG_INDEX[leg]
+    p = kinematics.forward(np.zeros(12))  # other legs: any reachable placeholder
+    p[i] = p_foot_in_base
+    res = kinematics.inverse(p)
+    if not (res.reachable[i] and res.within_limits[i]):
+        return True
+    return bool(kinematics.min_singular_values(res.q_joints_rad)[i] < min_singular_value)

@@ -1,0 +1,137 @@
+"""Tests of the swing foothold and trajectory (steepwalk.planning.swing)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.swing import (
+    SwingTrajectory,
+    foothold,
+    lateral_offset_for,
+    workspace_limit_reached,
+)
+from steepwalk.robot.leg_kinematics import LegKinematics
+from steepwalk.robot.legs import FOOT_RADIUS_M
+from steepwalk.robot.model import HyqModel
+from steepwalk.terrain import TerrainGeometry
+
+GAIT = GaitConfig()
+GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
+
+
+def _swing_on_left_wall() -> SwingTrajectory:
+    lift, _, n = foothold(np.array([-0.37, 0.33, 1.0]), GROOVE, 0.0, lateral_offset_m=0.0)
+    target, _, _ = foothold(np.array([-0.15, 0.33, 1.0]), GROOVE, 0.0)
+    return SwingTrajectory(
+        lift,
+        target,
+        n,
+        GAIT.t_swing_s,
+        GAIT.step_height_m,
+        GAIT.swing_touchdown_fraction,
+        GAIT.search_speed_m_s,
+    )
+
+
+def test_foothold_on_the_surface_and_forward_of_hip():
+    """The foot-centre target is radius - penetration above the face, stepLoff ahead of the hip."""
+    hip = np.array([0.2, 0.207, 1.07])
+    p, surface, n = foothold(hip, GROOVE, 0.11, penetration_m=0.002)
+    assert GROOVE.signed_distance(surface) == pytest.approx(0.0, abs=1e-12)
+    assert GROOVE.signed_distance(p) == pytest.approx(FOOT_RADIUS_M - 0.002, abs=1e-12)
+    assert p[0] == pytest.approx(hip[0] + 0.11)
+    np.testing.assert_allclose(np.cross(surface - (hip + [0.11, 0, 0]), n), 0.0, atol=1e-12)
+
+
+def test_lateral_offset_maps_stance_width():
+    """With lateral_offset_for, the foothold lands at the given foot's width."""
+    hip = np.array([0.3735, 0.207, 1.07])
+    foot = np.array([0.3735, 0.33, 0.42])
+    out = np.array([0.0, 1.0, 0.0])
+    lat = lateral_offset_for(hip, foot, GROOVE, out)
+    p, _, _ = foothold(hip, GROOVE, 0.11, outward_in_world=out, lateral_offset_m=lat)
+    assert p[1] == pytest.approx(0.33, abs=1e-12)
+
+
+def test_endpoints_and_via_point():
+    """The swing starts at lift-off and ends at the target at rest; T1 is at the via point."""
+    sw = _swing_on_left_wall()
+    p, v, a = sw.evaluate(0.0)
+    np.testing.assert_allclose(p, sw.p_lift_in_world, atol=1e-12)
+    np.testing.assert_allclose(v, 0.0, atol=1e-12)
+    p, v, a = sw.evaluate(GAIT.t_swing_s)
+    np.testing.assert_allclose(p, sw.p_target_in_world, atol=1e-12)
+    np.testing.assert_allclose(v, 0.0, atol=1e-12)
+    np.testing.assert_allclose(a, 0.0, atol=1e-12)
+    np.testing.assert_allclose(sw.evaluate(sw.t_apex_s)[0], sw.p_via_in_world, atol=1e-12)
+
+
+def test_clearance_along_normal_and_pre_touchdown_along_normal():
+    """Height above the face peaks at stepH; the approach moves straight along -normal."""
+    sw = _swing_on_left_wall()
+    ts = np.linspace(0, GAIT.t_swing_s, 801)
+    heights = [GROOVE.signed_distance(sw.evaluate(t)[0]) - (FOOT_RADIUS_M) for t in ts]
+    assert max(heights) == pytest.approx(GAIT.step_height_m, abs=1e-9)
+    assert min(heights) >= -1e-12
+    for t in ts[ts > sw.t_apex_s]:
+        v = sw.evaluate(t)[1]
+        np.testing.assert_allclose(np.cross(v, sw.normal_in_world), 0.0, atol=1e-12)
+
+
+def test_planarity():
+    """Every point lies in the plane normal to the terrain through lift-off and target."""
+    sw = _swing_on_left_wall()
+    plane_normal = np.cross(sw.tangent_in_world, sw.normal_in_world)
+    for t in np.linspace(0, 3.0, 61):
+        p = sw.evaluate(t)[0]
+        assert (p - sw.p_lift_in_world) @ plane_normal == pytest.approx(0.0, abs=1e-12)
+
+
+def test_velocity_acceleration_consistent():
+    """Velocity and acceleration are the derivatives of position (finite differences)."""
+    sw = _swing_on_left_wall()
+    eps = 1e-6
+    for t in (0.3, 0.9, 1.5, 1.9):
+        p1, v1, _ = sw.evaluate(t + eps)
+        p0, v0, _ = sw.evaluate(t - eps)
+        np.testing.assert_allclose(sw.evaluate(t)[1], (p1 - p0) / (2 * eps), atol=1e-7)
+        np.testing.assert_allclose(sw.evaluate(t)[2], (v1 - v0) / (2 * eps), atol=1e-5)
+
+
+def test_searching_motion_constant_speed_along_normal():
+    """After t_sw the foot moves along -normal at search_speed."""
+    sw = _swing_on_left_wall()
+    for t in (2.1, 2.5, 4.0):
+        p, v, a = sw.evaluate(t)
+        np.testing.assert_allclose(v, -GAIT.search_speed_m_s * sw.normal_in_world, atol=1e-12)
+        depth = (sw.p_target_in_world - p) @ sw.normal_in_world
+        assert depth == pytest.approx(GAIT.search_speed_m_s * (t - GAIT.t_swing_s))
+
+
+def test_early_contact_holds_position():
+    """With a contact at t_c the foot holds its position from t_c, velocity zero."""
+    sw = _swing_on_left_wall()
+    t_c = 1.8
+    p_c = sw.evaluate(t_c)[0]
+    p, v, a = sw.evaluate(1.95, hold_from_s=t_c)
+    np.testing.assert_allclose(p, p_c)
+    assert np.all(v == 0) and np.all(a == 0)
+
+
+def test_search_stops_before_singularity():
+    """Searching downward, the guard trips before the leg stretches (singular value)."""
+    kin = LegKinematics(HyqModel().model)
+    q = np.array([-0.2, 0.695, -1.399] * 2 + [-0.2, 0.695, -1.399] * 2)
+    p0 = kin.forward(q)[0]
+    down = np.array([0.0, 0.0, -1.0])
+    sw = SwingTrajectory(p0 + 0.0 * down, p0, -down, 2.0, 0.1, 0.3, 0.05)
+    t = 2.0
+    while not workspace_limit_reached(kin, "LF", sw.evaluate(t)[0], GAIT.min_singular_value):
+        t += 0.01
+        assert t < 60
+    p_stop = sw.evaluate(t - 0.01)[0]
+    res_sv = kin.min_singular_values(kin.inverse(np.tile(p_stop, (4, 1))).q_joints_rad)[0]
+    assert res_sv >= GAIT.min_singular_value
+    assert np.linalg.norm(p_stop - kin.hip_in_base[0]) < 0.776
