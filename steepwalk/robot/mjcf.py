@@ -499,7 +499,8 @@ def _plane_frame(normal: np.ndarray) -> np.ndarray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
-def _terrain(worldbody: ET.Element, terrain: TerrainGeometry, terrain_mu: float) -> None:
+def add_terrain(worldbody: ET.Element, terrain: TerrainGeometry, terrain_mu: float) -> None:
+    """Add one textured, high-priority plane per terrain face to an MJCF ``<worldbody>``."""
     x_lo, x_hi = -TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M
     x_mid = 0.5 * (x_lo + x_hi)
     for face in terrain.faces:
@@ -530,6 +531,84 @@ def _terrain(worldbody: ET.Element, terrain: TerrainGeometry, terrain_mu: float)
             material="terrain",
             group="0",
         )
+
+
+def add_options(mujoco_el: ET.Element, sim: SimConfig) -> ET.Element:
+    """Add the ``<option>`` of ``sim`` (timestep, integrator, cone, impratio, no-slip)."""
+    return _set(
+        ET.SubElement(mujoco_el, "option"),
+        timestep=_fmt([sim.timestep_s]),
+        integrator=sim.integrator,
+        cone=sim.cone,
+        impratio=_fmt([sim.impratio]),
+        noslip_iterations=str(sim.noslip_iterations),
+        gravity="0 0 -9.81",
+    )
+
+
+def add_light(worldbody: ET.Element) -> None:
+    """A directional, shadow-casting sun (the headlight of :func:`add_scenery` fills in)."""
+    ET.SubElement(
+        worldbody,
+        "light",
+        name="sun",
+        directional="true",
+        pos="0 0 5",
+        dir="0.3 0.4 -1",
+        diffuse="0.6 0.6 0.6",
+        castshadow="true",
+    )
+
+
+def add_scenery(mujoco_el: ET.Element) -> ET.Element:
+    """Add visual settings, sky and the terrain material (:func:`add_terrain`); return <asset>."""
+    visual = ET.SubElement(mujoco_el, "visual")
+    ET.SubElement(
+        visual, "global", offwidth="1920", offheight="1080", azimuth="-120", elevation="-20"
+    )
+    ET.SubElement(visual, "quality", shadowsize="4096")
+    ET.SubElement(
+        visual,
+        "headlight",
+        ambient="0.35 0.35 0.35",
+        diffuse="0.5 0.5 0.5",
+        specular="0.1 0.1 0.1",
+    )
+    asset = ET.SubElement(mujoco_el, "asset")
+    ET.SubElement(
+        asset,
+        "texture",
+        name="sky",
+        type="skybox",
+        builtin="gradient",
+        rgb1="0.55 0.7 0.9",
+        rgb2="0.95 0.97 1.0",
+        width="512",
+        height="512",
+    )
+    ET.SubElement(
+        asset,
+        "texture",
+        name="grid",
+        type="2d",
+        builtin="checker",
+        rgb1="0.42 0.36 0.3",
+        rgb2="0.52 0.45 0.38",
+        mark="edge",
+        markrgb="0.25 0.2 0.16",
+        width="512",
+        height="512",
+    )
+    ET.SubElement(
+        asset,
+        "material",
+        name="terrain",
+        texture="grid",
+        texrepeat="8 8",
+        texuniform="true",
+        reflectance="0.05",
+    )
+    return asset
 
 
 def mesh_uris(links: dict[str, _Link] | None = None) -> list[str]:
@@ -566,58 +645,8 @@ def build_mjcf(
 
     mj = ET.Element("mujoco", model="hyq_steepwalk")
     ET.SubElement(mj, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
-    _set(
-        ET.SubElement(mj, "option"),
-        timestep=_fmt([sim.timestep_s]),
-        integrator=sim.integrator,
-        cone=sim.cone,
-        impratio=_fmt([sim.impratio]),
-        noslip_iterations=str(sim.noslip_iterations),
-        gravity="0 0 -9.81",
-    )
-    visual = ET.SubElement(mj, "visual")
-    ET.SubElement(
-        visual, "global", offwidth="1920", offheight="1080", azimuth="-120", elevation="-20"
-    )
-    ET.SubElement(visual, "quality", shadowsize="4096")
-    ET.SubElement(
-        visual, "headlight", ambient="0.35 0.35 0.35", diffuse="0.5 0.5 0.5", specular="0.1 0.1 0.1"
-    )
-
-    asset = ET.SubElement(mj, "asset")
-    ET.SubElement(
-        asset,
-        "texture",
-        name="sky",
-        type="skybox",
-        builtin="gradient",
-        rgb1="0.55 0.7 0.9",
-        rgb2="0.95 0.97 1.0",
-        width="512",
-        height="512",
-    )
-    ET.SubElement(
-        asset,
-        "texture",
-        name="grid",
-        type="2d",
-        builtin="checker",
-        rgb1="0.42 0.36 0.3",
-        rgb2="0.52 0.45 0.38",
-        mark="edge",
-        markrgb="0.25 0.2 0.16",
-        width="512",
-        height="512",
-    )
-    ET.SubElement(
-        asset,
-        "material",
-        name="terrain",
-        texture="grid",
-        texrepeat="8 8",
-        texuniform="true",
-        reflectance="0.05",
-    )
+    add_options(mj, sim)
+    asset = add_scenery(mj)
     meshes = None
     if visual_meshes:
         from steepwalk.robot.meshes import ensure_meshes
@@ -630,17 +659,8 @@ def build_mjcf(
             ET.SubElement(asset, "mesh", name=name, file=str(path))
 
     world = ET.SubElement(mj, "worldbody")
-    ET.SubElement(
-        world,
-        "light",
-        name="sun",
-        directional="true",
-        pos="0 0 5",
-        dir="0.3 0.4 -1",
-        diffuse="0.6 0.6 0.6",
-        castshadow="true",
-    )
-    _terrain(world, terrain, terrain_mu)
+    add_light(world)
+    add_terrain(world, terrain, terrain_mu)
     _emit_body(world, tree, links, joints, robot, meshes)
 
     movable = {j.name: j for j in joints if j.type != "fixed"}
