@@ -23,10 +23,15 @@ where the upper bound is active and ``lam < 0`` where the lower one is.
 from __future__ import annotations
 
 import abc
+import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+
+INF = 1e30
+"""Bounds at or beyond this magnitude are infinite (DAQP's own convention)."""
 
 _ACTIVE_UPPER = 1
 _ACTIVE_LOWER = 3  # DAQP sense bits: ACTIVE (1) | LOWER (2)
@@ -45,6 +50,8 @@ class QpProblem:
         C: (m, n) constraint matrix (m may be 0).
         lower: (m,) lower bounds (``-inf`` for none).
         upper: (m,) upper bounds (``+inf`` for none).
+        C_revision: incremented by whoever rewrites ``C`` in place, so that a persistent solver
+            workspace knows when to upload it again (``H``, ``g`` and the bounds always are).
     """
 
     H: np.ndarray
@@ -52,6 +59,7 @@ class QpProblem:
     C: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    C_revision: int = 0
 
     def check(self) -> None:
         """Raise ValueError naming the array whose shape or values are invalid."""
@@ -120,16 +128,20 @@ class DaqpSolver(QpSolver):
     """DAQP, optionally warm-started from the previous solution.
 
     Args:
-        warm_start_mode: how a previous :class:`QpSolution` seeds the next solve: ``"sense"``
-            (its active set through DAQP's ``sense`` array), ``"dual"`` (its multipliers as
-            ``dual_start``), ``"primal"`` (its x as ``primal_start``) or ``"none"``.
+        warm_start_mode: how a previous :class:`QpSolution` seeds the next solve:
+            ``"model"`` (a persistent ``daqp.Model`` per problem object: the problem data are
+            updated in place and DAQP restarts from its own last working set; the fastest),
+            ``"sense"`` (the previous active set through DAQP's ``sense`` array), ``"dual"``
+            (its multipliers as ``dual_start``), ``"primal"`` (its x as ``primal_start``) or
+            ``"none"``. Without a ``warm_start`` argument every mode solves cold and
+            statelessly with ``daqp.solve``.
         **settings: DAQP settings (``primal_tol``, ``iter_limit``, ...), passed through.
     """
 
     name = "daqp"
-    WARM_START_MODES = ("sense", "dual", "primal", "none")
+    WARM_START_MODES = ("model", "sense", "dual", "primal", "none")
 
-    def __init__(self, warm_start_mode: str = "sense", **settings: float) -> None:
+    def __init__(self, warm_start_mode: str = "model", **settings: float) -> None:
         if warm_start_mode not in self.WARM_START_MODES:
             raise ValueError(
                 f"warm_start_mode={warm_start_mode!r} is invalid; valid modes are "
@@ -141,6 +153,7 @@ class DaqpSolver(QpSolver):
         self.warm_start_mode = warm_start_mode
         self.settings = dict(settings)
         self._sense: dict[int, np.ndarray] = {}
+        self._models: dict[int, tuple[Any, QpProblem, int]] = {}
 
     def _sense_from(self, duals: np.ndarray) -> np.ndarray:
         m = duals.shape[0]
@@ -151,8 +164,51 @@ class DaqpSolver(QpSolver):
         sense[duals < 0.0] = _ACTIVE_LOWER
         return sense
 
+    def _solve_model(self, problem: QpProblem, warm: bool) -> QpSolution:
+        """Solve on a persistent ``daqp.Model`` kept for this problem object."""
+        key = id(problem)
+        entry = self._models.get(key)
+        t0 = time.perf_counter_ns()
+        try:
+            if entry is None or entry[1] is not problem or not warm:
+                model = self._daqp.Model()
+                if self.settings:
+                    model.settings = {**model.settings, **self.settings}
+                flag = model.setup(problem.H, problem.g, problem.C, problem.upper, problem.lower)
+                if isinstance(flag, tuple):
+                    flag = flag[0]
+                if flag < 0:
+                    self._models.pop(key, None)
+                    status = _DAQP_EXITFLAGS.get(int(flag), f"setup exitflag {flag}")
+                    return QpSolution(False, None, None, f"setup: {status}", self.name)
+                self._models[key] = (model, problem, problem.C_revision)
+            else:
+                model, _, revision = entry
+                if revision != problem.C_revision:
+                    model.update(
+                        H=problem.H, f=problem.g, A=problem.C, bupper=problem.upper,
+                        blower=problem.lower,
+                    )  # fmt: skip
+                    self._models[key] = (model, problem, problem.C_revision)
+                else:
+                    model.update(H=problem.H, f=problem.g, bupper=problem.upper,
+                                 blower=problem.lower)  # fmt: skip
+            x, _, exitflag, info = model.solve()
+        except Exception as exc:  # noqa: BLE001 - solver exceptions must not leak
+            self._models.pop(key, None)
+            return QpSolution(False, None, None, f"daqp raised {exc!r}", self.name)
+        dt = (time.perf_counter_ns() - t0) * 1e-9
+        iterations = int(info["iterations"])
+        if exitflag != 1 or not math.isfinite(x.dot(x)):
+            self._models.pop(key, None)  # start afresh next time
+            status = _DAQP_EXITFLAGS.get(int(exitflag), f"exitflag {exitflag}")
+            return QpSolution(False, None, None, status, self.name, iterations, dt)
+        return QpSolution(True, x, info["lam"], "optimal", self.name, iterations, dt)
+
     def solve(self, problem: QpProblem, warm_start: QpSolution | None = None) -> QpSolution:
         """Solve with DAQP; see :class:`QpSolver`."""
+        if self.warm_start_mode == "model" and warm_start is not None:
+            return self._solve_model(problem, warm_start.found)
         kwargs = self.settings
         sense = None
         if warm_start is not None and warm_start.found and self.warm_start_mode != "none":
@@ -174,7 +230,7 @@ class DaqpSolver(QpSolver):
             return QpSolution(False, None, None, f"daqp raised {exc!r}", self.name)
         dt = (time.perf_counter_ns() - t0) * 1e-9
         iterations = int(info.get("iterations", 0))
-        if exitflag != 1 or not np.all(np.isfinite(x)):
+        if exitflag != 1 or not math.isfinite(x.dot(x)):
             status = _DAQP_EXITFLAGS.get(int(exitflag), f"exitflag {exitflag}")
             return QpSolution(False, None, None, status, self.name, iterations, dt)
         return QpSolution(True, x, info["lam"], "optimal", self.name, iterations, dt)
@@ -199,8 +255,8 @@ class QuadprogSolver(QpSolver):
         """Solve with quadprog; ``warm_start`` is ignored. See :class:`QpSolver`."""
         C, lo, up = problem.C, problem.lower, problem.upper
         eq = lo == up
-        has_up = np.isfinite(up) & ~eq
-        has_lo = np.isfinite(lo) & ~eq
+        has_up = (up < INF) & ~eq
+        has_lo = (lo > -INF) & ~eq
         G = np.concatenate((C[eq], -C[has_up], C[has_lo])).T
         b = np.concatenate((lo[eq], -up[has_up], lo[has_lo]))
         meq = int(eq.sum())
@@ -234,6 +290,7 @@ def make_solver(name: str) -> QpSolver:
 
 
 __all__ = [
+    "INF",
     "SOLVERS",
     "DaqpSolver",
     "QpProblem",

@@ -73,19 +73,33 @@ def test_non_positive_definite_is_data_for_quadprog():
     assert not sol.found and "quadprog" in sol.status
 
 
-@pytest.mark.parametrize("mode", ["sense", "dual", "primal", "none"])
+@pytest.mark.parametrize("mode", ["model", "sense", "dual", "primal", "none"])
 def test_warm_start_same_solution_fewer_iterations(mode):
     """Warm-starting DAQP from a nearby problem's solution gives the same x in few iterations."""
     p = random_problem(7)
     solver = DaqpSolver(warm_start_mode=mode)
-    first = solver.solve(p)
-    p2 = QpProblem(p.H, p.g + 1e-3, p.C, p.lower, p.upper)
-    cold = DaqpSolver(warm_start_mode="none").solve(p2)
-    warm = solver.solve(p2, warm_start=first)
+    first = solver.solve(p, warm_start=None)
+    first = solver.solve(p, warm_start=first)  # model mode: sets up its persistent workspace
+    p.g += 1e-3  # a controller rewrites its problem in place
+    cold = DaqpSolver(warm_start_mode="none").solve(p)
+    warm = solver.solve(p, warm_start=first)
     assert warm.found
     np.testing.assert_allclose(warm.x, cold.x, rtol=1e-9, atol=1e-12)
     if mode != "none" and cold.iterations > 1:
         assert warm.iterations < cold.iterations
+
+
+def test_model_mode_uploads_rewritten_C():
+    """The persistent DAQP workspace sees an in-place change of C once C_revision changes."""
+    p = random_problem(5)
+    solver = DaqpSolver(warm_start_mode="model")
+    sol = solver.solve(p, warm_start=solver.solve(p))
+    sol = solver.solve(p, warm_start=sol)
+    p.C[:] = random_problem(6).C
+    p.C_revision += 1
+    warm = solver.solve(p, warm_start=sol)
+    cold = QuadprogSolver().solve(p)
+    np.testing.assert_allclose(warm.x, cold.x, rtol=1e-6, atol=1e-9)
 
 
 def test_problem_check_names_array():
