@@ -1,15 +1,17 @@
 """Swing-leg foothold and trajectory (section 3.3, Fig. 5), world frame, m, s.
 
 Foothold. At the start of the swing the foothold is computed from the hip (the HAA joint origin
-in world), not from the foot, so that the feet do not drift apart: the anchor point
-``hip + step_length_offset_m * forward + lateral_offset_m * outward`` is projected onto the
-terrain face under the hip along the face normal ``n``; the foot-sphere centre target is that
-surface point plus ``(foot_radius - penetration) n``. ``forward`` is the trunk heading projected
-on the face (world +x when the trunk is level and aligned). With ``lateral_offset_m = 0`` this is
-the literal reading of the paper; on the 50 deg groove, though, the normal through the hip meets the
-wall some 0.4 m outside the hip, far wider than the stance the robot starts in, so the planner
-passes the lateral offset that maps the initial stance onto itself (see
-:func:`lateral_offset_for`), and every step lands at the initial stance width.
+in world), not from the foot, so that the feet do not drift apart along the walk: the anchor
+``hip + step_length_offset_m * forward`` (``forward``: the trunk heading projected on the face;
+world +x for a level, aligned trunk) is projected onto the terrain face along its normal ``n``,
+and the foot-sphere centre target is that surface point plus ``(foot_radius - penetration) n``.
+That is the literal reading (``p_lift_in_world=None``). On the 50 deg groove, though, the normal
+through the hip meets the wall some 0.4 m outside the hip (far wider than the stance the robot
+starts in) and the hip sways sideways with every CoM shift, so the footholds would wander up and
+down the walls. With ``p_lift_in_world`` given (what the planner does) only the forward
+coordinate comes from the hip: the anchor is the lift-off point moved along ``forward`` until it
+is ``step_length_offset_m`` ahead of the hip (measured along ``forward``), then projected onto
+the lift-off face; the foot keeps its place across the slope and the stance width never drifts.
 
 Trajectory, in the plane normal to the terrain that contains the lift-off point and the target
 (spanned by ``n`` and the tangential direction ``e_t`` from lift-off to target). With ``s`` the
@@ -55,8 +57,7 @@ def foothold(
     step_length_offset_m: float,
     *,
     heading_in_world: np.ndarray = (1.0, 0.0, 0.0),
-    outward_in_world: np.ndarray = (0.0, 0.0, 0.0),
-    lateral_offset_m: float = 0.0,
+    p_lift_in_world: np.ndarray | None = None,
     foot_radius_m: float = FOOT_RADIUS_M,
     penetration_m: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -67,59 +68,29 @@ def foothold(
         terrain: the (believed) terrain.
         step_length_offset_m: ``stepLoff``, m, forward of the hip.
         heading_in_world: trunk forward axis (3,), world (projected on the face).
-        outward_in_world: unit lateral direction away from the trunk (3,) for
-            ``lateral_offset_m`` (e.g. base +y for left legs, -y for right legs, in world).
-        lateral_offset_m: shift of the anchor along ``outward_in_world``, m.
+        p_lift_in_world: the foot centre at lift-off (3,), m; given, the foot keeps its place
+            across the slope and only its forward coordinate comes from the hip; None: the
+            literal projection of the hip's anchor along the normal.
         foot_radius_m: foot sphere radius, m.
         penetration_m: planned penetration of the foot into the terrain, m.
 
     Returns:
         ``(p_foot_target, p_surface, normal)``: foot-centre target, surface point and the unit
-        normal of the face under the hip, each (3,), world.
+        face normal, each (3,), world.
     """
     hip = np.asarray(hip_in_world, dtype=float)
-    # The face is the hip's (the anchor may cross the groove's mid-line with an inward offset).
-    face = terrain.faces[terrain.face_index(hip)]
+    if p_lift_in_world is None:
+        face = terrain.faces[terrain.face_index(hip)]
+        fwd = forward_on_face(heading_in_world, face.normal)
+        anchor = hip + step_length_offset_m * fwd
+    else:
+        lift = np.asarray(p_lift_in_world, dtype=float)
+        face = terrain.faces[terrain.face_index(lift)]
+        fwd = forward_on_face(heading_in_world, face.normal)
+        anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
     normal = face.normal
-    fwd = forward_on_face(heading_in_world, normal)
-    anchor = hip + step_length_offset_m * fwd
-    anchor = anchor + lateral_offset_m * np.asarray(outward_in_world, dtype=float)
     surface = anchor - (normal @ anchor - face.offset_m) * normal
     return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
-
-
-def lateral_offset_for(
-    hip_in_world: np.ndarray,
-    p_foot_in_world: np.ndarray,
-    terrain: TerrainGeometry,
-    outward_in_world: np.ndarray,
-    foot_radius_m: float = FOOT_RADIUS_M,
-    penetration_m: float = 0.0,
-) -> float:
-    """Lateral offset (m) with which :func:`foothold` of this hip lands on this foot's width.
-
-    The landing point's component along ``outward_in_world`` is affine in the offset; this
-    solves it for the foot's component (with no forward offset), on the foot's face.
-    """
-    out = np.asarray(outward_in_world, dtype=float)
-    target = np.asarray(p_foot_in_world, dtype=float) @ out
-
-    def landing(lat: float) -> float:
-        return float(
-            foothold(
-                hip_in_world,
-                terrain,
-                0.0,
-                outward_in_world=out,
-                lateral_offset_m=lat,
-                foot_radius_m=foot_radius_m,
-                penetration_m=penetration_m,
-            )[0]
-            @ out
-        )
-
-    y0, y1 = landing(0.0), landing(1.0)
-    return (target - y0) / (y1 - y0)
 
 
 class SwingTrajectory:

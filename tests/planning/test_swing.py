@@ -9,7 +9,6 @@ from steepwalk.experiments.config import GaitConfig
 from steepwalk.planning.swing import (
     SwingTrajectory,
     foothold,
-    lateral_offset_for,
     workspace_limit_reached,
 )
 from steepwalk.robot.leg_kinematics import LegKinematics
@@ -22,7 +21,7 @@ GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
 
 
 def _swing_on_left_wall() -> SwingTrajectory:
-    lift, _, n = foothold(np.array([-0.37, 0.33, 1.0]), GROOVE, 0.0, lateral_offset_m=0.0)
+    lift, _, n = foothold(np.array([-0.37, 0.33, 1.0]), GROOVE, 0.0)
     target, _, _ = foothold(np.array([-0.15, 0.33, 1.0]), GROOVE, 0.0)
     return SwingTrajectory(
         lift,
@@ -45,14 +44,16 @@ def test_foothold_on_the_surface_and_forward_of_hip():
     np.testing.assert_allclose(np.cross(surface - (hip + [0.11, 0, 0]), n), 0.0, atol=1e-12)
 
 
-def test_lateral_offset_maps_stance_width():
-    """With lateral_offset_for, the foothold lands at the given foot's width."""
-    hip = np.array([0.3735, 0.207, 1.07])
-    foot = np.array([0.3735, 0.33, 0.42])
-    out = np.array([0.0, 1.0, 0.0])
-    lat = lateral_offset_for(hip, foot, GROOVE, out)
-    p, _, _ = foothold(hip, GROOVE, 0.11, outward_in_world=out, lateral_offset_m=lat)
-    assert p[1] == pytest.approx(0.33, abs=1e-12)
+def test_foothold_keeps_lift_off_place_across_slope():
+    """Given the lift-off, the target keeps the foot's y and lands stepLoff ahead of the hip."""
+    hip = np.array([-0.3, 0.207 + 0.06, 1.0])  # hip swayed sideways by a CoM shift
+    lift, _, _ = foothold(np.array([-0.5, 0.33, 1.0]), GROOVE, 0.0)
+    lift[1] = 0.33
+    lift, _, _ = foothold(lift, GROOVE, 0.0, p_lift_in_world=lift, penetration_m=0.002)
+    p, surface, n = foothold(hip, GROOVE, 0.11, p_lift_in_world=lift, penetration_m=0.002)
+    assert p[0] == pytest.approx(hip[0] + 0.11)
+    assert p[1] == pytest.approx(lift[1]) and p[2] == pytest.approx(lift[2])
+    assert GROOVE.signed_distance(p) == pytest.approx(FOOT_RADIUS_M - 0.002, abs=1e-12)
 
 
 def test_endpoints_and_via_point():

@@ -1,0 +1,420 @@
+"""The static-walk planner (paper section 3): references for the whole-body controller.
+
+Every control cycle :meth:`StaticWalkPlanner.update` turns the time, the estimated state and the
+detected contacts into a :class:`MotionReference`: desired CoM (position, velocity,
+acceleration), trunk attitude, the planner's stance intent, the upper bounds ``f_max`` of the
+normal forces, desired foot positions/velocities and the joint references of eq. (12), and the
+contact normals of the believed terrain. Phases follow :mod:`steepwalk.planning.gait` (Fig. 4).
+
+Decisions where the paper leaves room (each is a docstring claim the tests check):
+
+* Move-CoM (sec. 3.1): a minimum-jerk quintic over ``t_mcom`` from the *previous desired* CoM
+  (so the reference is continuous; the paper writes it ``x^d_com(0)``) to the target of Fig. 5
+  (:func:`steepwalk.planning.support.com_target`) in the support triangle of the three feet that
+  stay, with height ``height_m`` above the mean height of the four planned footholds (all four are
+  down in move-CoM; using the three support feet would make the trunk bob on uneven footholds).
+  The trunk is kept level at the heading it had at :meth:`reset` (``omega_des = 0``).
+* Stance-leg references (sec. 3.1, eq. 13): each stance foot is fixed in world at its touchdown
+  point; the exact integral of eq. (13) is ``p_foot_in_base = R_des^T (p_foot - p_base_des)``
+  and its velocity ``R_des^T (-v_base_des - omega_des x (p_foot - p_base_des))``; joint angles and
+  rates follow by the analytic IK and the foot Jacobian. ``p_base_des = com_des - R_des c_b`` with
+  ``c_b`` the CoM in the base frame (``com_in_base``, evaluated at the previous joint references,
+  a one-cycle lag), ``v_base_des = com_vel`` (the CoM's drift from the leg motion is neglected,
+  as the paper's centroidal model does).
+* Unload / load (sec. 3.2): the swing leg's ``f_max`` is a minimum-jerk spline from
+  ``f_max_nominal_n`` to 0 over ``t_load`` and back. The leg counts as stance (intent) until the
+  swing starts and again from the touchdown.
+* Swing (sec. 3.3): foothold and trajectory from :mod:`steepwalk.planning.swing`, computed at the
+  start of the swing from the estimated base pose (hip in world, heading); lift-off from the
+  foot's stance reference. The touchdown point kept for stance is the *estimated* foot position at
+  the touchdown (where the foot really is). A searching foot that reaches the workspace limit
+  (IK, joint limits or ``min_singular_value``) is held at its last valid reference.
+* Height correction (sec. 3.4, eq. 14): the paper shifts the new stance foot's reference along z
+  relative to the base so that the CoM is ``h_d`` above it. Here stance feet are fixed in world and
+  the base follows the planned CoM, so the same correction is the CoM height target: during load
+  the desired CoM height is splined (minimum jerk over ``t_load``) to ``h_d`` above the mean height
+  of the four feet, touchdown point included; the legs' references then have the corrected
+  lengths. Its size, the Delta of eq. (14), is reported in ``height_correction_m``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.gait import Event, GaitStateMachine, State
+from steepwalk.planning.spline import QuinticSpline, min_jerk
+from steepwalk.planning.support import CoMTarget, com_target, project_xy, support_triangle
+from steepwalk.planning.swing import (
+    SwingTrajectory,
+    foothold,
+    workspace_limit_reached,
+)
+from steepwalk.robot.leg_kinematics import LegKinematics
+from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
+from steepwalk.terrain import TerrainGeometry
+
+N_LEGS = len(LEGS)
+
+
+def _level(R: np.ndarray) -> np.ndarray:
+    """The rotation about world z with the heading (projected x axis) of ``R``."""
+    x = np.asarray(R, dtype=float)[:, 0]
+    yaw = np.arctan2(x[1], x[0])
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass
+class MotionReference:
+    """What the planner asks of the controller at one cycle (world frame unless named).
+
+    Attributes:
+        t_s: time, s.
+        state: the walk's phase.
+        swing_leg: the leg of the current step (None before the start and when done).
+        com_in_world, com_vel_in_world, com_acc_in_world: desired CoM (3,), m, m/s, m/s^2.
+        p_base_in_world: desired base position (3,), m (from the CoM and ``com_in_base``).
+        R_base_to_world_des: desired trunk orientation (3, 3).
+        omega_des_in_world: desired trunk angular velocity (3,), rad/s.
+        stance: (4,) bool per :data:`LEGS`: the planner's stance intent (c_st).
+        f_max_n: (4,) upper bounds of the normal forces, N (sec. 3.2).
+        p_feet_des_in_world, v_feet_des_in_world: (4, 3) desired foot centres, m, m/s.
+        p_feet_des_in_base: (4, 3) the same positions in the desired base frame, m.
+        q_joints_des, qd_joints_des: (12,) joint references, rad, rad/s (eq. 12).
+        ik_ok: (4,) bool: the IK reached each foot reference inside the joint limits.
+        normals_in_world: (4, 3) unit contact normals of the believed terrain at each foot.
+        com_target: the Fig. 5 target of the current/last move-CoM (None before the first).
+        height_correction_m: Delta of eq. (14) of the last load phase, m.
+        search_stopped: the searching foot hit the workspace limit in this step.
+    """
+
+    t_s: float = 0.0
+    state: State = State.STAND
+    swing_leg: str | None = None
+    com_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    com_vel_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    com_acc_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    p_base_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    R_base_to_world_des: np.ndarray = field(default_factory=lambda: np.eye(3))
+    omega_des_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    stance: np.ndarray = field(default_factory=lambda: np.ones(N_LEGS, dtype=bool))
+    f_max_n: np.ndarray = field(default_factory=lambda: np.zeros(N_LEGS))
+    p_feet_des_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
+    v_feet_des_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
+    p_feet_des_in_base: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
+    q_joints_des: np.ndarray = field(default_factory=lambda: np.zeros(N_JOINTS))
+    qd_joints_des: np.ndarray = field(default_factory=lambda: np.zeros(N_JOINTS))
+    ik_ok: np.ndarray = field(default_factory=lambda: np.ones(N_LEGS, dtype=bool))
+    normals_in_world: np.ndarray = field(default_factory=lambda: np.tile([0, 0, 1.0], (4, 1)))
+    com_target: CoMTarget | None = None
+    height_correction_m: float = 0.0
+    search_stopped: bool = False
+
+    def copy(self) -> MotionReference:
+        """A deep copy (the planner updates its reference in place)."""
+        arrays = {k: v.copy() for k, v in self.__dict__.items() if isinstance(v, np.ndarray)}
+        return replace(self, **arrays)
+
+
+class StaticWalkPlanner:
+    """Quasi-static walk of section 3 (see the module docstring for the decisions).
+
+    Args:
+        gait: the walk's parameters (Table 1).
+        terrain: the terrain the controller believes in (normals, footholds).
+        kinematics: the analytic leg kinematics.
+        com_in_base: CoM in the base frame, m: a (3,) constant or a callable ``q_joints -> (3,)``.
+        f_max_nominal_n: nominal upper bound of each normal force, N (the paper: 10 m g).
+        foot_radius_m: foot sphere radius, m.
+        penetration_m: planned penetration of a foot into the terrain at its foothold, m.
+        keep_stance_width: keep each foot's place across the slope, taking only the forward
+            coordinate of the foothold from the hip (see :mod:`steepwalk.planning.swing`);
+            False: the literal projection of the hip along the normal.
+    """
+
+    def __init__(
+        self,
+        gait: GaitConfig,
+        terrain: TerrainGeometry,
+        kinematics: LegKinematics,
+        com_in_base: np.ndarray | Callable[[np.ndarray], np.ndarray] = (0.0, 0.0, 0.0),
+        f_max_nominal_n: float = 8500.0,
+        foot_radius_m: float = FOOT_RADIUS_M,
+        penetration_m: float = 0.0,
+        keep_stance_width: bool = True,
+    ) -> None:
+        if not f_max_nominal_n > 0.0:
+            raise ValueError(f"f_max_nominal_n = {f_max_nominal_n}: must be > 0")
+        self.gait = gait
+        self.terrain = terrain
+        self.kin = kinematics
+        if callable(com_in_base):
+            self._com_in_base = com_in_base
+        else:
+            c = np.array(com_in_base, dtype=float)
+            self._com_in_base = lambda _q: c
+        self.f_max_nominal_n = float(f_max_nominal_n)
+        self.foot_radius_m = float(foot_radius_m)
+        self.penetration_m = float(penetration_m)
+        self.keep_stance_width = keep_stance_width
+        self.machine = GaitStateMachine(gait)
+        self.ref = MotionReference()
+        self._feet_stance = np.zeros((N_LEGS, 3))
+        self._com_spline: QuinticSpline | None = None
+        self._f_spline: QuinticSpline | None = None
+        self._swing: SwingTrajectory | None = None
+        self._hold_from: float | None = None
+        self._workspace_hit = False
+        self._R_des = np.eye(3)
+        self._swing_start = 0.0
+        self._phase_start = 0.0
+        self._last_valid_t_sw = 0.0
+        self._initialised = False
+
+    # -- set-up ---------------------------------------------------------------------------------
+    def reset(
+        self,
+        t_s: float,
+        p_base_in_world: np.ndarray,
+        R_base_to_world: np.ndarray,
+        com_in_world: np.ndarray,
+        p_feet_in_world: np.ndarray,
+    ) -> MotionReference:
+        """Start planning from a four-foot stance (state STAND); returns the first reference."""
+        self.machine = GaitStateMachine(self.gait)
+        self.machine.phase_start_s = t_s
+        self._phase_start = t_s
+        self._R_des = _level(R_base_to_world)
+        self._feet_stance[:] = p_feet_in_world
+        r = self.ref
+        r.com_in_world[:] = com_in_world
+        r.com_vel_in_world[:] = 0.0
+        r.com_acc_in_world[:] = 0.0
+        r.f_max_n[:] = self.f_max_nominal_n
+        r.stance[:] = True
+        r.p_feet_des_in_world[:] = p_feet_in_world
+        # Joint references consistent with the estimated pose to start with.
+        r.q_joints_des[:] = self.kin.inverse(
+            (np.asarray(p_feet_in_world) - p_base_in_world) @ np.asarray(R_base_to_world)
+        ).q_joints_rad
+        self._com_spline = self._f_spline = self._swing = None
+        self._initialised = True
+        self._fill(t_s)
+        return r
+
+    def start(self, t_s: float) -> None:
+        """Begin the walk (START event)."""
+        self._require_init()
+        self.machine.start(t_s)
+        self._enter(t_s, None, None)
+
+    def stop(self, t_s: float) -> None:
+        """Stop the walk at the next four-foot stance."""
+        self.machine.request_stop(t_s)
+
+    def _require_init(self) -> None:
+        if not self._initialised:
+            raise RuntimeError("call StaticWalkPlanner.reset(...) before start/update")
+
+    # -- the cycle ------------------------------------------------------------------------------
+    def update(
+        self,
+        t_s: float,
+        p_base_in_world: np.ndarray,
+        R_base_to_world: np.ndarray,
+        com_in_world: np.ndarray,
+        p_feet_in_world: np.ndarray,
+        contact: np.ndarray,
+    ) -> MotionReference:
+        """One planning cycle; returns the (in-place updated) reference.
+
+        Args:
+            t_s: time, s.
+            p_base_in_world: estimated base position (3,), m.
+            R_base_to_world: estimated base orientation (3, 3).
+            com_in_world: estimated CoM (3,), m.
+            p_feet_in_world: estimated foot centres (4, 3), m.
+            contact: (4,) bool contact flags detected by estimation.
+        """
+        self._require_init()
+        m = self.machine
+        before = m.state
+        swing_i = LEG_INDEX[m.swing_leg]
+        changed = m.update(
+            t_s,
+            swing_foot_contact=bool(contact[swing_i]),
+            workspace_limit=self._workspace_hit,
+        )
+        if changed:
+            est = (np.asarray(p_base_in_world), np.asarray(R_base_to_world))
+            self._leave(t_s, before, swing_i, p_feet_in_world)
+            self._enter(t_s, est, p_feet_in_world)
+        self._fill(t_s)
+        return self.ref
+
+    # -- phase changes --------------------------------------------------------------------------
+    def _leave(self, t_s: float, state: State, swing_i: int, p_feet_in_world) -> None:
+        if state in (State.SWING, State.SEARCH) and self.machine.state is State.LOAD:
+            # Touchdown (or stop at the workspace limit): keep the foot where it is.
+            self._feet_stance[swing_i] = p_feet_in_world[swing_i]
+            self._hold_from = t_s - self._swing_start
+
+    def _enter(self, t_s: float, est, p_feet_in_world) -> None:
+        g, r, m = self.gait, self.ref, self.machine
+        s = m.state
+        leg = m.swing_leg
+        i = LEG_INDEX[leg]
+        if s is State.MOVE_COM:
+            tri = support_triangle(self._feet_stance, leg)
+            target = com_target(project_xy(tri), g.stability_margin_m)
+            z = self._feet_stance[:, 2].mean() + g.height_m
+            goal = np.array([target.point_xy[0], target.point_xy[1], z])
+            self._com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
+            r.com_target = target
+            self._workspace_hit = False
+            self._hold_from = None
+        elif s is State.UNLOAD:
+            self._com_spline = None
+            self._f_spline = min_jerk(g.t_load_s, r.f_max_n[i], 0.0)
+        elif s is State.SWING:
+            self._f_spline = None
+            p_base, R = est if est is not None else (r.p_base_in_world, self._R_des)
+            hip = p_base + R @ self.kin.hip_in_base[i]
+            target, _, normal = foothold(
+                hip,
+                self.terrain,
+                g.step_length_offset_m,
+                heading_in_world=R[:, 0],
+                p_lift_in_world=self._feet_stance[i] if self.keep_stance_width else None,
+                foot_radius_m=self.foot_radius_m,
+                penetration_m=self.penetration_m,
+            )
+            self._swing = SwingTrajectory(
+                self._feet_stance[i],
+                target,
+                normal,
+                g.t_swing_s,
+                g.step_height_m,
+                g.swing_touchdown_fraction,
+                g.search_speed_m_s,
+            )
+            self._swing_start = t_s
+            self._hold_from = None
+        elif s is State.LOAD:
+            self._swing = None
+            self._f_spline = min_jerk(g.t_load_s, 0.0, self.f_max_nominal_n)
+            z_now = r.com_in_world[2]
+            z_goal = self._feet_stance[:, 2].mean() + g.height_m
+            r.height_correction_m = float(z_goal - z_now)
+            goal = r.com_in_world.copy()
+            goal[2] = z_goal
+            self._com_spline = min_jerk(g.t_load_s, r.com_in_world.copy(), goal)
+        elif s is State.DONE:
+            self._com_spline = self._f_spline = self._swing = None
+        self._phase_start = t_s
+
+    # -- references -----------------------------------------------------------------------------
+    def _fill(self, t_s: float) -> None:
+        r, m, kin = self.ref, self.machine, self.kin
+        s = m.state
+        r.t_s = t_s
+        r.state = s
+        r.swing_leg = None if s in (State.STAND, State.DONE) else m.swing_leg
+        i = LEG_INDEX[m.swing_leg]
+        tau = t_s - self._phase_start
+        r.search_stopped = self._workspace_hit
+        if self._com_spline is not None:
+            p, v, a = self._com_spline.evaluate(tau)
+            r.com_in_world[:], r.com_vel_in_world[:], r.com_acc_in_world[:] = p, v, a
+        else:
+            r.com_vel_in_world[:] = 0.0
+            r.com_acc_in_world[:] = 0.0
+        r.R_base_to_world_des[:] = self._R_des
+        r.omega_des_in_world[:] = 0.0
+        r.stance[:] = True
+        r.f_max_n[:] = self.f_max_nominal_n
+        if self._f_spline is not None:
+            r.f_max_n[i] = self._f_spline.position(tau)
+        r.p_feet_des_in_world[:] = self._feet_stance
+        r.v_feet_des_in_world[:] = 0.0
+        if s in (State.SWING, State.SEARCH):
+            r.stance[i] = False
+            r.f_max_n[i] = 0.0
+        R = self._R_des
+        c_b = np.asarray(self._com_in_base(r.q_joints_des), dtype=float)
+        r.p_base_in_world[:] = r.com_in_world - R @ c_b
+        if s in (State.SWING, State.SEARCH) and self._swing is not None:
+            t_sw = t_s - self._swing_start
+            p, v, _ = self._swing.evaluate(t_sw, hold_from_s=self._hold_from)
+            if s is State.SEARCH and self._hold_from is None:
+                p_b = R.T @ (p - r.p_base_in_world)
+                if workspace_limit_reached(kin, m.swing_leg, p_b, self.gait.min_singular_value):
+                    # Stop at the last reference that was still valid.
+                    self._workspace_hit = True
+                    self._hold_from = min(self._last_valid_t_sw, t_sw)
+                    p, v, _ = self._swing.evaluate(t_sw, hold_from_s=self._hold_from)
+                else:
+                    self._last_valid_t_sw = t_sw
+            else:
+                self._last_valid_t_sw = t_sw
+            r.p_feet_des_in_world[i] = p
+            r.v_feet_des_in_world[i] = v
+        rel = r.p_feet_des_in_world - r.p_base_in_world
+        r.p_feet_des_in_base[:] = rel @ R
+        # Eq. (13), integrated: velocity of each foot relative to the desired base frame.
+        v_rel = r.v_feet_des_in_world - r.com_vel_in_world - np.cross(r.omega_des_in_world, rel)
+        ik = kin.inverse(r.p_feet_des_in_base)
+        r.q_joints_des[:] = ik.q_joints_rad
+        r.ik_ok[:] = ik.reachable & ik.within_limits
+        r.qd_joints_des[:] = kin.joint_velocities(
+            r.q_joints_des, v_rel @ R, min_singular_value=1e-3
+        )
+        for k in range(N_LEGS):
+            r.normals_in_world[k] = self.terrain.normal_at(r.p_feet_des_in_world[k])
+
+
+def run_open_loop(
+    planner: StaticWalkPlanner,
+    duration_s: float,
+    dt_s: float,
+    true_terrain: TerrainGeometry | None = None,
+    t0_s: float = 0.0,
+) -> list[MotionReference]:
+    """Run the planner on its own references as the "estimate", for checks and plots.
+
+    Contact of a foot is detected when its reference centre is within ``foot_radius_m -
+    penetration_m`` (+ 0.1 mm) of ``true_terrain`` (default: the planner's terrain). The planner
+    must have been :meth:`StaticWalkPlanner.reset`; the walk is started at ``t0_s``.
+
+    Returns:
+        A copy of the reference at every cycle, the first at ``t0_s``.
+    """
+    terrain = true_terrain or planner.terrain
+    threshold = planner.foot_radius_m - planner.penetration_m + 1e-4
+    planner.start(t0_s)
+    out = []
+    t = t0_s
+    r = planner.ref
+    n_steps = int(round(duration_s / dt_s))
+    for k in range(n_steps + 1):
+        t = t0_s + k * dt_s
+        contact = np.array([terrain.signed_distance(p) <= threshold for p in r.p_feet_des_in_world])
+        planner.update(
+            t,
+            r.p_base_in_world.copy(),
+            r.R_base_to_world_des.copy(),
+            r.com_in_world.copy(),
+            r.p_feet_des_in_world.copy(),
+            contact,
+        )
+        out.append(r.copy())
+        if r.state is State.DONE:
+            break
+    return out
+
+
+__all__ = ["Event", "MotionReference", "StaticWalkPlanner", "run_open_loop"]
