@@ -1,0 +1,62 @@
+"""COLLADA -> STL conversion of HyQ's visual meshes, and its cache."""
+
+import os
+
+import numpy as np
+import pytest
+
+from steepwalk.robot import meshes
+from steepwalk.robot.mjcf import mesh_uris
+
+
+@pytest.fixture()
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv(meshes.CACHE_ENV_VAR, str(tmp_path))
+    return tmp_path / "meshes"
+
+
+def test_cache_dir_follows_env_var(cache):
+    """STEEPWALK_CACHE overrides the cache root (meshes go in its meshes/ folder)."""
+    assert meshes.cache_dir() == cache
+
+
+def test_all_four_meshes_convert(cache):
+    """The URDF references four meshes; each converts to a non-empty STL in the cache."""
+    uris = mesh_uris()
+    assert len(uris) == 4
+    paths = meshes.ensure_meshes(uris)
+    for path in paths.values():
+        assert path.parent == cache and path.stat().st_size > 84
+        corners, normals = meshes.read_binary_stl(path)
+        assert len(corners) > 100
+        np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-5)
+
+
+def test_meshes_are_in_metres_in_the_link_frame(cache):
+    """The lower-leg mesh spans the shin: from the knee (x ~ 0) to past the foot (x = 0.346 m)."""
+    uri = next(u for u in mesh_uris() if u.endswith("lowerleg.dae"))
+    corners, _ = meshes.read_binary_stl(meshes.ensure_stl(uri))
+    v = corners.reshape(-1, 3)
+    assert -0.05 < v[:, 0].min() < 0.0 and 0.346 < v[:, 0].max() < 0.346 + 0.03
+    assert np.abs(v[:, 1:]).max() < 0.05  # a shin, not a metre-sized object
+
+
+def test_cache_is_reused_when_up_to_date(cache):
+    """A second call does not rewrite an up-to-date STL; a stale one is rebuilt."""
+    uri = mesh_uris()[0]
+    path = meshes.ensure_stl(uri)
+    stamp = path.stat().st_mtime_ns
+    assert meshes.ensure_stl(uri) == path and path.stat().st_mtime_ns == stamp
+    os.utime(path, (1, 1))  # older than its source
+    meshes.ensure_stl(uri)
+    assert path.stat().st_mtime_ns != 1_000_000_000
+
+
+def test_stl_round_trip_drops_degenerate_triangles(tmp_path):
+    """write_binary_stl keeps real triangles (with right-hand normals) and drops zero-area ones."""
+    v = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0]])
+    path = tmp_path / "t.stl"
+    meshes.write_binary_stl(path, v, np.array([[0, 1, 2], [0, 1, 3]]))
+    corners, normals = meshes.read_binary_stl(path)
+    assert corners.shape == (1, 3, 3)
+    np.testing.assert_allclose(normals[0], [0, 0, 1])
