@@ -1,0 +1,25 @@
+"""Tests of the QP benchmark (structure only: no timing assertions)."""
+
+from __future__ import annotations
+
+from steepwalk.experiments.bench import format_table, qp_bench_rows
+
+
+def test_qp_bench_rows_structure():
+    """Each row has a name, a positive median <= p99 and the repeat count."""
+    rows = qp_bench_rows(repeats=5)
+    names = [r["name"] for r in rows]
+    assert "solve_grf daqp" in names and "solve_grf quadprog + 12 torque rows" in names
+    assert any(name.startswith("GrfQp step") for name in names)
+    for r in rows:
+        assert set(r) == {"name", "median_us", "p99_us", "n"}
+        assert 0 < r["median_us"] <= r["p99_us"] and r["n"] == 5
+
+
+def test_format_table_shows_paper_numbers():
+    """The table lists every row beside the paper's 6.34 ms and 9.82 ms."""
+    rows = qp_bench_rows(repeats=3)
+    text = format_table(rows)
+    assert "6.34" in text and "9.82" in text
+    for r in rows:
+        assert r["name"] in text
