@@ -148,6 +148,7 @@ class _Workspace:
         self.t1 = np.empty((c, 3))
         self.t2 = np.empty((c, 3))
         self.key_rows: tuple = ()
+        self.key_bounds: tuple | None = None
         self.b_norm2 = 0.0
         self.mu = np.empty(c)
         self.problem = QpProblem(self.H, self.g, self.C, self.lower, self.upper)
@@ -192,8 +193,16 @@ class _Workspace:
             pyramid_rows(normals, self.mu, self.t1, self.t2, out=self.rows)
             self.key_rows = key
             self.problem.C_revision += 1
-        self.upper_fn[...] = f_max
-        np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # f_min clipped to f_max
+        if type(f_min) is float and type(f_max) is float:
+            key_b = (f_min, f_max)  # scalars: compare and clip in Python (cheap)
+            if key_b != self.key_bounds:
+                self.upper_fn[...] = f_max
+                self.lower_fn[...] = min(f_min, f_max)  # f_min clipped to f_max
+                self.key_bounds = key_b
+        else:
+            self.upper_fn[...] = f_max
+            np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # f_min clipped to f_max
+            self.key_bounds = None
         if self.torque_rows:
             np.negative(J_legs.transpose(0, 2, 1), out=self.torque_view)  # tau = -J^T f, eq. 11
             self.tau_up[...] = tau_max
@@ -270,10 +279,11 @@ def _check_common(
     n = np.ascontiguousarray(normals, dtype=float)
     if n.shape != (c, 3):
         raise ValueError(f"normals must have shape ({c}, 3) like p_feet_rel_com, got {n.shape}")
-    sq = np.einsum("ij,ij->i", n, n)
-    if not (abs(sq.max() - 1.0) <= 2 * NORMAL_TOL and abs(sq.min() - 1.0) <= 2 * NORMAL_TOL):
+    sq = (n * n).sum(axis=1)
+    sq -= 1.0
+    if not np.abs(sq).max() <= 2 * NORMAL_TOL:  # |n|^2 - 1 ~ 2 (|n| - 1)
         raise ValueError(
-            f"normals must be unit vectors (|n| = 1 within 1e-6), got norms {np.sqrt(sq)}"
+            f"normals must be unit vectors (|n| = 1 within 1e-6), got norms {np.sqrt(sq + 1.0)}"
         )
     b = np.ascontiguousarray(wrench_des, dtype=float)
     if b.shape != (6,) or not math.isfinite(b.sum()):
@@ -568,7 +578,8 @@ def solve_grf(
     mu_a = _per_contact("mu", mu, c, positive=True, allow_inf=False)
     fmin_a = _per_contact("f_min", f_min, c, positive=False, allow_inf=False)
     fmax_a = _per_contact("f_max", f_max, c, positive=False, allow_inf=True)
-    if np.any(np.greater(fmin_a, fmax_a)):
+    scalars = type(fmin_a) is float and type(fmax_a) is float
+    if (fmin_a > fmax_a) if scalars else np.any(np.greater(fmin_a, fmax_a)):
         raise ValueError(f"f_min must not exceed f_max for any contact: {fmin_a} > {fmax_a}")
     s_diag, S_full = _check_S(S)
     W_a = _check_W(W, c)
