@@ -19,6 +19,15 @@ Conventions, converted here and nowhere else:
   points from ``geom1`` to ``geom2``; that is the force *on geom2*. The terrain plane is geom1
   for sphere-plane pairs, so the force of the ground on a foot is ``+frame^T f`` when the foot is
   geom2 and ``-frame^T f`` otherwise (both are handled).
+* **Stepping and time stamps.** After ``mj_step`` MuJoCo's derived quantities (body poses,
+  contacts, sensors) still describe the state *before* the last integration, one step behind
+  ``qpos``/``qvel``. The backend therefore steps as ``mj_step2`` then ``mj_step1`` (identical
+  physics for Euler and implicitfast): after :meth:`MujocoBackend.step`, joint angles and
+  rates, IMU orientation and gyro, body and foot positions and the CoM all describe the new
+  state at ``time_s``, while the acceleration-stage quantities (measured torques, the
+  accelerometer, contact forces) are those that acted during the last 1 ms period. (RK4 cannot
+  be split; it runs ``mj_step`` + ``mj_forward``, and then its contact forces are those of the
+  new state.)
 * **Divergence.** When MuJoCo meets a bad acceleration it silently resets the data to
   ``qpos0``; :meth:`MujocoBackend.step` turns that warning into :class:`SimulationDivergedError`.
 """
@@ -205,7 +214,10 @@ class MujocoBackend(Backend):
         self._warn_badqacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
         self._closed = False
         self._obs: Observation | None = None
+        self._split = sim.integrator != "RK4"
+        self._n_other = 0
         mujoco.mj_forward(m, self.data)
+        self._contact_forces()
         self._measure()
 
     # -- Backend API ------------------------------------------------------------------------
@@ -226,6 +238,7 @@ class MujocoBackend(Backend):
         d.qpos[7:] = q
         self._rng = np.random.default_rng(self.nuisance.seed)
         mujoco.mj_forward(m, d)
+        self._contact_forces()
         self._measure()
         return self.observe()
 
@@ -248,11 +261,21 @@ class MujocoBackend(Backend):
             t0 = self.nuisance.push_time_s
             active = t0 <= d.time < t0 + self.nuisance.push_duration_s
             d.xfrc_applied[self._trunk, :3] = self._push if active else 0.0
+        m = self.model
         before = d.warning[self._warn_badqacc].number
-        if self.n_substeps == 1:
-            mujoco.mj_step(self.model, d)
-        else:
-            mujoco.mj_step(self.model, d, nstep=self.n_substeps)
+        if self._split:
+            # State invariant between calls: mj_step1 has run on the current state, so
+            # kinematics, contacts and position/velocity sensors describe (qpos, qvel).
+            for k in range(self.n_substeps):
+                mujoco.mj_step2(m, d)
+                if k + 1 < self.n_substeps:
+                    mujoco.mj_step1(m, d)
+            self._contact_forces()  # efc_force and the contact list still agree here
+            mujoco.mj_step1(m, d)
+        else:  # RK4 cannot be split: step, then recompute everything (twice the cost)
+            mujoco.mj_step(m, d, nstep=self.n_substeps)
+            mujoco.mj_forward(m, d)
+            self._contact_forces()
         if d.warning[self._warn_badqacc].number != before:
             raise SimulationDivergedError(float(d.time), "MuJoCo warned of a bad qacc and reset")
         self._measure()
@@ -261,7 +284,6 @@ class MujocoBackend(Backend):
         """The true state and contact forces at the current time."""
         d = self.data
         R = d.xmat[self._trunk].reshape(3, 3)
-        self._contact_forces()
         return GroundTruth(
             time_s=float(d.time),
             p_base_in_world=d.qpos[:3].copy(),

@@ -1,0 +1,168 @@
+"""The MuJoCo backend: observations, ground truth, torque limits, contact forces, noise."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from steepwalk.experiments.config import NuisanceConfig, RobotConfig, SimConfig
+from steepwalk.robot.legs import FOOT_RADIUS_M, N_JOINTS
+from steepwalk.robot.model import HyqModel
+from steepwalk.sim.mujoco_backend import (
+    MujocoBackend,
+    mujoco_qpos_from_pinocchio,
+    mujoco_qvel_from_pinocchio,
+    pinocchio_q_from_mujoco,
+    pinocchio_v_from_mujoco,
+)
+from steepwalk.terrain import TerrainGeometry
+
+FLAT = TerrainGeometry.from_degrees("flat", 0.0)
+GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
+Q_STAND = np.array([-0.2, 0.695, -1.399, -0.2, -0.695, 1.399] * 2)
+
+
+def _stance_height(terrain, pen=0.002):
+    """Base height that puts the nominal stance's feet at ``pen`` penetration."""
+    hyq = HyqModel()
+    hyq.update(hyq.configuration(np.zeros(3), np.eye(3), Q_STAND), with_jacobians=False)
+    dist = np.mean([terrain.signed_distance(p) for p in hyq.foot_positions_in_world()])
+    c = math.cos(terrain.theta_rad)
+    return (FOOT_RADIUS_M - pen - dist) / c, hyq.mass_kg
+
+
+def _backend(terrain=FLAT, **kw):
+    return MujocoBackend(
+        terrain, 1.0, SimConfig(), kw.pop("robot", RobotConfig()), **kw, visual_meshes=False
+    )
+
+
+def _hold(backend, n, kp=300.0, kd=5.0):
+    for _ in range(n):
+        obs = backend.observe()
+        backend.step(kp * (Q_STAND - obs.q_joints_rad) - kd * obs.qd_joints_rad_s)
+
+
+def test_reset_observation_matches_ground_truth():
+    """After reset, observed joints/orientation equal the pose set and ground truth agrees."""
+    b = _backend()
+    R = mujoco.mju_quat2Mat
+    Rz = np.array([[0.0, -1, 0], [1, 0, 0], [0, 0, 1]])
+    obs = b.reset(np.array([0.1, 0.2, 1.5]), Rz, Q_STAND)
+    gt = b.ground_truth()
+    assert obs.time_s == 0.0 and gt.time_s == 0.0
+    np.testing.assert_allclose(obs.q_joints_rad, Q_STAND, atol=1e-12)
+    np.testing.assert_allclose(obs.R_base_to_world, Rz, atol=1e-12)
+    np.testing.assert_allclose(gt.R_base_to_world, Rz, atol=1e-12)
+    np.testing.assert_allclose(gt.p_base_in_world, [0.1, 0.2, 1.5])
+    assert R is not None
+
+
+def test_free_fall_observation_and_truth_are_consistent():
+    """In free fall: time advances 1 ms per step, v_z = -g t, accelerometer ~ 0, no contacts."""
+    b = _backend()
+    b.reset(np.array([0.0, 0.0, 3.0]), np.eye(3), Q_STAND)
+    for _ in range(100):
+        b.step(np.zeros(N_JOINTS))
+    obs, gt = b.observe(), b.ground_truth()
+    assert obs.time_s == pytest.approx(0.1) and gt.time_s == pytest.approx(0.1)
+    assert gt.v_base_in_world[2] == pytest.approx(-9.81 * 0.1, rel=1e-2)
+    np.testing.assert_allclose(obs.acc_base_in_base_m_s2, 0.0, atol=0.05)
+    assert not gt.foot_in_contact.any() and gt.other_terrain_contacts == 0
+    np.testing.assert_allclose(gt.f_feet_in_world, 0.0)
+
+
+def test_accelerometer_and_orientation_at_rest():
+    """Standing, the accelerometer averages +g along world z and the IMU's R is the true one."""
+    b = _backend()
+    z, _ = _stance_height(FLAT)
+    b.reset(np.array([0.0, 0.0, z]), np.eye(3), Q_STAND)
+    _hold(b, 1000)
+    acc = np.zeros(3)
+    for _ in range(500):
+        _hold(b, 1)
+        obs = b.observe()
+        acc += obs.R_base_to_world @ obs.acc_base_in_base_m_s2 / 500
+    gt = b.ground_truth()
+    np.testing.assert_allclose(obs.R_base_to_world, gt.R_base_to_world, atol=1e-9)
+    np.testing.assert_allclose(acc, [0, 0, 9.81], atol=0.05)
+    np.testing.assert_allclose(
+        obs.R_base_to_world @ obs.omega_base_in_base_rad_s, gt.omega_base_in_world, atol=1e-9
+    )
+
+
+@pytest.mark.parametrize("terrain", [FLAT, GROOVE], ids=["flat", "groove"])
+def test_resting_foot_forces_carry_the_weight(terrain):
+    """Standing, the ground's forces on the feet sum to m g upward (the force ON the robot)."""
+    b = _backend(terrain)
+    z, mass = _stance_height(terrain)
+    b.reset(np.array([0.0, 0.0, z]), np.eye(3), Q_STAND)
+    _hold(b, 1500)
+    gt = b.ground_truth()
+    assert gt.foot_in_contact.all() and gt.other_terrain_contacts == 0
+    np.testing.assert_allclose(gt.f_feet_in_world.sum(axis=0), [0, 0, mass * 9.81], atol=5.0)
+    for i, p in enumerate(gt.p_feet_in_world):
+        assert terrain.normal_at(p) @ gt.f_feet_in_world[i] > 100.0  # pushes out of the terrain
+
+
+@pytest.mark.parametrize("limits", ["on", "off"])
+def test_torque_clipping(limits):
+    """Limits on: applied and measured torques saturate at 150 Nm; limits off: they do not."""
+    b = _backend(robot=RobotConfig(torque_limits=limits))
+    b.reset(np.array([0.0, 0.0, 3.0]), np.eye(3), Q_STAND)
+    tau = np.full(N_JOINTS, 400.0)
+    tau[::2] = -400.0
+    b.step(tau)
+    measured = b.observe().tau_joints_measured_nm
+    expected = np.clip(tau, -150, 150) if limits == "on" else tau
+    np.testing.assert_allclose(measured, expected)
+    np.testing.assert_allclose(b.data.actuator_force, expected)
+
+
+def test_nonfinite_torques_are_rejected():
+    """NaN torques raise a ValueError instead of corrupting the simulation."""
+    b = _backend()
+    b.reset(np.zeros(3) + [0, 0, 3], np.eye(3), Q_STAND)
+    with pytest.raises(ValueError, match="finite"):
+        b.step(np.full(N_JOINTS, np.nan))
+
+
+def test_noise_is_seeded_and_push_moves_the_trunk():
+    """Torque noise has the configured spread and repeats with the seed; a push accelerates."""
+    nz = NuisanceConfig(
+        seed=3,
+        torque_noise_nm=2.0,
+        push_force_n=(500.0, 0.0, 0.0),
+        push_time_s=0.0,
+        push_duration_s=0.05,
+    )
+    runs = []
+    for _ in range(2):
+        b = _backend(nuisance=nz)
+        b.reset(np.array([0.0, 0.0, 3.0]), np.eye(3), Q_STAND)
+        taus = []
+        for _ in range(50):
+            b.step(np.zeros(N_JOINTS))
+            taus.append(b.observe().tau_joints_measured_nm.copy())
+        runs.append(np.array(taus))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert np.std(runs[0]) == pytest.approx(2.0, rel=0.15)
+    mujoco.mj_subtreeVel(b.model, b.data)  # whole-robot CoM velocity: F t / m exactly
+    v_com = b.data.subtree_linvel[b.model.body("trunk").id]
+    assert v_com[0] == pytest.approx(500.0 / HyqModel().mass_kg * 0.05, rel=1e-3)
+
+
+def test_convention_round_trips():
+    """qpos/q and qvel/v conversions invert each other (wxyz vs xyzw, world vs base axes)."""
+    rng = np.random.default_rng(0)
+    q = np.concatenate([rng.normal(size=3), [0.1, -0.2, 0.3, 0.9], rng.normal(size=12)])
+    q[3:7] /= np.linalg.norm(q[3:7])
+    qpos = mujoco_qpos_from_pinocchio(q)
+    assert qpos[3] == q[6]
+    np.testing.assert_allclose(pinocchio_q_from_mujoco(qpos), q)
+    R = np.empty(9)
+    mujoco.mju_quat2Mat(R, qpos[3:7])
+    v = rng.normal(size=18)
+    qvel = mujoco_qvel_from_pinocchio(R.reshape(3, 3), v)
+    np.testing.assert_allclose(pinocchio_v_from_mujoco(R.reshape(3, 3), qvel), v)

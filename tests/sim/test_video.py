@@ -1,0 +1,35 @@
+"""Headless video recording (skipped when no offscreen OpenGL is available)."""
+
+import numpy as np
+import pytest
+
+from steepwalk.experiments.config import RobotConfig, SimConfig
+from steepwalk.robot.legs import N_JOINTS
+from steepwalk.sim.mujoco_backend import MujocoBackend
+from steepwalk.terrain import TerrainGeometry
+
+
+def test_recorder_writes_frames_at_the_video_rate(tmp_path):
+    """0.2 s of simulation at 30 fps gives 7 frames (t = 0, 1/30, ..., 6/30) in a non-empty MP4."""
+    from steepwalk.sim.video import VideoRecorder
+
+    b = MujocoBackend(
+        TerrainGeometry.from_degrees("groove", 50),
+        1.0,
+        SimConfig(),
+        RobotConfig(),
+        visual_meshes=False,
+    )
+    b.reset(np.array([0.0, 0.0, 1.2]), np.eye(3), np.zeros(N_JOINTS))
+    try:
+        rec = VideoRecorder(b, tmp_path / "v.mp4", fps=30, width=160, height=120)
+    except RuntimeError as exc:
+        pytest.skip(f"no offscreen OpenGL: {exc}")
+    with rec:
+        rec.capture(b.time_s)
+        for _ in range(200):
+            b.step(np.zeros(N_JOINTS))
+            rec.capture(b.time_s)
+        assert rec.render().shape == (120, 160, 3)
+    assert rec.frames_written == 7
+    assert (tmp_path / "v.mp4").stat().st_size > 1000
