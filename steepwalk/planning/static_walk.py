@@ -19,8 +19,8 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   and its velocity ``R_des^T (-v_base_des - omega_des x (p_foot - p_base_des))``; joint angles and
   rates follow by the analytic IK and the foot Jacobian. ``p_base_des = com_des - R_des c_b`` with
   ``c_b`` the CoM in the base frame (``com_in_base``, evaluated at the previous joint references,
-  a one-cycle lag), ``v_base_des = com_vel`` (the CoM's drift from the leg motion is neglected,
-  as the paper's centroidal model does).
+  a one-cycle lag), ``v_base_des = com_vel - R_des (dc_b/dq) qd_des`` (one fixed-point
+  correction: the legs' motion moves the CoM in the base).
 * Unload / load (sec. 3.2): the swing leg's ``f_max`` is a minimum-jerk spline from
   ``f_max_nominal_n`` to 0 over ``t_load`` and back. The leg counts as stance (intent) until the
   swing starts and again from the touchdown.
@@ -152,6 +152,7 @@ class StaticWalkPlanner:
         self.gait = gait
         self.terrain = terrain
         self.kin = kinematics
+        self._com_varies = callable(com_in_base)
         if callable(com_in_base):
             self._com_in_base = com_in_base
         else:
@@ -275,6 +276,7 @@ class StaticWalkPlanner:
             goal = np.array([target.point_xy[0], target.point_xy[1], z])
             self._com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
             r.com_target = target
+            self._f_spline = None
             self._workspace_hit = False
             self._hold_from = None
         elif s is State.UNLOAD:
@@ -365,14 +367,25 @@ class StaticWalkPlanner:
             r.v_feet_des_in_world[i] = v
         rel = r.p_feet_des_in_world - r.p_base_in_world
         r.p_feet_des_in_base[:] = rel @ R
-        # Eq. (13), integrated: velocity of each foot relative to the desired base frame.
-        v_rel = r.v_feet_des_in_world - r.com_vel_in_world - np.cross(r.omega_des_in_world, rel)
         ik = kin.inverse(r.p_feet_des_in_base)
         r.q_joints_des[:] = ik.q_joints_rad
         r.ik_ok[:] = ik.reachable & ik.within_limits
-        r.qd_joints_des[:] = kin.joint_velocities(
-            r.q_joints_des, v_rel @ R, min_singular_value=1e-3
-        )
+        # Eq. (13), integrated: feet velocities relative to the desired base frame. The base
+        # moves with the CoM minus the drift of the CoM in the base as the legs move:
+        # v_base = v_com - R dc_b/dq qd, one fixed-point correction (directional derivative).
+        v_base = r.com_vel_in_world.copy()
+        for it in range(2):
+            v_rel = r.v_feet_des_in_world - v_base - np.cross(r.omega_des_in_world, rel)
+            r.qd_joints_des[:] = kin.joint_velocities(
+                r.q_joints_des, v_rel @ R, min_singular_value=1e-3
+            )
+            if it == 0 and self._com_varies:
+                eps = 1e-6
+                c_plus = np.asarray(self._com_in_base(r.q_joints_des + eps * r.qd_joints_des))
+                c_now = np.asarray(self._com_in_base(r.q_joints_des))
+                v_base = r.com_vel_in_world - R @ ((c_plus - c_now) / eps)
+            else:
+                break
         for k in range(N_LEGS):
             r.normals_in_world[k] = self.terrain.normal_at(r.p_feet_des_in_world[k])
 

@@ -1,0 +1,193 @@
+"""Open-loop tests of the static-walk planner (steepwalk.planning.static_walk)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.gait import Event, State
+from steepwalk.planning.static_walk import StaticWalkPlanner, run_open_loop
+from steepwalk.planning.support import margin, project_xy, support_triangle
+from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+from steepwalk.robot.legs import LEG_INDEX, LEGS
+from steepwalk.robot.model import HyqModel
+from steepwalk.terrain import Face, TerrainGeometry
+
+DT = 0.01
+GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
+
+
+@pytest.fixture(scope="module")
+def setup():
+    hyq = HyqModel()
+    kin = LegKinematics(hyq.model)
+
+    def com_in_base(q):
+        hyq.update(hyq.configuration(np.zeros(3), np.eye(3), q), with_jacobians=False)
+        return hyq.com_in_world()
+
+    return hyq, kin, com_in_base
+
+
+def _planner(setup, gait: GaitConfig, terrain=GROOVE):
+    hyq, kin, cib = setup
+    st = nominal_stance(
+        kin,
+        terrain,
+        foot_x_offset_m=gait.foot_x_offset_m,
+        stance_width_m=gait.stance_width_m,
+        height_m=gait.height_m,
+        foot_penetration_m=0.002,
+        com_in_base=cib,
+    )
+    pl = StaticWalkPlanner(
+        gait,
+        terrain,
+        kin,
+        com_in_base=cib,
+        f_max_nominal_n=10 * hyq.mass_kg * 9.81,
+        penetration_m=0.002,
+    )
+    pl.reset(0.0, st.p_base_in_world, st.R_base_to_world, st.com_in_world, st.p_feet_in_world)
+    return pl, st
+
+
+@pytest.fixture(scope="module")
+def walk(setup):
+    pl, st = _planner(setup, GaitConfig(n_cycles=2))
+    return pl, st, run_open_loop(pl, 200.0, DT)
+
+
+def test_walk_completes_all_steps(walk):
+    """Two cycles: eight touchdowns in the sequence RH, RF, LH, LF, then DONE."""
+    pl, _, refs = walk
+    assert refs[-1].state is State.DONE
+    swings = [h for h in pl.machine.history if h.target is State.SWING]
+    assert len(swings) == 8
+    assert all(r.ik_ok.all() for r in refs)
+
+
+def test_com_target_inside_support_triangle_with_margin(walk):
+    """At the end of each move-CoM the CoM is d from the largest edge's midpoint, inside."""
+    pl, _, refs = walk
+    d = pl.gait.stability_margin_m
+    ends = [
+        refs[k - 1]
+        for k in range(1, len(refs))
+        if refs[k - 1].state is State.MOVE_COM and refs[k].state is not State.MOVE_COM
+    ]
+    assert len(ends) == 8
+    for r in ends:
+        tri = project_xy(support_triangle(r.p_feet_des_in_world, r.swing_leg))
+        np.testing.assert_allclose(r.com_in_world[:2], r.com_target.point_xy, atol=1e-6)
+        assert margin(r.com_in_world[:2], tri) > 0.03
+        assert r.com_target.distance_m == pytest.approx(d)
+
+
+def test_com_inside_triangle_whenever_a_leg_is_up(walk):
+    """While a leg is unloaded or in the air the CoM projection stays in the support triangle."""
+    _, _, refs = walk
+    for r in refs:
+        if r.state in (State.SWING, State.SEARCH):
+            tri = project_xy(support_triangle(r.p_feet_des_in_world, r.swing_leg))
+            assert margin(r.com_in_world[:2], tri) > 0.03
+
+
+def test_f_max_continuous_and_bounded(walk):
+    """f_max changes smoothly (no jumps) between 0 and nominal; 0 for the leg in the air."""
+    pl, _, refs = walk
+    f = np.array([r.f_max_n for r in refs])
+    assert np.all(f >= -1e-9) and np.all(f <= pl.f_max_nominal_n + 1e-9)
+    max_rate = 1.875 * pl.f_max_nominal_n / pl.gait.t_load_s
+    assert np.max(np.abs(np.diff(f, axis=0))) <= max_rate * DT * 1.01 + 1e-9
+    for r in refs:
+        if r.state in (State.SWING, State.SEARCH):
+            assert r.f_max_n[LEG_INDEX[r.swing_leg]] == 0.0 and not r.stance.all()
+
+
+def test_stance_feet_fixed_and_joint_refs_reach_them(walk):
+    """Stance foot references do not move; FK of q_des puts them there from the desired base."""
+    pl, _, refs = walk
+    for a, b in zip(refs[:-1], refs[1:], strict=True):
+        for leg in LEGS:
+            i = LEG_INDEX[leg]
+            if a.stance[i] and b.stance[i] and a.swing_leg == b.swing_leg:
+                np.testing.assert_array_equal(a.p_feet_des_in_world[i], b.p_feet_des_in_world[i])
+    for r in refs[::50]:
+        feet = pl.kin.forward(r.q_joints_des) @ r.R_base_to_world_des.T + r.p_base_in_world
+        np.testing.assert_allclose(feet, r.p_feet_des_in_world, atol=1e-9)
+
+
+def test_joint_rates_match_finite_differences(walk):
+    """qd_joints_des is the time derivative of q_joints_des (eq. 13 and the swing velocity)."""
+    _, _, refs = walk
+    for k in range(100, len(refs) - 1, 97):
+        a, b = refs[k], refs[k + 1]
+        if a.state is not b.state:
+            continue
+        fd = (b.q_joints_des - a.q_joints_des) / DT
+        np.testing.assert_allclose(0.5 * (a.qd_joints_des + b.qd_joints_des), fd, atol=2e-3)
+
+
+def test_forward_progress_per_cycle(walk):
+    """In steady state a cycle moves every foot and the CoM forward by the same step, ~0.14 m."""
+    pl, st, refs = walk
+    feet_end = refs[-1].p_feet_des_in_world
+    starts = [h.t_s for h in pl.machine.history if h.target is State.MOVE_COM]
+    k1 = int(round(starts[4] / DT))  # start of the second cycle
+    steps = feet_end[:, 0] - refs[k1].p_feet_des_in_world[:, 0]
+    assert np.all(steps > pl.gait.step_length_offset_m) and np.all(steps < 0.2)
+    assert np.ptp(steps) < 0.01
+    com_step = refs[-1].com_in_world[0] - refs[k1].com_in_world[0]
+    assert com_step == pytest.approx(steps.mean(), abs=0.01)
+    # Stance width and height do not drift.
+    np.testing.assert_allclose(np.abs(feet_end[:, 1]), pl.gait.stance_width_m, atol=1e-9)
+    z_rel = refs[-1].com_in_world[2] - feet_end[:, 2].mean()
+    assert z_rel == pytest.approx(pl.gait.height_m, abs=1e-6)
+
+
+def test_normals_from_believed_terrain(walk):
+    """Each foot's contact normal is the believed wall's normal under it."""
+    _, _, refs = walk
+    r = refs[len(refs) // 2]
+    for i in range(4):
+        np.testing.assert_allclose(
+            r.normals_in_world[i], GROOVE.normal_at(r.p_feet_des_in_world[i])
+        )
+
+
+def test_searching_motion_when_terrain_is_lower(setup):
+    """A true wall 1 cm below the believed one: the foot searches along -normal until contact."""
+    pl, _ = _planner(setup, GaitConfig(n_cycles=1))
+
+    class Lower(TerrainGeometry):
+        @property
+        def faces(self):
+            return tuple(Face(f.name, f.normal, -0.01) for f in super().faces)
+
+    refs = run_open_loop(pl, 14.0, DT, true_terrain=Lower("groove", GROOVE.theta_rad))
+    events = [h.event for h in pl.machine.history]
+    k = events.index(Event.SWING_TIME_ELAPSED)
+    assert events[k + 1] is Event.TOUCHDOWN
+    i = LEG_INDEX["RH"]
+    search = [r for r in refs if r.state is State.SEARCH]
+    v = search[len(search) // 2].v_feet_des_in_world[i]
+    np.testing.assert_allclose(v, -pl.gait.search_speed_m_s * GROOVE.normal_at([0, -1, 0]))
+
+
+def test_search_stops_at_workspace_limit(setup):
+    """Without any wall to find, the search stops at the workspace limit and the leg is loaded."""
+    pl, _ = _planner(setup, GaitConfig(n_cycles=1, search_speed_m_s=0.5))
+    far = TerrainGeometry.from_degrees("flat", 0.0)  # floor far below the groove's walls
+    run_open_loop(pl, 13.0, DT, true_terrain=far)
+    assert Event.WORKSPACE_LIMIT in [h.event for h in pl.machine.history]
+    assert pl.ref.ik_ok.all()
+
+
+def test_update_before_reset_raises(setup):
+    """Using the planner before reset() fails with a message saying what to do."""
+    _, kin, _ = setup
+    pl = StaticWalkPlanner(GaitConfig(), GROOVE, kin)
+    with pytest.raises(RuntimeError, match="reset"):
+        pl.start(0.0)
