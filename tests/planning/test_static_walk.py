@@ -142,9 +142,10 @@ def test_forward_progress_per_cycle(walk):
     com_step = refs[-1].com_in_world[0] - refs[k1].com_in_world[0]
     assert com_step == pytest.approx(steps.mean(), abs=0.01)
     # Stance width and height do not drift.
-    np.testing.assert_allclose(np.abs(feet_end[:, 1]), pl.gait.stance_width_m, atol=1e-9)
+    # (touchdown is detected within 0.1 mm of the target, hence the tolerance)
+    np.testing.assert_allclose(np.abs(feet_end[:, 1]), pl.gait.stance_width_m, atol=1e-4)
     z_rel = refs[-1].com_in_world[2] - feet_end[:, 2].mean()
-    assert z_rel == pytest.approx(pl.gait.height_m, abs=1e-6)
+    assert z_rel == pytest.approx(pl.gait.height_m, abs=1e-4)
 
 
 def test_normals_from_believed_terrain(walk):
