@@ -15,6 +15,7 @@ Geometry (world frame, z up, walking along +x):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -55,7 +56,7 @@ class TerrainGeometry:
         """Build from an inclination in degrees."""
         return cls(kind, math.radians(theta_deg), length_m)
 
-    @property
+    @functools.cached_property
     def faces(self) -> tuple[Face, ...]:
         """The planar faces; a point is in free space when it is above all of them."""
         s, c = math.sin(self.theta_rad), math.cos(self.theta_rad)

@@ -32,9 +32,9 @@ class LegOdometry:
     ) -> None:
         self.p_base_in_world = np.array(p_base0_in_world, dtype=float)
         self.v_base_in_world = np.zeros(3)
-        self.anchors_in_world = self.p_base_in_world + p_feet0_in_base @ np.asarray(
-            R0_base_to_world
-        ).T
+        self.anchors_in_world = (
+            self.p_base_in_world + p_feet0_in_base @ np.asarray(R0_base_to_world).T
+        )
         self._pw = np.empty_like(self.anchors_in_world)
 
     def update(

@@ -131,7 +131,9 @@ class StateEstimator:
 
         Args:
             time_s: observation time, s.
-            q_joints_rad, qd_joints_rad_s, tau_joints_nm: measured joint state (12,).
+            q_joints_rad: measured joint angles (12,), rad.
+            qd_joints_rad_s: measured joint velocities (12,), rad/s.
+            tau_joints_nm: measured joint torques (12,), Nm.
             R_base_to_world: IMU orientation.
             omega_base_in_base: IMU angular velocity, rad/s, base axes.
             planned_stance: (4,) bool, the planner's stance intent.

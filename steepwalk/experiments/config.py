@@ -36,7 +36,12 @@ def _fail(key: str, value: Any, valid: str) -> typing.NoReturn:
 
 
 def _check_range(
-    key: str, value: float, lo: float | None = None, hi: float | None = None, *, lo_open=False,
+    key: str,
+    value: float,
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    lo_open=False,
     hi_open=False,
 ) -> None:
     ok = math.isfinite(value)
@@ -225,11 +230,18 @@ class ControllerConfig:
         _check_range(p + "f_min_n", self.f_min_n, 0.0, None)
         _check_range(p + "f_max_n", self.f_max_n, 0.0, None, lo_open=True)
         if self.f_min_n > self.f_max_n:
-            _fail(p + "f_min_n", self.f_min_n, f"must not exceed controller.f_max_n = {self.f_max_n}")
+            _fail(
+                p + "f_min_n", self.f_min_n, f"must not exceed controller.f_max_n = {self.f_max_n}"
+            )
         _check_choice(p + "solver", self.solver, ("daqp", "quadprog"))
         for name in (
-            "kp_stance_nm_rad", "kd_stance_nms_rad", "kp_swing_nm_rad", "kd_swing_nms_rad",
-            "kp_joint_pd_nm_rad", "kd_joint_pd_nms_rad", "kp_pd_gravity_nm_rad",
+            "kp_stance_nm_rad",
+            "kd_stance_nms_rad",
+            "kp_swing_nm_rad",
+            "kd_swing_nms_rad",
+            "kp_joint_pd_nm_rad",
+            "kd_joint_pd_nms_rad",
+            "kp_pd_gravity_nm_rad",
             "kd_pd_gravity_nms_rad",
         ):
             _check_range(p + name, getattr(self, name), 0.0, 1e5)

@@ -42,7 +42,7 @@ class RunMetrics:
         self.weight_n = float(weight_n)
         self.x0_m = float(p_base0_in_world[0])
         self.h0_m = self._height_above_terrain(p_base0_in_world)
-        self.normals = np.array([terrain.normal_at(np.array([0.0, y, 0.0])) for y in (1, 1, -1, -1)])
+        self.normals_true = np.zeros((N_LEGS, 3))
         self._in_stance = np.zeros(N_LEGS, dtype=bool)
         self._stance_start = np.zeros((N_LEGS, 3))
         self.distance_m = 0.0
@@ -88,7 +88,11 @@ class RunMetrics:
             np.maximum(self.slip_per_foot_m, self.current_slip_m, out=self.slip_per_foot_m)
             self.max_stance_slip_m = float(self.slip_per_foot_m.max())
 
-        normals = np.array([self.terrain.normal_at(p) for p in p_feet_in_world])
+        for i in range(N_LEGS):
+            self.normals_true[i] = self.terrain.faces[
+                self.terrain.face_index(p_feet_in_world[i])
+            ].normal
+        normals = self.normals_true
         fn = np.einsum("ij,ij->i", f_feet_in_world, normals)
         ft = np.linalg.norm(f_feet_in_world - fn[:, None] * normals, axis=1)
         loaded = stance & (fn >= LOADED_FRACTION * self.weight_n)
@@ -105,9 +109,7 @@ class RunMetrics:
                 self.reason = f"t={time_s:.2f}s: trunk dropped {drop:.3f} m, tilted {tilt:.1f} deg"
             elif self.max_stance_slip_m > SLIP_LIMIT_M:
                 self.outcome = "slipped"
-                self.reason = (
-                    f"t={time_s:.2f}s: a stance foot moved {self.max_stance_slip_m:.3f} m"
-                )
+                self.reason = f"t={time_s:.2f}s: a stance foot moved {self.max_stance_slip_m:.3f} m"
             if self.outcome is not None:
                 self.outcome_time_s = time_s
         return self.outcome

@@ -24,9 +24,7 @@ class RunLog:
 
     def __init__(self, channels: dict[str, tuple[tuple[int, ...], str]], capacity: int = 4096):
         self.units = {name: unit for name, (_, unit) in channels.items()}
-        self._data = {
-            name: np.zeros((capacity, *shape)) for name, (shape, _) in channels.items()
-        }
+        self._data = {name: np.zeros((capacity, *shape)) for name, (shape, _) in channels.items()}
         self.n = 0
 
     def append(self, **values: np.ndarray | float) -> None:

@@ -213,6 +213,23 @@ class StaticWalkPlanner:
         self.machine.start(t_s)
         self._enter(t_s, None, None)
 
+    def shift_com(self, t_s: float, goal_in_world: np.ndarray, duration_s: float) -> None:
+        """Move the desired CoM to ``goal_in_world`` over ``duration_s`` while all feet stay.
+
+        A posture shift in the STAND state (no step): a minimum-jerk spline from the current
+        desired CoM, as in move-CoM. Used by the ``shift`` task to visit each support triangle.
+
+        Raises:
+            RuntimeError: outside the STAND state (during a walk the gait owns the CoM).
+        """
+        self._require_init()
+        if self.machine.state is not State.STAND:
+            raise RuntimeError(f"shift_com needs the STAND state, not {self.machine.state}")
+        if duration_s <= 0:
+            raise ValueError(f"duration_s={duration_s}: must be > 0 s")
+        self._com_spline = min_jerk(duration_s, self.ref.com_in_world.copy(), goal_in_world)
+        self._phase_start = t_s
+
     def stop(self, t_s: float) -> None:
         """Stop the walk at the next four-foot stance."""
         self.machine.request_stop(t_s)

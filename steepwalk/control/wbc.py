@@ -1,0 +1,164 @@
+"""The paper's whole-body controller (section 2): CoM/attitude PD -> GRF QP -> joint torques.
+
+Every ``1000 / rate_hz`` control periods (1 kHz by default, 133 Hz as on HyQ) it
+
+1. computes the desired wrench about the CoM from the CoM and attitude errors (eqs. 5-6),
+2. distributes it over the stance feet by the QP of eqs. (7)-(10) with the friction pyramids of
+   the controller's believed terrain normals, its ``mu`` and the planner's normal-force bounds
+   (``f_max`` splined to 0 to unload a leg, section 3.2), regularised by the configured ``W``,
+3. maps the forces to feedforward torques (eq. 11, plus the legs' own gravity, see
+   :mod:`steepwalk.control.torque_map`);
+
+and at every period it adds the joint PD of eq. (12) (low stance gains, K_sw / D_sw on a leg the
+planner does not have in stance). The feedforward part is held between QP updates, as a 1 kHz
+torque loop under a slower whole-body controller would.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from steepwalk.control.centroidal_pd import CentroidalPD
+from steepwalk.control.controller import Controller
+from steepwalk.control.grf_qp import GrfQp, GrfStatus
+from steepwalk.control.regularisers import joint_torque_weight, tangential_weight
+from steepwalk.control.torque_map import feedforward_torques, joint_pd
+from steepwalk.experiments.config import ControllerConfig
+from steepwalk.robot.legs import N_LEGS
+
+_STATUS_CODE = {GrfStatus.OPTIMAL: 0, GrfStatus.BEST_EFFORT: 1, GrfStatus.FALLBACK: 2}
+_VERTICAL = np.array([0.0, 0.0, 1.0])
+
+
+class WholeBodyController(Controller):
+    """GRF-optimising whole-body controller of section 2.
+
+    Args:
+        cfg: the controller configuration (Table 1 defaults).
+        mass_kg: total mass of the controller's model, kg.
+        I_com_in_base: (3, 3) centroidal rotational inertia in base axes, kg m^2 (the ``I_G``
+            of eq. 7), rotated into the world every cycle.
+        torque_limit_nm: (12,) actuator limits (saturation and optional QP rows), or None.
+        vertical_normals: tell the QP every normal is vertical (baseline 2, "theta = 0").
+        leg_gravity: add the legs' gravity torques to eq. (11).
+    """
+
+    name = "wbc"
+
+    def __init__(
+        self,
+        cfg: ControllerConfig,
+        mass_kg: float,
+        I_com_in_base: np.ndarray,
+        torque_limit_nm: np.ndarray | None,
+        vertical_normals: bool = False,
+        leg_gravity: bool = True,
+    ) -> None:
+        super().__init__(torque_limit_nm)
+        self.cfg = cfg
+        self.pd = CentroidalPD(
+            mass_kg, cfg.kp_com_n_m, cfg.kd_com_ns_m, cfg.kp_base_nm_rad, cfg.kd_base_nms_rad
+        )
+        self.qp = GrfQp(
+            S=np.asarray(cfg.wrench_weights, dtype=float), alpha=cfg.alpha, solver=cfg.solver
+        )
+        self.I_com_in_base = np.asarray(I_com_in_base, dtype=float)
+        self.decimation = max(1, int(round(1000.0 / cfg.rate_hz)))
+        self.vertical_normals = vertical_normals
+        self.leg_gravity = leg_gravity
+        self.tau_max = None
+        if cfg.torque_limit_rows and torque_limit_nm is not None:
+            self.tau_max = np.asarray(torque_limit_nm, dtype=float).reshape(N_LEGS, 3)
+        self._k = 0
+        self._w_tau = np.asarray(cfg.w_tau, dtype=float)
+        self._kp = np.empty(3 * N_LEGS)
+        self._kd = np.empty(3 * N_LEGS)
+        self.last_result = None
+
+    def _regulariser(self, J_legs: np.ndarray, normals: np.ndarray) -> np.ndarray | None:
+        kind = self.cfg.regulariser
+        if kind == "torque":
+            return joint_torque_weight(J_legs, self._w_tau)
+        if kind == "tangential":
+            return tangential_weight(normals, *self.cfg.tangential_weights)
+        return None
+
+    def _solve_forces(self, est, ref) -> None:
+        t0 = time.perf_counter_ns()
+        R = est.R_base_to_world
+        I_world = R @ self.I_com_in_base @ R.T
+        wrench = self.pd.update(
+            est.com_in_world,
+            est.com_vel_in_world,
+            R,
+            est.omega_base_in_world,
+            ref.com_in_world,
+            ref.com_vel_in_world,
+            ref.com_acc_in_world,
+            ref.R_base_to_world_des,
+            ref.omega_des_in_world,
+            I_world,
+        )
+        idx = np.flatnonzero(ref.stance)
+        self.f_des_in_world[:] = 0.0
+        if idx.size:
+            p_rel = est.p_feet_in_world[idx] - est.com_in_world
+            if self.vertical_normals:
+                normals = np.tile(_VERTICAL, (idx.size, 1))
+            else:
+                normals = np.ascontiguousarray(ref.normals_in_world[idx])
+            J = est.J_legs_in_world[idx]
+            f_max = ref.f_max_n[idx]
+            res = self.qp.solve(
+                p_rel,
+                normals,
+                wrench,
+                self.cfg.mu,
+                self.cfg.f_min_n,
+                f_max,
+                W=self._regulariser(J, normals),
+                J_legs=J if self.tau_max is not None else None,
+                tau_max=self.tau_max[idx] if self.tau_max is not None else None,
+                stance=tuple(idx),
+            )
+            self.f_des_in_world[idx] = res.forces
+            self.last_result = res
+            self.last_qp_status_code = _STATUS_CODE.get(res.status, 2)
+            self.qp_solve_us.append(res.total_time_s * 1e6)
+        feedforward_torques(
+            est.J_legs_in_world,
+            self.f_des_in_world,
+            est.g_joints_nm if self.leg_gravity else None,
+            out=self.tau_ff_nm,
+        )
+        self.cycle_us.append((time.perf_counter_ns() - t0) * 1e-3)
+
+    def compute(self, est, ref) -> None:
+        """QP forces at the WBC rate, joint PD every period."""
+        if self._k % self.decimation == 0:
+            self._solve_forces(est, ref)
+        self._k += 1
+        stance3 = np.repeat(ref.stance, 3)
+        np.copyto(self._kp, np.where(stance3, self.cfg.kp_stance_nm_rad, self.cfg.kp_swing_nm_rad))
+        np.copyto(
+            self._kd, np.where(stance3, self.cfg.kd_stance_nms_rad, self.cfg.kd_swing_nms_rad)
+        )
+        joint_pd(
+            est.q_joints_rad,
+            est.qd_joints_rad_s,
+            ref.q_joints_des,
+            ref.qd_joints_des,
+            self._kp,
+            self._kd,
+            out=self.tau_pd_nm,
+        )
+
+    def qp_counts(self) -> dict:
+        """Solves, best efforts and fallbacks of the QP so far."""
+        return {
+            "solves": self.qp.n_solves,
+            "best_effort": self.qp.n_best_effort,
+            "fallback": self.qp.n_fallback,
+        }

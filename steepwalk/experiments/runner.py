@@ -1,0 +1,394 @@
+"""Run one scenario: build the world and the controller, close the loop, write the outputs.
+
+Data flows one way, every 1 ms control period::
+
+    backend.observe() -> StateEstimator -> planner -> controller -> backend.step(torques)
+
+The controller side sees only the :class:`~steepwalk.sim.backend.Observation` and what the
+scenario tells it (terrain inclination with its error, friction, its own model of the robot).
+Ground truth is read for the metrics and the log only.
+
+Outputs in the run directory: ``summary.json`` (the contract below), ``log.npz`` (named arrays,
+units in its ``units`` entry, one row every ``LOG_PERIOD_S``), PNG plots, and with ``--video``
+``video.mp4``. An interrupted run (Ctrl-C) or a controller exception still writes the summary
+and the log of what happened until then.
+
+``summary.json`` fields (a contract: add, never rename): ``scenario``, ``controller``,
+``outcome`` (``completed``, ``fell``, ``slipped``, ``timeout``, ``error``), ``distance_m``,
+``sim_time_s``, ``wall_time_s``, ``realtime_factor``, ``max_stance_slip_m``,
+``max_base_tilt_deg``, ``feedback_ratio``, ``max_tangential_ratio``,
+``torque_saturation_fraction``, ``qp_solve_us`` and ``wbc_cycle_us`` (each ``{median, p99}``),
+``steps_completed``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+import traceback
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+
+from steepwalk.control.controller import Controller
+from steepwalk.control.factory import make_controller
+from steepwalk.estimation.state_estimator import StateEstimator
+from steepwalk.experiments.config import Scenario
+from steepwalk.experiments.metrics import RunMetrics
+from steepwalk.experiments.run_log import RunLog
+from steepwalk.experiments.tasks import make_planner
+from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+from steepwalk.robot.model import HyqModel
+from steepwalk.terrain import TerrainGeometry
+
+LOG_PERIOD_S = 0.01
+CONTROL_PERIOD_S = 0.001
+
+
+def default_out_dir(scenario_name: str) -> Path:
+    """``runs/<scenario>-<timestamp>/`` under the current directory."""
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    return Path("runs") / f"{scenario_name}-{stamp}"
+
+
+def controller_terrain(scenario: Scenario) -> TerrainGeometry:
+    """The terrain the controller is told: the true one with ``slope_error_deg`` added."""
+    t = scenario.terrain
+    return TerrainGeometry.from_degrees(
+        t.kind, t.theta_deg + scenario.controller.slope_error_deg, t.length_m
+    )
+
+
+def true_terrain(scenario: Scenario) -> TerrainGeometry:
+    """The terrain the simulator builds."""
+    t = scenario.terrain
+    return TerrainGeometry.from_degrees(t.kind, t.theta_deg, t.length_m)
+
+
+def controller_model(scenario: Scenario) -> HyqModel:
+    """The controller's model of HyQ: the URDF with the scenario's CoM and mass errors."""
+    c, n = scenario.controller, scenario.nuisance
+    return HyqModel(
+        extra_trunk_mass_kg=n.trunk_mass_error_kg,
+        com_offset_in_base_m=(c.com_offset_x_m, c.com_offset_y_m, 0.0),
+    )
+
+
+@dataclass
+class Stack:
+    """Everything one run is made of."""
+
+    scenario: Scenario
+    backend: object
+    estimator: StateEstimator
+    planner: object
+    controller: Controller
+    metrics: RunMetrics
+    true_model: HyqModel
+    start: object
+
+
+def build_stack(scenario: Scenario) -> Stack:
+    """Build the world, the estimator, the planner and the controller for ``scenario``."""
+    from steepwalk.sim.mujoco_backend import MujocoBackend
+
+    world = true_terrain(scenario)
+    believed = controller_terrain(scenario)
+    true_model = HyqModel()
+    kin = LegKinematics(true_model.model)
+
+    def com_in_base(q_joints: np.ndarray) -> np.ndarray:
+        q = true_model.neutral()
+        q[7:] = q_joints
+        true_model.update(q, with_jacobians=False)
+        return true_model.com_in_world()
+
+    start = nominal_stance(
+        kin,
+        world,
+        foot_x_offset_m=scenario.gait.foot_x_offset_m,
+        stance_width_m=scenario.gait.stance_width_m,
+        height_m=scenario.gait.height_m,
+        foot_penetration_m=scenario.sim.foot_penetration_m,
+        com_in_base=com_in_base,
+    )
+    backend = MujocoBackend(
+        world, scenario.terrain.mu, scenario.sim, scenario.robot, scenario.nuisance
+    )
+    backend.reset(start.p_base_in_world, start.R_base_to_world, start.q_joints_rad)
+
+    model = controller_model(scenario)
+    estimator = StateEstimator(
+        controller_model(scenario),
+        start.p_base_in_world,
+        start.q_joints_rad,
+        start.R_base_to_world,
+        scenario.controller.contact_threshold_n,
+    )
+    planner = make_planner(scenario, believed, LegKinematics(model.model), model, start)
+    controller = make_controller(scenario, model, start.q_joints_rad)
+    metrics = RunMetrics(world, true_model.mass_kg * 9.81, start.p_base_in_world)
+    return Stack(scenario, backend, estimator, planner, controller, metrics, true_model, start)
+
+
+def _log_channels() -> dict:
+    return {
+        "time_s": ((), "s"),
+        "com_des_in_world": ((3,), "m"),
+        "com_true_in_world": ((3,), "m"),
+        "com_est_in_world": ((3,), "m"),
+        "p_base_true_in_world": ((3,), "m"),
+        "p_base_est_in_world": ((3,), "m"),
+        "rpy_des_rad": ((3,), "rad (roll, pitch, yaw of the trunk, ZYX)"),
+        "rpy_true_rad": ((3,), "rad"),
+        "f_des_in_world": ((4, 3), "N (QP ground force on each foot)"),
+        "f_meas_in_world": ((4, 3), "N (simulator contact force on each foot)"),
+        "f_est_in_world": ((4, 3), "N (estimated from joint torques)"),
+        "fn_meas_n": ((4,), "N (measured normal force, true terrain normal)"),
+        "ft_meas_n": ((4,), "N (measured tangential force norm)"),
+        "stance_planned": ((4,), "1 (planner intent)"),
+        "stance_true": ((4,), "1 (planned stance and true contact)"),
+        "slip_m": ((4,), "m (displacement since the stance began)"),
+        "p_feet_true_in_world": ((4, 3), "m"),
+        "p_feet_des_in_world": ((4, 3), "m"),
+        "q_rad": ((12,), "rad"),
+        "q_des_rad": ((12,), "rad"),
+        "tau_cmd_nm": ((12,), "Nm (after saturation)"),
+        "tau_pd_nm": ((12,), "Nm (joint PD part)"),
+        "f_max_n": ((4,), "N (normal-force upper bound of each foot)"),
+        "gait_state": ((), "enum value of steepwalk.planning.gait.State"),
+        "qp_status": ((), "0 optimal, 1 best effort, 2 fallback, -1 no QP this cycle"),
+    }
+
+
+def _rpy(R: np.ndarray) -> np.ndarray:
+    """Roll, pitch, yaw (ZYX Euler angles) of a rotation matrix, rad."""
+    pitch = math.asin(max(-1.0, min(1.0, -float(R[2, 0]))))
+    return np.array([math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])])
+
+
+def _percentiles(samples_us: list[float]) -> dict:
+    if not samples_us:
+        return {"median": None, "p99": None}
+    a = np.asarray(samples_us)
+    return {"median": float(np.median(a)), "p99": float(np.percentile(a, 99))}
+
+
+def run_scenario(
+    scenario: Scenario,
+    out_dir: Path | None = None,
+    duration_s: float | None = None,
+    video: bool = False,
+    viewer: bool = False,
+    progress: bool = True,
+    plots: bool = True,
+) -> dict:
+    """Simulate ``scenario`` and write its outputs; return the summary dict.
+
+    Args:
+        scenario: a validated scenario.
+        out_dir: where to write; None writes nothing (tests).
+        duration_s: simulated time limit, s; None uses ``scenario.task.duration_s``.
+        video: render ``video.mp4`` headless.
+        viewer: show MuJoCo's passive viewer (needs a display).
+        progress: show a progress bar on stderr.
+        plots: write the PNG plots.
+    """
+    from tqdm import tqdm
+
+    duration = float(duration_s if duration_s is not None else scenario.task.duration_s)
+    n_steps = int(round(duration / CONTROL_PERIOD_S))
+    log_every = int(round(LOG_PERIOD_S / CONTROL_PERIOD_S))
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+
+    wall0 = time.perf_counter()
+    stack = build_stack(scenario)
+    backend, est_, planner, ctrl, metrics = (
+        stack.backend,
+        stack.estimator,
+        stack.planner,
+        stack.controller,
+        stack.metrics,
+    )
+    log = RunLog(_log_channels(), capacity=max(16, n_steps // log_every + 2))
+    recorder = None
+    if video and out_dir is not None:
+        from steepwalk.sim.video import VideoRecorder
+
+        recorder = VideoRecorder(backend, out_dir / "video.mp4")
+    view = None
+    if viewer:
+        view = backend.launch_viewer()
+
+    outcome = None
+    error_text = ""
+    step = 0
+    bar = tqdm(
+        total=round(duration, 3),
+        unit="sim-s",
+        disable=not progress,
+        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim-s [{elapsed}<{remaining}, {postfix}]",
+    )
+    loop_wall0 = time.perf_counter()
+    try:
+        for step in range(n_steps):
+            obs = backend.observe()
+            ref = planner.reference
+            est = est_.update(
+                obs.time_s,
+                obs.q_joints_rad,
+                obs.qd_joints_rad_s,
+                obs.tau_joints_measured_nm,
+                obs.R_base_to_world,
+                obs.omega_base_in_base_rad_s,
+                ref.stance,
+                ref.normals_in_world,
+            )
+            ref = planner.update(obs.time_s, est)
+            tau = ctrl.update(est, ref)
+            backend.step(tau)
+
+            gt = backend.ground_truth()
+            outcome = metrics.update(
+                gt.time_s,
+                gt.p_base_in_world,
+                gt.R_base_to_world,
+                gt.p_feet_in_world,
+                gt.f_feet_in_world,
+                gt.foot_in_contact,
+                ref.stance,
+            )
+            if step % log_every == 0:
+                _append_log(log, gt, est, ref, ctrl, metrics)
+                if recorder is not None:
+                    recorder.capture(gt.time_s)
+                if view is not None:
+                    view.sync()
+            if step % 250 == 0 and progress:
+                elapsed = time.perf_counter() - loop_wall0
+                bar.n = round(gt.time_s, 3)
+                bar.set_postfix_str(
+                    f"RTF {gt.time_s / max(elapsed, 1e-9):.2f}, x {metrics.distance_m:.2f} m",
+                    refresh=True,
+                )
+            if outcome is not None:
+                break
+            if planner.done:
+                outcome = "completed"
+                break
+        else:
+            outcome = planner.outcome_at_time_limit()
+    except KeyboardInterrupt:
+        outcome = outcome or "timeout"
+        error_text = "interrupted by the user"
+    except Exception:  # noqa: BLE001 - a crash still leaves its summary and log
+        outcome = "error"
+        error_text = traceback.format_exc()
+    finally:
+        bar.close()
+    loop_wall = time.perf_counter() - loop_wall0
+    sim_time = (step + 1) * CONTROL_PERIOD_S
+    if recorder is not None:
+        recorder.close()
+    if view is not None:
+        view.close()
+    backend.close()
+
+    summary = {
+        "scenario": scenario.name,
+        "controller": scenario.controller.kind,
+        "outcome": outcome,
+        "distance_m": metrics.distance_m,
+        "sim_time_s": sim_time,
+        "wall_time_s": time.perf_counter() - wall0,
+        "realtime_factor": sim_time / max(loop_wall, 1e-9),
+        "max_stance_slip_m": metrics.max_stance_slip_m,
+        "max_base_tilt_deg": metrics.max_base_tilt_deg,
+        "feedback_ratio": ctrl.feedback_ratio,
+        "max_tangential_ratio": metrics.max_tangential_ratio,
+        "torque_saturation_fraction": ctrl.saturation.fraction,
+        "qp_solve_us": _percentiles(ctrl.qp_solve_us),
+        "wbc_cycle_us": _percentiles(ctrl.cycle_us),
+        "steps_completed": planner.steps_completed,
+        # Beyond the contract:
+        "outcome_reason": metrics.reason or error_text,
+        "slip_per_foot_m": metrics.slip_per_foot_m.tolist(),
+        "max_height_drop_m": metrics.max_height_drop_m,
+        "com_tracking_rms_m": _com_rms(log),
+        "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
+        "qp_counts": ctrl.qp_counts(),
+        "mass_kg": stack.true_model.mass_kg,
+        "config": scenario.to_dict(),
+    }
+    if out_dir is not None:
+        log.save(out_dir / "log.npz")
+        (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=_json))
+        if plots:
+            from steepwalk.experiments.plots import plot_run
+
+            plot_run(
+                log.arrays(),
+                out_dir,
+                scenario.terrain.mu,
+                scenario.controller.mu,
+                stack.true_model.mass_kg * 9.81,
+                scenario.robot.torque_limit_nm if scenario.robot.limits_on else None,
+            )
+    if error_text and outcome == "error":
+        summary["traceback"] = error_text
+    return summary
+
+
+def _json(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, tuple):
+        return list(o)
+    raise TypeError(type(o))
+
+
+def _com_rms(log: RunLog) -> float | None:
+    if log.n == 0:
+        return None
+    e = log["com_des_in_world"] - log["com_true_in_world"]
+    return float(np.sqrt(np.mean(np.sum(e**2, axis=1))))
+
+
+def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
+    normals = metrics.normals_true
+    fn = np.einsum("ij,ij->i", gt.f_feet_in_world, normals)
+    ft = np.linalg.norm(gt.f_feet_in_world - fn[:, None] * normals, axis=1)
+    log.append(
+        time_s=gt.time_s,
+        com_des_in_world=ref.com_in_world,
+        com_true_in_world=gt.com_in_world,
+        com_est_in_world=est.com_in_world,
+        p_base_true_in_world=gt.p_base_in_world,
+        p_base_est_in_world=est.p_base_in_world,
+        rpy_des_rad=_rpy(ref.R_base_to_world_des),
+        rpy_true_rad=_rpy(gt.R_base_to_world),
+        f_des_in_world=ctrl.f_des_in_world,
+        f_meas_in_world=gt.f_feet_in_world,
+        f_est_in_world=est.f_feet_in_world,
+        fn_meas_n=fn,
+        ft_meas_n=ft,
+        stance_planned=ref.stance,
+        stance_true=ref.stance & gt.foot_in_contact,
+        slip_m=metrics.current_slip_m,
+        p_feet_true_in_world=gt.p_feet_in_world,
+        p_feet_des_in_world=ref.p_feet_des_in_world,
+        q_rad=est.q_joints_rad,
+        q_des_rad=ref.q_joints_des,
+        tau_cmd_nm=ctrl.tau_cmd_nm,
+        tau_pd_nm=ctrl.tau_pd_nm,
+        f_max_n=ref.f_max_n,
+        gait_state=float(list(type(ref.state)).index(ref.state)),
+        qp_status=float(ctrl.last_qp_status_code),
+    )
