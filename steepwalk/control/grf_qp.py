@@ -103,8 +103,26 @@ class GrfResult:
 
 
 # -- workspace: preallocated buffers for one contact count ------------------------------------
+def _bound_key(value: Any) -> Any:
+    """A cheap equality key of a scalar or per-contact bound (the value, or dtype and bytes)."""
+    if type(value) is float or type(value) is int:
+        return value
+    arr = np.asarray(value)
+    return (arr.dtype.char, arr.shape, arr.tobytes())
+
+
 class _Workspace:
-    """Buffers and index arrays of the QP for ``c`` contacts, built once, rewritten per cycle."""
+    """Buffers and index arrays of the QP for ``c`` contacts, built once, rewritten per cycle.
+
+    Fast build (:meth:`build`): with ``S = R^T R`` (R = diag(sqrt(s)) for a diagonal S), the
+    matrices ``A``, ``-S A`` and ``R A`` are all linear in the stacked foot positions, so one
+    matmul ``Lw @ (p_1, ..., p_c, 1)`` writes all three into the top 18 rows of ``B``; below them
+    sit the constant rows ``sqrt(alpha) I``, so ``H = A^T S A + alpha I = B[12:]^T B[12:]`` is a
+    second matmul and ``g = -A^T S b = b @ (-S A)`` a third. ``H`` is rebuilt (and uploaded to
+    the solver, which refactors it) only when the foot positions or ``W`` changed; the pyramid
+    rows, normal bounds and torque rows only when their inputs changed. :meth:`build_reference`
+    is the straightforward build, kept for the tests.
+    """
 
     def __init__(self, c: int, torque_rows: bool) -> None:
         self.c = c
@@ -115,8 +133,6 @@ class _Workspace:
         # vec(A) = L @ (p_1, ..., p_c, 1): the identity blocks and the skew blocks [p_i x] of
         # eq. (7) as one linear map of the stacked foot positions, so that A is rebuilt by one
         # small matmul per cycle (A[3 + r, 3 i + k] = sign * p_i[j]).
-        self.A = np.zeros((6, n))
-        self.A_flat = self.A.reshape(-1)
         self.pe = np.zeros(n + 1)
         self.pe[n] = 1.0
         self.pe_p = self.pe[:n].reshape(c, 3)
@@ -129,6 +145,22 @@ class _Workspace:
             for r, k, j, sign in pattern:
                 L[(3 + r) * n + 3 * i + k, 3 * i + j] = sign
         self.L = L
+        # B = [A; -S A; R A; sqrt(alpha) I], (18 + n, n); see the class docstring.
+        self.B = np.zeros((18 + n, n))
+        self.B_top = self.B[:18].reshape(-1)
+        self.A = self.B[:6]
+        self.A_flat = self.A.reshape(-1)
+        self.NSA = self.B[6:12]
+        self.RA = self.B[12:18]
+        self.RA_T = self.RA.T
+        self.Aug = self.B[12:]
+        self.Aug_T = self.Aug.T
+        self.Lw = np.empty((18 * n, n + 1))
+        self.key_weights: tuple | None = None
+        self.key_p: bytes | None = None
+        self.key_W: bytes | None = None
+        self.key_J: bytes | None = None
+        self.key_tau: Any = None
         self.SA = np.empty((6, n))
         self.H = np.empty((n, n))
         self.H_diag = self.H.reshape(-1)[:: n + 1]
@@ -148,11 +180,26 @@ class _Workspace:
         self.t1 = np.empty((c, 3))
         self.t2 = np.empty((c, 3))
         self.key_rows: tuple = ()
-        self.key_bounds: tuple | None = None
-        self.b_norm2 = 0.0
+        self.key_bounds: Any = None
         self.mu = np.empty(c)
-        self.problem = QpProblem(self.H, self.g, self.C, self.lower, self.upper)
+        self.problem = QpProblem(self.H, self.g, self.C, self.lower, self.upper, 0, 0, 0)
         self.last_solution: QpSolution | None = None
+
+    def _set_weights(self, s_diag: np.ndarray | None, S: np.ndarray | None, alpha: float) -> None:
+        """Rebuild ``Lw`` and the ``sqrt(alpha) I`` rows of ``B`` for new weights (rare)."""
+        n = self.n
+        if s_diag is not None:
+            S_mat = np.diag(s_diag)
+            R = np.diag(np.sqrt(s_diag))
+        else:
+            S_mat = S
+            R = np.linalg.cholesky(S).T  # S = R^T R
+        eye = np.eye(n)
+        self.Lw[: 6 * n] = self.L
+        self.Lw[6 * n : 12 * n] = np.kron(-S_mat, eye) @ self.L
+        self.Lw[12 * n :] = np.kron(R, eye) @ self.L
+        self.B[18:] = math.sqrt(alpha) * eye
+        self.key_p = None  # H must be rebuilt
 
     def build(
         self,
@@ -169,22 +216,31 @@ class _Workspace:
         J_legs: np.ndarray | None,
         tau_max: Any,
     ) -> None:
-        """Write H, g, C, lower, upper of the QP for this cycle in place (no allocation)."""
-        self.pe_p[...] = p
-        np.matmul(self.L, self.pe, out=self.A_flat)
-        if s_diag is not None:
-            np.multiply(self.A, s_diag[:, None], out=self.SA)
-        else:
-            np.matmul(S, self.A, out=self.SA)
-        np.matmul(self.A.T, self.SA, out=self.H)
-        if W is None:
-            self.H_diag += alpha
-        else:
-            np.multiply(W, alpha, out=self.Wa)
-            self.H += self.Wa
-        np.matmul(b, self.SA, out=self.g)  # g = -A^T S b
-        np.negative(self.g, out=self.g)
-        self.b_norm2 = (b * s_diag).dot(b) if s_diag is not None else b @ S @ b
+        """Write H, g, C, lower, upper of the QP for this cycle in place (no large allocation).
+
+        Only what changed is rewritten, and the problem's revision counters say what was.
+        """
+        key_w = (s_diag.tobytes() if s_diag is not None else S.tobytes(), s_diag is None, alpha)
+        if key_w != self.key_weights:
+            self._set_weights(s_diag, S, alpha)
+            self.key_weights = key_w
+        key_p = p.tobytes()
+        key_W = W.tobytes() if W is not None else None
+        if key_p != self.key_p or key_W != self.key_W:
+            np.copyto(self.pe_p, p)
+            np.dot(self.Lw, self.pe, out=self.B_top)  # A, -S A, R A
+            if W is None:
+                np.dot(self.Aug_T, self.Aug, out=self.H)  # A^T S A + alpha I
+            else:
+                np.dot(self.RA_T, self.RA, out=self.H)
+                np.multiply(W, alpha, out=self.Wa)
+                self.H += self.Wa
+            self.key_p, self.key_W = key_p, key_W
+            self.problem.H_revision += 1
+        np.dot(b, self.NSA, out=self.g)  # g = -A^T S b
+        self._build_constraints(normals, mu, f_min, f_max, J_legs, tau_max)
+
+    def _build_constraints(self, normals, mu, f_min, f_max, J_legs, tau_max) -> None:
         # Pyramid rows change only with the normals or mu: rebuild them only then.
         key = (normals.tobytes(), mu if isinstance(mu, float | int) else np.asarray(mu).tobytes())
         if key != self.key_rows:
@@ -199,15 +255,73 @@ class _Workspace:
                 self.upper_fn[...] = f_max
                 self.lower_fn[...] = min(f_min, f_max)  # f_min clipped to f_max
                 self.key_bounds = key_b
+                self.problem.bounds_revision += 1
         else:
-            self.upper_fn[...] = f_max
-            np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # f_min clipped to f_max
-            self.key_bounds = None
+            key_b = (_bound_key(f_min), _bound_key(f_max))
+            if key_b != self.key_bounds:
+                self.upper_fn[...] = f_max
+                np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # f_min clipped to f_max
+                self.key_bounds = key_b
+                self.problem.bounds_revision += 1
         if self.torque_rows:
-            np.negative(J_legs.transpose(0, 2, 1), out=self.torque_view)  # tau = -J^T f, eq. 11
+            key_J = J_legs.tobytes()
+            if key_J != self.key_J:
+                np.negative(J_legs.transpose(0, 2, 1), out=self.torque_view)  # tau = -J^T f
+                self.key_J = key_J
+                self.problem.C_revision += 1
+            key_tau = _bound_key(tau_max)
+            if key_tau != self.key_tau:
+                self.tau_up[...] = tau_max
+                np.negative(self.tau_up, out=self.tau_lo)
+                self.key_tau = key_tau
+                self.problem.bounds_revision += 1
+
+    def build_reference(
+        self,
+        p: np.ndarray,
+        normals: np.ndarray,
+        b: np.ndarray,
+        mu: Any,
+        f_min: Any,
+        f_max: Any,
+        s_diag: np.ndarray | None,
+        S: np.ndarray | None,
+        W: np.ndarray | None,
+        alpha: float,
+        J_legs: np.ndarray | None,
+        tau_max: Any,
+    ) -> None:
+        """The straightforward build (every matrix from scratch), for checking :meth:`build`."""
+        self.pe_p[...] = p
+        np.matmul(self.L, self.pe, out=self.A_flat)
+        if s_diag is not None:
+            np.multiply(self.A, s_diag[:, None], out=self.SA)
+        else:
+            np.matmul(S, self.A, out=self.SA)
+        np.matmul(self.A.T, self.SA, out=self.H)
+        if W is None:
+            self.H_diag += alpha
+        else:
+            np.multiply(W, alpha, out=self.Wa)
+            self.H += self.Wa
+        np.matmul(b, self.SA, out=self.g)  # g = -A^T S b
+        np.negative(self.g, out=self.g)
+        self.mu[...] = mu
+        contact_tangents(normals, self.t1, self.t2)
+        pyramid_rows(normals, self.mu, self.t1, self.t2, out=self.rows)
+        self.upper_fn[...] = f_max
+        np.minimum(f_min, self.upper_fn, out=self.lower_fn)
+        if self.torque_rows:
+            np.negative(J_legs.transpose(0, 2, 1), out=self.torque_view)
             self.tau_up[...] = tau_max
             np.negative(self.tau_up, out=self.tau_lo)
-            self.problem.C_revision += 1
+        # Everything may have changed: forget the fast build's keys, upload everything.
+        self.key_weights = self.key_p = self.key_W = self.key_J = None
+        self.key_tau = self.key_bounds = None
+        self.key_rows = ()
+        self.problem.C_revision += 1
+        self.problem.H_revision += 1
+        self.problem.bounds_revision += 1
 
     def safe_default(self, normals: np.ndarray, b: np.ndarray, s_diag, S) -> np.ndarray:
         """Forces along the normals that best balance ``b``, clipped to the normal bounds, (c, 3).
@@ -390,6 +504,7 @@ class GrfQp:
         self.n_best_effort = 0
         self.n_fallback = 0
         self.last_message = ""
+        self._reference_build = False  # tests: build every matrix from scratch, upload all
 
     def reset(self) -> None:
         """Forget warm starts, last good solutions and counters."""
@@ -463,7 +578,10 @@ class GrfQp:
         sol: QpSolution | None = None
         message = ""
         try:
-            ws.build(p, normals, b, mu, f_min, f_max, s_diag, S, W, alpha, J, tau)
+            if self._reference_build:
+                ws.build_reference(p, normals, b, mu, f_min, f_max, s_diag, S, W, alpha, J, tau)
+            else:
+                ws.build(p, normals, b, mu, f_min, f_max, s_diag, S, W, alpha, J, tau)
             sol = self.solver.solve(ws.problem, ws.last_solution if warm else None)
         except Exception as exc:  # noqa: BLE001 - the control loop must never see an exception
             message = f"{type(exc).__name__}: {exc}"
@@ -487,18 +605,21 @@ class GrfQp:
             self.n_fallback += 1
             self.last_message = message
         forces = x.reshape(ws.c, 3)
-        wrench = ws.A @ x
+        wrench = ws.A.dot(x)
         residual = wrench - b
         if s_diag is not None:
-            r2 = (residual * s_diag).dot(residual)
+            r2 = np.dot(residual * s_diag, residual)
         else:
             r2 = residual @ S @ residual
-        b2 = ws.b_norm2
         r_norm = r2**0.5
         if status is GrfStatus.OPTIMAL:
-            if r_norm > self.wrench_rtol * b2**0.5 + self.wrench_atol:
-                status = GrfStatus.BEST_EFFORT
-                self.n_best_effort += 1
+            # |b|_S is needed only when the residual exceeds the absolute allowance.
+            rtol, atol = self.wrench_rtol, self.wrench_atol
+            if not (rtol >= 0.0 and r_norm <= atol):
+                b2 = np.dot(b * s_diag, b) if s_diag is not None else b @ S @ b
+                if r_norm > rtol * b2**0.5 + atol:
+                    status = GrfStatus.BEST_EFFORT
+                    self.n_best_effort += 1
             if key is not None:
                 self._last_good[key] = forces
         iters = sol.iterations if sol is not None else 0

@@ -51,7 +51,11 @@ class QpProblem:
         lower: (m,) lower bounds (``-inf`` for none).
         upper: (m,) upper bounds (``+inf`` for none).
         C_revision: incremented by whoever rewrites ``C`` in place, so that a persistent solver
-            workspace knows when to upload it again (``H``, ``g`` and the bounds always are).
+            workspace knows when to upload it again (``g`` always is).
+        H_revision: None (default: ``H`` is uploaded on every solve) or a counter that whoever
+            rewrites ``H`` in place increments; a persistent workspace then uploads ``H`` (and
+            refactors it) only when the counter has changed.
+        bounds_revision: the same for ``lower`` and ``upper`` together.
     """
 
     H: np.ndarray
@@ -60,6 +64,8 @@ class QpProblem:
     lower: np.ndarray
     upper: np.ndarray
     C_revision: int = 0
+    H_revision: int | None = None
+    bounds_revision: int | None = None
 
     def check(self) -> None:
         """Raise ValueError naming the array whose shape or values are invalid."""
@@ -165,7 +171,12 @@ class DaqpSolver(QpSolver):
         return sense
 
     def _solve_model(self, problem: QpProblem, warm: bool) -> QpSolution:
-        """Solve on a persistent ``daqp.Model`` kept for this problem object."""
+        """Solve on a persistent ``daqp.Model`` kept for this problem object.
+
+        Only what changed since the last solve is uploaded: ``g`` always, ``H`` and the bounds
+        when their revision counters (if the problem keeps them) changed, ``C`` with everything.
+        Uploading ``H`` makes DAQP refactor it, the dearest part of an update.
+        """
         key = id(problem)
         entry = self._models.get(key)
         t0 = time.perf_counter_ns()
@@ -181,18 +192,28 @@ class DaqpSolver(QpSolver):
                     self._models.pop(key, None)
                     status = _DAQP_EXITFLAGS.get(int(flag), f"setup exitflag {flag}")
                     return QpSolution(False, None, None, f"setup: {status}", self.name)
-                self._models[key] = (model, problem, problem.C_revision)
             else:
-                model, _, revision = entry
-                if revision != problem.C_revision:
+                model, _, c_rev, h_rev, b_rev = entry
+                if c_rev != problem.C_revision:
                     model.update(
                         H=problem.H, f=problem.g, A=problem.C, bupper=problem.upper,
                         blower=problem.lower,
                     )  # fmt: skip
-                    self._models[key] = (model, problem, problem.C_revision)
                 else:
-                    model.update(H=problem.H, f=problem.g, bupper=problem.upper,
-                                 blower=problem.lower)  # fmt: skip
+                    new_h = h_rev is None or h_rev != problem.H_revision
+                    new_b = b_rev is None or b_rev != problem.bounds_revision
+                    if new_h and new_b:
+                        model.update(H=problem.H, f=problem.g, bupper=problem.upper,
+                                     blower=problem.lower)  # fmt: skip
+                    elif new_h:
+                        model.update(H=problem.H, f=problem.g)
+                    elif new_b:
+                        model.update(f=problem.g, bupper=problem.upper, blower=problem.lower)
+                    else:
+                        model.update(f=problem.g)
+            self._models[key] = (
+                model, problem, problem.C_revision, problem.H_revision, problem.bounds_revision
+            )  # fmt: skip
             x, _, exitflag, info = model.solve()
         except Exception as exc:  # noqa: BLE001 - solver exceptions must not leak
             self._models.pop(key, None)
