@@ -52,6 +52,13 @@ def _wrenches(k: int) -> np.ndarray:
     return b
 
 
+def _com_drift(k: int) -> np.ndarray:
+    """(k, 3) CoM positions, m, swaying by a few cm at walking frequencies (1 ms apart)."""
+    t = np.arange(k) * 1e-3
+    return np.column_stack([0.03 * np.sin(2 * np.pi * 0.5 * t), 0.02 * np.sin(2 * np.pi * 0.7 * t),
+                            0.01 * np.cos(2 * np.pi * 1.0 * t)])  # fmt: skip
+
+
 def time_call(fn: Callable[[int], object], repeats: int, warmup: int = 200) -> dict[str, float]:
     """Median and 99th percentile of ``fn(k)``, microseconds, over ``repeats`` calls."""
     for k in range(warmup):
@@ -100,6 +107,18 @@ def qp_bench_rows(repeats: int = 2000) -> list[dict]:
             suffix = " + 12 torque rows" if torque else ""
             name = f"GrfQp step daqp warm={mode}" + suffix
             rows.append({"name": name, **time_call(step, repeats, warm)})
+    # The rows above keep the feet still, so H is built and factorised once; in a gait the CoM
+    # moves every cycle and H must be rebuilt and refactorised every cycle, which these show.
+    p_moving = GROOVE_P[None] - _com_drift(repeats + warm)[:, None]
+    for torque in (False, True):
+        qp = GrfQp(solver=DaqpSolver(warm_start_mode="model"))
+        kw = {"J_legs": GROOVE_J, "tau_max": TAU_MAX_NM} if torque else {}
+
+        def step_moving(k, qp=qp, kw=kw):
+            return qp.solve(p_moving[k], n, b[k], 0.5, 10.0, 8500.0, **kw)
+
+        name = "GrfQp step daqp moving CoM" + (" + 12 torque rows" if torque else "")
+        rows.append({"name": name, **time_call(step_moving, repeats, warm)})
     return rows
 
 
@@ -125,3 +144,124 @@ def format_table(rows: list[dict]) -> str:
 
 
 __all__ = ["PAPER_QP_MS", "PAPER_QP_TORQUE_ROWS_MS", "format_table", "qp_bench_rows", "time_call"]
+
+
+def planner_bench_rows(repeats: int = 1000) -> list[dict]:
+    """Time ``StaticWalkPlanner.update`` in each phase and the analytic leg kinematics.
+
+    The planner walks the 50 deg groove from the nominal stance of :class:`GaitConfig` with the
+    controller's CoM-in-base callable (Pinocchio ``centerOfMass``, as the walk task builds it).
+    For each phase (stand, move-CoM, unload, swing, search, load) the planner is run open loop
+    (1 ms cycles) into the middle of the phase, then ``update`` is timed at 1 ms steps over a
+    window that stays inside the phase, fed with its own references as the estimate. The
+    search phase uses a true wall 1 cm below the believed one (no contact is reported).
+
+    Args:
+        repeats: timed calls per row (after a warm-up of min(200, repeats) calls).
+
+    Returns:
+        Rows ``{name, median_us, p99_us, n}``.
+    """
+    import pinocchio as pin
+
+    from steepwalk.experiments.config import GaitConfig
+    from steepwalk.planning.gait import State
+    from steepwalk.planning.static_walk import StaticWalkPlanner
+    from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+    from steepwalk.robot.legs import LEG_INDEX
+    from steepwalk.robot.model import HyqModel
+    from steepwalk.terrain import TerrainGeometry
+
+    hyq = HyqModel()
+    kin = LegKinematics(hyq.model)
+    q_full = hyq.neutral()
+    data = hyq.model.createData()
+
+    def com_in_base(q_joints: np.ndarray) -> np.ndarray:
+        q_full[7:] = q_joints
+        return pin.centerOfMass(hyq.model, data, q_full, False).copy()
+
+    gait = GaitConfig()
+    terrain = TerrainGeometry.from_degrees("groove", 50.0)
+    stance = nominal_stance(
+        kin,
+        terrain,
+        foot_x_offset_m=gait.foot_x_offset_m,
+        stance_width_m=gait.stance_width_m,
+        height_m=gait.height_m,
+        foot_penetration_m=0.002,
+        com_in_base=com_in_base,
+    )
+    warm = min(200, repeats)
+    dt = 1e-3
+    window = 50  # cycles of the timing window (kept inside the phase)
+
+    def planner():
+        pl = StaticWalkPlanner(
+            gait,
+            terrain,
+            kin,
+            com_in_base=com_in_base,
+            f_max_nominal_n=10 * hyq.mass_kg * 9.81,
+            penetration_m=0.002,
+        )
+        st = stance
+        pl.reset(0.0, st.p_base_in_world, st.R_base_to_world, st.com_in_world, st.p_feet_in_world)
+        return pl
+
+    def feed(pl, t, contact):
+        r = pl.ref
+        return pl.update(
+            t, r.p_base_in_world, r.R_base_to_world_des, r.com_in_world,
+            r.p_feet_des_in_world, contact,
+        )  # fmt: skip
+
+    def time_phase(pl, t0: float) -> dict[str, float]:
+        no_contact = np.zeros(4, dtype=bool)
+        return time_call(lambda k: feed(pl, t0 + (k % window) * dt, no_contact), repeats, warm)
+
+    rows = []
+    pl = planner()
+    rows.append({"name": "planner update: stand", **time_phase(pl, 0.0)})
+    # One walk per phase of the first step (RH): run into the phase's middle, then time.
+    durations = {
+        State.MOVE_COM: gait.t_move_com_s,
+        State.UNLOAD: gait.t_load_s,
+        State.SWING: gait.t_swing_s,
+        State.LOAD: gait.t_load_s,
+    }
+    lower = 0.01  # the searching foot's true wall is this much below the believed one
+    for phase in (State.MOVE_COM, State.UNLOAD, State.SWING, State.SEARCH, State.LOAD):
+        pl = planner()
+        pl.start(0.0)
+        i = LEG_INDEX[pl.machine.swing_leg]
+        k = 0
+        while True:
+            t = k * dt
+            s = pl.machine.state
+            tau = t - pl.machine.phase_start_s
+            if s is phase and (phase is State.SEARCH or tau >= 0.5 * durations[phase]):
+                break
+            contact = np.zeros(4, dtype=bool)
+            p = pl.ref.p_feet_des_in_world[i]
+            threshold = pl.foot_radius_m - pl.penetration_m + 1e-4
+            contact[i] = terrain.signed_distance(p) + lower <= threshold
+            feed(pl, t, contact)
+            k += 1
+        name = f"planner update: {phase.name.lower().replace('_', '-')}"
+        rows.append({"name": name, **time_phase(pl, t)})
+        assert pl.machine.state is phase, (phase, pl.machine.state)
+    # The leg kinematics alone, at the stance of the swing phase.
+    q = pl.ref.q_joints_des.copy()
+    p_b = kin.forward(q)
+    v_b = np.full((4, 3), 0.01)
+    calls = {
+        "LegKinematics.inverse": lambda k: kin.inverse(p_b),
+        "LegKinematics.joint_velocities": lambda k: kin.joint_velocities(q, v_b, 1e-3),
+        "LegKinematics.forward": lambda k: kin.forward(q),
+        "LegKinematics.foot_jacobians": lambda k: kin.foot_jacobians(q),
+        "com_in_base (pinocchio centerOfMass)": lambda k: com_in_base(q),
+    }
+    for name, fn in calls.items():
+        rows.append({"name": name, **time_call(fn, repeats, warm)})
+    return rows
