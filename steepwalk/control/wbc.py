@@ -42,7 +42,6 @@ class WholeBodyController(Controller):
             of eq. 7), rotated into the world every cycle.
         torque_limit_nm: (12,) actuator limits (saturation and optional QP rows), or None.
         vertical_normals: tell the QP every normal is vertical (baseline 2, "theta = 0").
-        leg_gravity: add the legs' gravity torques to eq. (11).
     """
 
     name = "wbc"
@@ -54,7 +53,6 @@ class WholeBodyController(Controller):
         I_com_in_base: np.ndarray,
         torque_limit_nm: np.ndarray | None,
         vertical_normals: bool = False,
-        leg_gravity: bool = True,
     ) -> None:
         super().__init__(torque_limit_nm)
         self.cfg = cfg
@@ -67,7 +65,7 @@ class WholeBodyController(Controller):
         self.I_com_in_base = np.asarray(I_com_in_base, dtype=float)
         self.decimation = max(1, int(round(1000.0 / cfg.rate_hz)))
         self.vertical_normals = vertical_normals
-        self.leg_gravity = leg_gravity
+        self.leg_gravity = cfg.leg_gravity
         self.tau_max = None
         if cfg.torque_limit_rows and torque_limit_nm is not None:
             self.tau_max = np.asarray(torque_limit_nm, dtype=float).reshape(N_LEGS, 3)
@@ -76,6 +74,9 @@ class WholeBodyController(Controller):
         self._kp = np.empty(3 * N_LEGS)
         self._kd = np.empty(3 * N_LEGS)
         self.last_result = None
+        # Eq. (10) with mu puts the pyramid's faces on the cone; its edges then allow sqrt(2) mu.
+        # Inscribed (edges on the cone): every force the QP may choose has |f_t| <= mu f_n.
+        self.mu_pyramid = cfg.mu / np.sqrt(2.0) if cfg.friction_pyramid == "inscribed" else cfg.mu
 
     def _regulariser(self, J_legs: np.ndarray, normals: np.ndarray) -> np.ndarray | None:
         kind = self.cfg.regulariser
@@ -115,7 +116,7 @@ class WholeBodyController(Controller):
                 p_rel,
                 normals,
                 wrench,
-                self.cfg.mu,
+                self.mu_pyramid,
                 self.cfg.f_min_n,
                 f_max,
                 W=self._regulariser(J, normals),

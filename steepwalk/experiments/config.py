@@ -179,6 +179,12 @@ class ControllerConfig:
         kp_pd_gravity_nm_rad, kd_pd_gravity_nms_rad: gains of baseline 3 (K = 150, D = 3).
         contact_threshold_n: normal force (estimated from joint torques) above which a foot is
             taken to be in contact, N.
+        friction_pyramid: ``inscribed`` (default) puts the pyramid's edges on the cone of
+            ``mu`` (faces at ``mu / sqrt 2``), so every allowed force has ``|f_t| <= mu f_n``;
+            ``circumscribed`` uses eq. (10) with ``mu`` itself, whose faces touch the cone and
+            whose edges allow ``sqrt(2) mu`` (see docs/results.md for what that does).
+        leg_gravity: add the legs' own gravity torques to eq. (11) (exact quasi-statics);
+            off is the paper's eq. (11) verbatim.
     """
 
     kind: str = "wbc"
@@ -209,9 +215,12 @@ class ControllerConfig:
     kp_pd_gravity_nm_rad: float = 150.0
     kd_pd_gravity_nms_rad: float = 3.0
     contact_threshold_n: float = 30.0
+    friction_pyramid: str = "inscribed"
+    leg_gravity: bool = True
 
     def __post_init__(self) -> None:
         p = "controller."
+        _check_choice(p + "friction_pyramid", self.friction_pyramid, ("inscribed", "circumscribed"))
         _check_choice(p + "kind", self.kind, ("wbc", "joint_pd", "wbc_flat", "pd_gravity"))
         _check_range(p + "mu", self.mu, 0.0, None, lo_open=True)
         _check_range(p + "rate_hz", self.rate_hz, 10.0, 1000.0)

@@ -1,0 +1,115 @@
+"""Closed-loop runs in MuJoCo, CI-sized: the whole stack, sensors to torques."""
+
+import json
+
+import numpy as np
+import pytest
+
+from steepwalk.experiments.config import load_scenario
+from steepwalk.experiments.run_log import load_log
+from steepwalk.experiments.runner import run_scenario
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def stand_run(tmp_path_factory):
+    """stand50, CI-sized: 1 s of standing, then the first CoM shift (into RH's triangle)."""
+    out = tmp_path_factory.mktemp("stand50")
+    s = load_scenario("stand50", ["task.stand_s=1"])
+    summary = run_scenario(s, out_dir=out, duration_s=6.0, progress=False)
+    return summary, out
+
+
+def test_stand_and_shift_holds_in_the_50deg_groove(stand_run):
+    """Standing and shifting the CoM in the groove: no fall, no slip over 5 mm, CoM tracked."""
+    summary, _ = stand_run
+    assert summary["outcome"] in ("timeout", "completed"), summary["outcome_reason"]
+    assert summary["max_stance_slip_m"] < 0.005
+    assert summary["com_tracking_rms_m"] < 0.01
+    assert summary["torque_saturation_fraction"] == 0.0
+    assert summary["qp_counts"]["fallback"] == 0
+
+
+def test_measured_forces_stay_inside_the_controllers_cone(stand_run):
+    """Every loaded stance foot's measured |f_t|/f_n stays at most 0.55 (controller mu 0.5)."""
+    summary, _ = stand_run
+    assert 0.0 < summary["max_tangential_ratio"] <= 0.55
+
+
+def test_the_qp_forces_balance_the_measured_weight(stand_run):
+    """The measured contact forces carry the robot's weight, as the QP's forces do."""
+    summary, out = stand_run
+    log, units = load_log(out / "log.npz")
+    weight = summary["mass_kg"] * 9.81
+    late = log["time_s"] > 0.5
+    np.testing.assert_allclose(log["f_meas_in_world"][late].sum(axis=1)[:, 2], weight, rtol=0.03)
+    np.testing.assert_allclose(log["f_des_in_world"][late].sum(axis=1)[:, 2], weight, rtol=0.03)
+    assert units["f_meas_in_world"].startswith("N")
+
+
+def test_outputs_are_written(stand_run):
+    """summary.json holds the contract fields; plots and the log exist."""
+    _, out = stand_run
+    summary = json.loads((out / "summary.json").read_text())
+    for key in (
+        "scenario",
+        "controller",
+        "outcome",
+        "distance_m",
+        "sim_time_s",
+        "wall_time_s",
+        "realtime_factor",
+        "max_stance_slip_m",
+        "max_base_tilt_deg",
+        "feedback_ratio",
+        "max_tangential_ratio",
+        "torque_saturation_fraction",
+        "qp_solve_us",
+        "wbc_cycle_us",
+        "steps_completed",
+    ):
+        assert key in summary
+    assert set(summary["qp_solve_us"]) == {"median", "p99"}
+    for png in ("com_tracking.png", "friction_cones.png", "lf_contact_force.png"):
+        assert (out / png).stat().st_size > 1000
+
+
+def test_an_interrupted_run_still_leaves_summary_and_log(tmp_path, monkeypatch):
+    """Ctrl-C in the middle of the loop: summary.json and log.npz of what ran are written."""
+    from steepwalk.sim import mujoco_backend
+
+    real_step = mujoco_backend.MujocoBackend.step
+    calls = {"n": 0}
+
+    def step(self, tau):
+        calls["n"] += 1
+        if calls["n"] == 300:
+            raise KeyboardInterrupt
+        real_step(self, tau)
+
+    monkeypatch.setattr(mujoco_backend.MujocoBackend, "step", step)
+    s = load_scenario("stand50")
+    summary = run_scenario(s, out_dir=tmp_path, duration_s=5.0, progress=False, plots=False)
+    assert summary["outcome"] == "timeout"
+    assert "interrupted" in summary["outcome_reason"]
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert on_disk["sim_time_s"] == pytest.approx(0.3, abs=0.002)
+    log, _ = load_log(tmp_path / "log.npz")
+    assert len(log["time_s"]) == 30
+
+
+def test_a_crash_in_the_loop_is_an_error_outcome(tmp_path, monkeypatch):
+    """An exception in the controller ends the run with outcome error and its traceback."""
+    from steepwalk.control.wbc import WholeBodyController
+
+    def boom(self, est, ref):
+        raise RuntimeError("injected failure")
+
+    monkeypatch.setattr(WholeBodyController, "compute", boom)
+    summary = run_scenario(
+        load_scenario("stand50"), out_dir=tmp_path, duration_s=0.1, progress=False, plots=False
+    )
+    assert summary["outcome"] == "error"
+    assert "injected failure" in summary["outcome_reason"]
+    assert (tmp_path / "summary.json").exists()
