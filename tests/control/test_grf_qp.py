@@ -280,3 +280,91 @@ def test_controller_never_raises_on_nan_wrench():
     res = qp.solve(P_GROOVE, N_GROOVE, np.full(6, np.nan), 0.5, 10, 8500)
     assert res.status == "fallback" and qp.n_fallback == 1
     assert np.all(np.isfinite(res.forces))
+
+
+def _sequence(rng, c, k_steps, torque):
+    """A control-loop-like sequence of inputs that sometimes keeps, sometimes changes each one."""
+    p, n = random_stance(rng, c)
+    J = rng.normal(0, 0.3, (c, 3, 3))
+    mu, fmax, tau = 0.6, 800.0, 120.0
+    for k in range(k_steps):
+        if k % 3 == 0:
+            p = p + rng.normal(0, 0.002, (c, 3))  # CoM moves
+        if k % 7 == 0:
+            n = random_stance(rng, c)[1]  # believed normals change
+        if k % 5 == 0:
+            mu = rng.uniform(0.3, 1.0, c) if k % 2 else 0.6
+            fmax = rng.uniform(300, 900, c) if k % 2 else 800.0
+        if k % 4 == 0:
+            J = J + rng.normal(0, 0.01, (c, 3, 3))
+            tau = rng.uniform(60, 150, (c, 3)) if k % 8 else 120.0
+        b = np.concatenate([rng.normal(0, 60, 3) + [0, 0, 700], rng.normal(0, 20, 3)])
+        kw = {"J_legs": J, "tau_max": tau} if torque else {}
+        yield p, n, b, mu, 10.0, fmax, kw
+
+
+@pytest.mark.parametrize("c", [1, 2, 4])
+@pytest.mark.parametrize("torque", [False, True])
+@pytest.mark.parametrize("weights", ["default", "full_S", "W"])
+def test_fast_build_matches_reference(c, torque, weights):
+    """The incremental fast build gives the reference build's QP data and forces (1e-9)."""
+    rng = np.random.default_rng(10 * c + torque)
+    S = None
+    if weights == "full_S":
+        M = rng.normal(size=(6, 6))
+        S = M @ M.T + 6 * np.eye(6)
+    fast, ref = GrfQp(S=S), GrfQp(S=S)
+    ref._reference_build = True
+    for p, n, b, mu, fmin, fmax, kw in _sequence(rng, c, 60, torque):
+        W = None
+        if weights == "W":
+            Q = rng.normal(size=(3 * c, 3 * c))
+            W = np.eye(3 * c) + 0.1 * (Q @ Q.T) if rng.random() < 0.5 else np.eye(3 * c)
+        a = fast.solve(p, n, b, mu, fmin, fmax, W=W, **kw)
+        r = ref.solve(p, n, b, mu, fmin, fmax, W=W, **kw)
+        wa, wr = fast.workspace(c, torque), ref.workspace(c, torque)
+        scale = np.abs(wr.H).max()
+        np.testing.assert_allclose(wa.H, wr.H, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(wa.g, wr.g, rtol=0, atol=1e-12 * np.abs(wr.g).max())
+        np.testing.assert_array_equal(wa.C, wr.C)
+        np.testing.assert_array_equal(wa.lower, wr.lower)
+        np.testing.assert_array_equal(wa.upper, wr.upper)
+        f_scale = max(np.abs(r.forces).max(), 1.0)
+        np.testing.assert_allclose(a.forces, r.forces, rtol=0, atol=1e-9 * f_scale)
+        np.testing.assert_allclose(a.wrench, r.wrench, rtol=0, atol=1e-9 * f_scale)
+        assert a.status == r.status
+        assert a.residual_norm_s == pytest.approx(r.residual_norm_s, rel=1e-6, abs=1e-9)
+    assert fast.n_fallback == ref.n_fallback == 0
+
+
+def test_fast_build_uploads_only_what_changed():
+    """Still feet keep H (no refactorisation); moving feet, new bounds or normals bump revisions."""
+    qp = GrfQp()
+    qp.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
+    prob = qp.workspace(4, False).problem
+    revs = (prob.H_revision, prob.bounds_revision, prob.C_revision)
+    for k in range(5):
+        qp.solve(P_GROOVE.copy(), N_GROOVE.copy(), B_GRAVITY + k, 0.5, 10.0, 8500.0)
+    assert (prob.H_revision, prob.bounds_revision, prob.C_revision) == revs
+    qp.solve(P_GROOVE + 1e-3, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
+    assert prob.H_revision == revs[0] + 1
+    qp.solve(P_GROOVE + 1e-3, N_GROOVE, B_GRAVITY, 0.5, 10.0, np.full(4, 900.0))
+    assert prob.bounds_revision == revs[1] + 1
+    qp.solve(P_GROOVE + 1e-3, N_GROOVE[[2, 3, 0, 1]], B_GRAVITY, 0.5, 10.0, np.full(4, 900.0))
+    assert prob.C_revision == revs[2] + 1
+    s = solve_grf(P_GROOVE + 1e-3, N_GROOVE[[2, 3, 0, 1]], B_GRAVITY, 0.5, 10.0, 900.0)
+    res = qp.solve(P_GROOVE + 1e-3, N_GROOVE[[2, 3, 0, 1]], B_GRAVITY, 0.5, 10.0, 900.0)
+    np.testing.assert_allclose(res.forces, s.forces, rtol=0, atol=1e-9 * np.abs(s.forces).max())
+
+
+def test_stateless_weights_change_between_calls():
+    """solve_grf with alternating S and alpha rebuilds its cached maps (matches fresh solves)."""
+    S2 = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    ref = GrfQp(S=S2, alpha=0.1)
+    ref._reference_build = True
+    expect = ref.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0).forces
+    for _ in range(2):
+        a = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
+        b = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0, S=S2, alpha=0.1)
+        np.testing.assert_allclose(b.forces, expect, rtol=0, atol=1e-9 * np.abs(expect).max())
+        assert np.abs(a.forces - b.forces).max() > 1e-3

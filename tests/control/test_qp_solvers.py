@@ -121,3 +121,39 @@ def test_make_solver_names():
         make_solver("osqp")
     with pytest.raises(ValueError, match="warm_start_mode"):
         DaqpSolver(warm_start_mode="hot")
+
+
+def test_model_mode_uploads_H_and_bounds_by_revision():
+    """With H/bounds revisions, the persistent workspace re-uploads them exactly when bumped."""
+    p = random_problem(9)
+    p.H_revision, p.bounds_revision = 0, 0
+    solver = DaqpSolver(warm_start_mode="model")
+    sol = solver.solve(p, warm_start=solver.solve(p))
+    rng = np.random.default_rng(1)
+    for k in range(6):
+        if k % 2 == 0:
+            M = rng.standard_normal((12, 12))
+            p.H[:] = M @ M.T + np.eye(12)
+            p.H_revision += 1
+        else:
+            p.upper[:] = rng.uniform(0.1, 1.0, 20)
+            p.upper[1::3] = np.inf
+            p.bounds_revision += 1
+        p.g[:] = 5 * rng.standard_normal(12)
+        sol = solver.solve(p, warm_start=sol)
+        cold = QuadprogSolver().solve(p)
+        assert sol.found
+        np.testing.assert_allclose(sol.x, cold.x, rtol=1e-6, atol=1e-9)
+
+
+def test_model_mode_without_revisions_uploads_everything():
+    """The default revisions (None) upload H and the bounds on every solve, as before."""
+    p = random_problem(11)
+    assert p.H_revision is None and p.bounds_revision is None
+    solver = DaqpSolver(warm_start_mode="model")
+    sol = solver.solve(p, warm_start=solver.solve(p))
+    p.H[:] = p.H + 3 * np.eye(12)
+    p.lower[:] = p.lower * 0.5
+    sol = solver.solve(p, warm_start=sol)
+    cold = QuadprogSolver().solve(p)
+    np.testing.assert_allclose(sol.x, cold.x, rtol=1e-6, atol=1e-9)
