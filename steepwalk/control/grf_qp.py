@@ -384,23 +384,25 @@ def _per_contact(name: str, value: Any, c: int, *, positive: bool, allow_inf: bo
 def _check_common(
     p_feet_rel_com: Any, normals: Any, wrench_des: Any
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # The finiteness and unit-norm checks run on Python lists: for a handful of contacts that
+    # is several times cheaper than a chain of tiny NumPy reductions.
     p = np.ascontiguousarray(p_feet_rel_com, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or p.shape[0] < 1:
         raise ValueError(f"p_feet_rel_com must have shape (c, 3) with c >= 1, got {p.shape}")
     c = p.shape[0]
-    if not math.isfinite(p.sum()):
+    if not math.isfinite(sum(p.ravel().tolist())):
         raise ValueError("p_feet_rel_com must be finite (m, world frame, foot minus CoM)")
     n = np.ascontiguousarray(normals, dtype=float)
     if n.shape != (c, 3):
         raise ValueError(f"normals must have shape ({c}, 3) like p_feet_rel_com, got {n.shape}")
-    sq = (n * n).sum(axis=1)
-    sq -= 1.0
-    if not np.abs(sq).max() <= 2 * NORMAL_TOL:  # |n|^2 - 1 ~ 2 (|n| - 1)
-        raise ValueError(
-            f"normals must be unit vectors (|n| = 1 within 1e-6), got norms {np.sqrt(sq + 1.0)}"
-        )
+    for x, y, z in n.tolist():
+        if not abs(x * x + y * y + z * z - 1.0) <= 2 * NORMAL_TOL:  # |n|^2 - 1 ~ 2 (|n| - 1)
+            raise ValueError(
+                "normals must be unit vectors (|n| = 1 within 1e-6), got norms "
+                f"{np.sqrt((n * n).sum(axis=1))}"
+            )
     b = np.ascontiguousarray(wrench_des, dtype=float)
-    if b.shape != (6,) or not math.isfinite(b.sum()):
+    if b.shape != (6,) or not math.isfinite(sum(b.tolist())):
         raise ValueError(f"wrench_des must be a finite (6,) vector (force N, moment Nm), got {b}")
     return p, n, b
 
@@ -704,7 +706,7 @@ def solve_grf(
         raise ValueError(f"f_min must not exceed f_max for any contact: {fmin_a} > {fmax_a}")
     s_diag, S_full = _check_S(S)
     W_a = _check_W(W, c)
-    if not (np.isfinite(alpha) and alpha > 0):
+    if not (math.isfinite(alpha) if type(alpha) is float else np.isfinite(alpha)) or alpha <= 0:
         raise ValueError(
             f"alpha must be a finite number > 0 (H must be positive definite), got {alpha}"
         )
