@@ -34,8 +34,10 @@ points at it, fully stretched or folded) and flagged in :attr:`IkResult.reachabl
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -88,6 +90,212 @@ def _r2(angle: np.ndarray, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np
     """Rotate the 2-D vectors ``(x, y)`` counter-clockwise by ``angle`` (all (4,) arrays)."""
     c, s = np.cos(angle), np.sin(angle)
     return c * x - s * y, s * x + c * y
+
+
+class _LegConst(NamedTuple):
+    """One leg's geometry as Python floats (unpacked at the top of the scalar fast paths)."""
+
+    hx: float
+    hy: float
+    hz: float
+    ax: float
+    ay: float
+    az: float
+    bx: float
+    by: float
+    bz: float
+    cx: float
+    cy: float
+    cz: float
+    d1a: float
+    d1b: float
+    d1c: float
+    y0: float
+    l2b: float
+    L2u: float
+    L2w: float
+    L3u: float
+    L3w: float
+    len2: float
+    len3: float
+    dphi: float  # phi3 - phi2
+    z0s: float
+    knee: float
+    rmin: float
+    rmax: float
+    lo0: float  # joint limits with the 1e-9 rad slack
+    lo1: float
+    lo2: float
+    hi0: float
+    hi1: float
+    hi2: float
+
+
+_TWO_PI = 2.0 * math.pi
+
+
+def _ik_branch(k: _LegConst, px: float, py: float, pz: float, z0s: float) -> tuple:
+    """Scalar IK of one leg on one side of ``c``: ``(q0, q1, q2, reachable)``, as ``_solve``."""
+    rx, ry, rz = px - k.hx, py - k.hy, pz - k.hz
+    r_a = rx * k.ax + ry * k.ay + rz * k.az
+    r_b = rx * k.bx + ry * k.by + rz * k.bz
+    r_c = rx * k.cx + ry * k.cy + rz * k.cz
+    y0 = k.y0
+    z0_sq = r_b * r_b + r_c * r_c - y0 * y0
+    reachable = z0_sq >= 0.0
+    z0 = z0s * math.sqrt(z0_sq) if reachable else 0.0 * z0s
+    q0 = math.atan2(r_c, r_b) - math.atan2(z0, y0)
+    u = z0 - k.d1c
+    w = r_a - k.d1a
+    dist = math.hypot(u, w)
+    rmin, rmax = k.rmin, k.rmax
+    reachable = reachable and rmin - 1e-12 <= dist <= rmax + 1e-12
+    dist_c = min(max(dist, rmin), rmax)
+    len2, len3 = k.len2, k.len3
+    cos_rel = (dist_c * dist_c - len2 * len2 - len3 * len3) / (2.0 * len2 * len3)
+    rel = k.knee * math.acos(min(max(cos_rel, -1.0), 1.0))
+    q2 = rel - k.dphi
+    c2, s2 = math.cos(q2), math.sin(q2)
+    k_u = c2 * k.L3u - s2 * k.L3w
+    k_w = s2 * k.L3u + c2 * k.L3w
+    q1 = math.atan2(w, u) - math.atan2(k.L2w + k_w, k.L2u + k_u)
+    pi = math.pi
+    return (q0 + pi) % _TWO_PI - pi, (q1 + pi) % _TWO_PI - pi, (q2 + pi) % _TWO_PI - pi, reachable
+
+
+def _ik_leg(k: _LegConst, px: float, py: float, pz: float) -> tuple:
+    """Scalar IK of one leg, both branches as :meth:`LegKinematics.inverse`.
+
+    Returns:
+        ``(q0, q1, q2, reachable, within_limits)``.
+    """
+    q0, q1, q2, reach = _ik_branch(k, px, py, pz, k.z0s)
+    if k.lo0 <= q0 <= k.hi0 and k.lo1 <= q1 <= k.hi1 and k.lo2 <= q2 <= k.hi2:
+        return q0, q1, q2, reach, True
+    a0, a1, a2, reach_alt = _ik_branch(k, px, py, pz, -k.z0s)
+    if reach_alt and k.lo0 <= a0 <= k.hi0 and k.lo1 <= a1 <= k.hi1 and k.lo2 <= a2 <= k.hi2:
+        return a0, a1, a2, True, True
+    return q0, q1, q2, reach, False
+
+
+def _fk_leg(k: _LegConst, q0: float, q1: float, q2: float) -> tuple[float, float, float]:
+    """Scalar FK of one leg: the foot centre (x, y, z), base frame."""
+    c1, s1 = math.cos(q1), math.sin(q1)
+    c12, s12 = math.cos(q1 + q2), math.sin(q1 + q2)
+    cos0, sin0 = math.cos(q0), math.sin(q0)
+    A = k.d1a + (s1 * k.L2u + c1 * k.L2w) + (s12 * k.L3u + c12 * k.L3w)
+    C = k.d1c + (c1 * k.L2u - s1 * k.L2w) + (c12 * k.L3u - s12 * k.L3w)
+    B = cos0 * k.y0 - sin0 * C
+    C = sin0 * k.y0 + cos0 * C
+    return (
+        k.hx + A * k.ax + B * k.bx + C * k.cx,
+        k.hy + A * k.ay + B * k.by + C * k.cy,
+        k.hz + A * k.az + B * k.bz + C * k.cz,
+    )
+
+
+def _jac_leg(k: _LegConst, q0: float, q1: float, q2: float) -> tuple[float, ...]:
+    """Scalar foot Jacobian of one leg, row-major ``(J00, J01, ..., J22)``, m/rad.
+
+    In the leg frame ``(a, b, c)`` the cross products are closed form: with the foot at
+    ``A a + B b + C c`` from the hip, ``a x (p - h) = B c - C b``; with ``e = sin0 b - cos0 c``
+    (``b_rot x a``), ``b_rot x (p - p_HFE) = (k_u + t_u) a + (k_w + t_w) e`` and
+    ``b_rot x (p - p_KFE) = t_u a + t_w e``.
+    """
+    c1, s1 = math.cos(q1), math.sin(q1)
+    c12, s12 = math.cos(q1 + q2), math.sin(q1 + q2)
+    cos0, sin0 = math.cos(q0), math.sin(q0)
+    k_u, k_w = c1 * k.L2u - s1 * k.L2w, s1 * k.L2u + c1 * k.L2w
+    t_u, t_w = c12 * k.L3u - s12 * k.L3w, s12 * k.L3u + c12 * k.L3w
+    C0 = k.d1c + k_u + t_u
+    B = cos0 * k.y0 - sin0 * C0
+    C = sin0 * k.y0 + cos0 * C0
+    bx, by, bz, cx, cy, cz = k.bx, k.by, k.bz, k.cx, k.cy, k.cz
+    ex, ey, ez = sin0 * bx - cos0 * cx, sin0 * by - cos0 * cy, sin0 * bz - cos0 * cz
+    u1, w1 = k_u + t_u, k_w + t_w
+    ax, ay, az = k.ax, k.ay, k.az
+    return (
+        B * cx - C * bx,
+        u1 * ax + w1 * ex,
+        t_u * ax + t_w * ex,
+        B * cy - C * by,
+        u1 * ay + w1 * ey,
+        t_u * ay + t_w * ey,
+        B * cz - C * bz,
+        u1 * az + w1 * ez,
+        t_u * az + t_w * ez,
+    )
+
+
+def _damped_inverse(J: tuple[float, ...], lam2: float) -> tuple[float, ...]:
+    """``(J J^T + lam2 I)^-1`` of a 3x3 ``J`` (row-major), by the adjugate: 6 unique entries."""
+    j0, j1, j2, j3, j4, j5, j6, j7, j8 = J
+    m00 = j0 * j0 + j1 * j1 + j2 * j2 + lam2
+    m01 = j0 * j3 + j1 * j4 + j2 * j5
+    m02 = j0 * j6 + j1 * j7 + j2 * j8
+    m11 = j3 * j3 + j4 * j4 + j5 * j5 + lam2
+    m12 = j3 * j6 + j4 * j7 + j5 * j8
+    m22 = j6 * j6 + j7 * j7 + j8 * j8 + lam2
+    a00 = m11 * m22 - m12 * m12
+    a01 = m02 * m12 - m01 * m22
+    a02 = m01 * m12 - m02 * m11
+    inv = 1.0 / (m00 * a00 + m01 * a01 + m02 * a02)
+    return (
+        a00 * inv,
+        a01 * inv,
+        a02 * inv,
+        (m00 * m22 - m02 * m02) * inv,
+        (m01 * m02 - m00 * m12) * inv,
+        (m00 * m11 - m01 * m01) * inv,
+    )
+
+
+def _damped_rates(J: tuple[float, ...], M: tuple[float, ...], vx: float, vy: float, vz: float):
+    """``J^T M v`` for ``M`` from :func:`_damped_inverse`: the damped joint rates (3 floats)."""
+    m00, m01, m02, m11, m12, m22 = M
+    x0 = m00 * vx + m01 * vy + m02 * vz
+    x1 = m01 * vx + m11 * vy + m12 * vz
+    x2 = m02 * vx + m12 * vy + m22 * vz
+    return (
+        J[0] * x0 + J[3] * x1 + J[6] * x2,
+        J[1] * x0 + J[4] * x1 + J[7] * x2,
+        J[2] * x0 + J[5] * x1 + J[8] * x2,
+    )
+
+
+def _min_singular_value(J: tuple[float, ...]) -> float:
+    """Lowest singular value of a 3x3 ``J`` (row-major): closed-form eigenvalues of ``J^T J``.
+
+    The trigonometric solution of the characteristic cubic, refined by one Newton step on
+    ``det(J^T J - lambda I)`` (which restores full precision near repeated eigenvalues).
+    """
+    j0, j1, j2, j3, j4, j5, j6, j7, j8 = J
+    n00 = j0 * j0 + j3 * j3 + j6 * j6
+    n11 = j1 * j1 + j4 * j4 + j7 * j7
+    n22 = j2 * j2 + j5 * j5 + j8 * j8
+    n01 = j0 * j1 + j3 * j4 + j6 * j7
+    n02 = j0 * j2 + j3 * j5 + j6 * j8
+    n12 = j1 * j2 + j4 * j5 + j7 * j8
+    q = (n00 + n11 + n22) / 3.0
+    p1 = n01 * n01 + n02 * n02 + n12 * n12
+    d0, d1, d2 = n00 - q, n11 - q, n22 - q
+    p = math.sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1) / 6.0)
+    if p == 0.0:
+        return math.sqrt(max(q, 0.0))
+    det_b = (d0 * (d1 * d2 - n12 * n12) - n01 * (n01 * d2 - n12 * n02)
+             + n02 * (n01 * n12 - d1 * n02)) / (p * p * p)  # fmt: skip
+    r = min(max(0.5 * det_b, -1.0), 1.0)
+    lam = q + 2.0 * p * math.cos(math.acos(r) / 3.0 + _TWO_PI / 3.0)
+    # One Newton step on f(lam) = det(N - lam I); f' = -(sum of the principal 2x2 minors).
+    e0, e1, e2 = n00 - lam, n11 - lam, n22 - lam
+    m0, m1, m2 = e1 * e2 - n12 * n12, e0 * e2 - n02 * n02, e0 * e1 - n01 * n01
+    f = e0 * m0 - n01 * (n01 * e2 - n12 * n02) + n02 * (n01 * n12 - e1 * n02)
+    df = m0 + m1 + m2
+    if df != 0.0:
+        step = f / df
+        if abs(step) < 0.5 * abs(lam) + 1e-300:
+            lam += step
+    return math.sqrt(max(lam, 0.0))
 
 
 class LegKinematics:
@@ -157,6 +365,29 @@ class LegKinematics:
         self.knee_sign = np.where(kfe_mid >= 0.0, 1.0, -1.0)
         self._r_min = np.abs(self._len2 - self._len3)
         self._r_max = self._len2 + self._len3
+        # Per-leg constants as Python floats for the scalar fast paths (no NumPy per call).
+        self._k = tuple(
+            _LegConst(
+                *self.hip_in_base[i].tolist(),
+                *a[i].tolist(),
+                *b[i].tolist(),
+                *c[i].tolist(),
+                *(float(x[i]) for x in (self._d1_a, self._d1_b, self._d1_c, self._y0)),
+                float(self._l2_b[i]),
+                *self._L2[i].tolist(),
+                *self._L3[i].tolist(),
+                float(self._len2[i]),
+                float(self._len3[i]),
+                float(self._phi3[i] - self._phi2[i]),
+                float(self._z0_sign[i]),
+                float(self.knee_sign[i]),
+                float(self._r_min[i]),
+                float(self._r_max[i]),
+                *(self.q_lower_rad[3 * i : 3 * i + 3] - 1e-9).tolist(),
+                *(self.q_upper_rad[3 * i : 3 * i + 3] + 1e-9).tolist(),
+            )
+            for i in range(n)
+        )
 
     # -- forward kinematics ---------------------------------------------------------------------
     def _chain(self, q_joints: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -179,6 +410,7 @@ class LegKinematics:
         b_rot = cos0[:, None] * b + sin0[:, None] * c
         return p_foot, p_hfe, p_kfe, b_rot
 
+    # -- scalar fast paths (Python floats per leg; NumPy only to take inputs and give outputs) ---
     def forward(self, q_joints: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Foot-centre positions (4, 3), m, base frame, in :data:`LEGS` order.
 
@@ -186,17 +418,112 @@ class LegKinematics:
             q_joints: the 12 joint angles, rad.
             out: optional (4, 3) array to write into.
         """
-        p = self._chain(q_joints)[0]
+        q = np.asarray(q_joints, dtype=float).reshape(-1).tolist()
+        rows = [_fk_leg(k, *q[3 * i : 3 * i + 3]) for i, k in enumerate(self._k)]
         if out is None:
-            return p
-        out[:] = p
+            return np.array(rows)
+        out[:] = rows
         return out
 
-    def foot_jacobians(self, q_joints: np.ndarray) -> np.ndarray:
+    def foot_jacobians(self, q_joints: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Foot Jacobians (4, 3, 3): d p_foot_in_base / d (q_HAA, q_HFE, q_KFE) per leg.
 
         Columns are ``axis x (p_foot - p_joint)`` for each revolute joint (base frame), m/rad.
+
+        Args:
+            q_joints: the 12 joint angles, rad.
+            out: optional (4, 3, 3) array to write into.
         """
+        q = np.asarray(q_joints, dtype=float).reshape(-1).tolist()
+        flat = [_jac_leg(k, *q[3 * i : 3 * i + 3]) for i, k in enumerate(self._k)]
+        if out is None:
+            return np.array(flat).reshape(len(LEGS), 3, 3)
+        out.reshape(len(LEGS), 9)[:] = flat
+        return out
+
+    def joint_velocities(
+        self,
+        q_joints: np.ndarray,
+        v_feet_in_base: np.ndarray,
+        min_singular_value: float = 1e-6,
+        out: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Joint rates (12,), rad/s, that move the feet at ``v_feet_in_base`` (4, 3), m/s.
+
+        Uses a damped inverse near singularities (damping ``min_singular_value``, m):
+        ``qd = J^T (J J^T + lambda^2 I)^-1 v`` per leg, the 3x3 inverse by its adjugate.
+
+        Args:
+            q_joints: the 12 joint angles, rad.
+            v_feet_in_base: (4, 3) foot velocities relative to the base, base axes, m/s.
+            min_singular_value: the damping lambda, m.
+            out: optional (12,) array to write into.
+        """
+        q = np.asarray(q_joints, dtype=float).reshape(-1).tolist()
+        v = np.asarray(v_feet_in_base, dtype=float).reshape(-1).tolist()
+        lam2 = min_singular_value * min_singular_value
+        qd = []
+        for i, k in enumerate(self._k):
+            J = _jac_leg(k, *q[3 * i : 3 * i + 3])
+            qd.extend(_damped_rates(J, _damped_inverse(J, lam2), *v[3 * i : 3 * i + 3]))
+        if out is None:
+            return np.array(qd)
+        out[:] = qd
+        return out
+
+    def inverse(self, p_feet_in_base: np.ndarray, strict: bool = False) -> IkResult:
+        """Joint angles that put the four foot centres at ``p_feet_in_base`` (4, 3), m.
+
+        The branch is HyQ's (front KFE < 0, hind KFE > 0; the foot below the hip). Targets out of
+        reach are handled as the module docstring says: flagged in ``reachable`` and replaced by
+        the closest boundary configuration, or (``strict``) an exception.
+
+        Raises:
+            UnreachableFootTargetError: with ``strict=True``, if any target is out of reach.
+        """
+        p = np.asarray(p_feet_in_base, dtype=float).reshape(len(LEGS), 3)
+        flat = p.reshape(-1).tolist()
+        q, reach, within = [], [], []
+        for i, k in enumerate(self._k):
+            q0, q1, q2, ok, inside = _ik_leg(k, *flat[3 * i : 3 * i + 3])
+            q += (q0, q1, q2)
+            reach.append(ok)
+            within.append(inside)
+        if strict and not all(reach):
+            legs = tuple(leg for leg, ok in zip(LEGS, reach, strict=True) if not ok)
+            raise UnreachableFootTargetError(legs, p)
+        return IkResult(
+            q_joints_rad=np.array(q), reachable=np.array(reach), within_limits=np.array(within)
+        )
+
+    def leg_inverse(self, leg_index: int, x: float, y: float, z: float) -> tuple:
+        """IK of one leg for a foot target ``(x, y, z)`` in the base frame (Python floats).
+
+        The same solution as :meth:`inverse` for that leg, without any array.
+
+        Returns:
+            ``(q_HAA, q_HFE, q_KFE, reachable, within_limits)``.
+        """
+        return _ik_leg(self._k[leg_index], x, y, z)
+
+    def leg_forward(self, leg_index: int, q0: float, q1: float, q2: float) -> tuple:
+        """FK of one leg: the foot centre ``(x, y, z)``, m, base frame (Python floats)."""
+        return _fk_leg(self._k[leg_index], q0, q1, q2)
+
+    def leg_jacobian(self, leg_index: int, q0: float, q1: float, q2: float) -> tuple:
+        """Foot Jacobian of one leg as 9 floats, row-major (one leg of :meth:`foot_jacobians`)."""
+        return _jac_leg(self._k[leg_index], q0, q1, q2)
+
+    def leg_min_singular_value(self, leg_index: int, q0: float, q1: float, q2: float) -> float:
+        """Lowest singular value of one leg's foot Jacobian, m/rad (closed form, no SVD)."""
+        return _min_singular_value(_jac_leg(self._k[leg_index], q0, q1, q2))
+
+    def _reference_forward(self, q_joints: np.ndarray) -> np.ndarray:
+        """Vectorised NumPy FK (4, 3): the reference the scalar fast path is tested against."""
+        return self._chain(q_joints)[0]
+
+    def _reference_foot_jacobians(self, q_joints: np.ndarray) -> np.ndarray:
+        """Vectorised NumPy foot Jacobians (4, 3, 3): the reference of the fast path."""
         p, p_hfe, p_kfe, b_rot = self._chain(q_joints)
         J = np.empty((len(LEGS), 3, 3))
         J[:, :, 0] = np.cross(self.haa_axis, p - self.hip_in_base)
@@ -209,14 +536,11 @@ class LegKinematics:
         J = self.foot_jacobians(q_joints)
         return np.einsum("lij,lj->li", J, np.asarray(qd_joints, dtype=float).reshape(-1, 3))
 
-    def joint_velocities(
+    def _reference_joint_velocities(
         self, q_joints: np.ndarray, v_feet_in_base: np.ndarray, min_singular_value: float = 1e-6
     ) -> np.ndarray:
-        """Joint rates (12,), rad/s, that move the feet at ``v_feet_in_base`` (4, 3), m/s.
-
-        Uses a damped inverse near singularities (damping ``min_singular_value``, m).
-        """
-        J = self.foot_jacobians(q_joints)
+        """Vectorised NumPy damped joint rates (12,): the reference of the fast path."""
+        J = self._reference_foot_jacobians(q_joints)
         v = np.asarray(v_feet_in_base, dtype=float).reshape(-1, 3)
         lam2 = min_singular_value**2
         JJt = np.einsum("lij,lkj->lik", J, J) + lam2 * np.eye(3)
@@ -228,16 +552,8 @@ class LegKinematics:
         return np.linalg.svd(self.foot_jacobians(q_joints), compute_uv=False)[:, -1]
 
     # -- inverse kinematics ---------------------------------------------------------------------
-    def inverse(self, p_feet_in_base: np.ndarray, strict: bool = False) -> IkResult:
-        """Joint angles that put the four foot centres at ``p_feet_in_base`` (4, 3), m.
-
-        The branch is HyQ's (front KFE < 0, hind KFE > 0; the foot below the hip). Targets out of
-        reach are handled as the module docstring says: flagged in ``reachable`` and replaced by
-        the closest boundary configuration, or (``strict``) an exception.
-
-        Raises:
-            UnreachableFootTargetError: with ``strict=True``, if any target is out of reach.
-        """
+    def _reference_inverse(self, p_feet_in_base: np.ndarray, strict: bool = False) -> IkResult:
+        """Vectorised NumPy IK: the reference the scalar fast path is tested against."""
         p = np.asarray(p_feet_in_base, dtype=float).reshape(len(LEGS), 3)
         q, reachable = self._solve(p, self._z0_sign)
         within = self._within_limits(q)
