@@ -27,11 +27,14 @@ TORQUE_WEIGHT_EPS = 1e-9
 leg Jacobian is singular (a stretched knee): negligible next to ``J W_tau J^T`` ~ 1e-4..1e-2."""
 
 
-def _block_diag(blocks: np.ndarray) -> np.ndarray:
+def _block_diag(blocks: np.ndarray, eps: float = 0.0) -> np.ndarray:
+    """(3c, 3c) block-diagonal matrix of the (c, 3, 3) ``blocks``, plus ``eps`` on its diagonal."""
     c = blocks.shape[0]
     W = np.zeros((3 * c, 3 * c))
-    for i in range(c):
-        W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = blocks[i]
+    i = np.arange(c)
+    W.reshape(c, 3, c, 3)[i, :, i, :] = blocks  # one fancy-indexed copy, no Python loop
+    if eps:
+        W.reshape(-1)[:: 3 * c + 1] += eps
     return W
 
 
@@ -63,11 +66,13 @@ def joint_torque_weight(
     J = np.asarray(J_legs, dtype=float)
     if J.ndim != 3 or J.shape[1:] != (3, 3) or J.shape[0] < 1:
         raise ValueError(f"J_legs must have shape (c, 3, 3), got {J.shape}")
-    w = np.broadcast_to(np.asarray(w_tau, dtype=float), (J.shape[0], 3))
-    if not np.all(w > 0):
+    w = np.asarray(w_tau, dtype=float)
+    if w.shape != (3,) and w.shape != (J.shape[0], 3):
+        raise ValueError(f"w_tau must have shape (3,) or ({J.shape[0]}, 3), got {w.shape}")
+    if not (w > 0).all():  # the method: np.all() costs several us of dispatch here
         raise ValueError(f"w_tau must be > 0 for every joint, got {w_tau}")
-    blocks = np.einsum("ikj,ij,ilj->ikl", J, w, J)  # J_i diag(w_i) J_i^T
-    return _block_diag(blocks) + eps * np.eye(3 * J.shape[0])
+    blocks = np.matmul(J * w.reshape(-1, 1, 3), J.transpose(0, 2, 1))  # J_i diag(w_i) J_i^T
+    return _block_diag(blocks, eps)
 
 
 def tangential_weight(normals: np.ndarray, kt1: float = 10.0, kt2: float = 10.0) -> np.ndarray:
@@ -88,7 +93,7 @@ def tangential_weight(normals: np.ndarray, kt1: float = 10.0, kt2: float = 10.0)
         raise ValueError(f"kt1 and kt2 must be > 0, got {kt1}, {kt2}")
     t1, t2 = contact_tangents(n)
     T = np.stack([t1, t2, n], axis=2)  # columns t1, t2, n
-    blocks = np.einsum("ikj,j,ilj->ikl", T, np.array([kt1, kt2, 1.0]), T)
+    blocks = np.matmul(T * np.array([kt1, kt2, 1.0]), T.transpose(0, 2, 1))
     return _block_diag(blocks)
 
 

@@ -115,3 +115,18 @@ def test_bad_arguments():
         joint_torque_weight(np.zeros((4, 3, 3)), w_tau=(1, 0, 1))
     with pytest.raises(ValueError, match="kt1"):
         tangential_weight(N_GROOVE, 0.0, 1.0)
+
+
+def test_joint_torque_weight_matches_explicit_blocks():
+    """The vectorised block build equals blockdiag(J_i diag(w_i) J_i^T) + eps I, (3,) or (c, 3)."""
+    rng = np.random.default_rng(2)
+    J = rng.normal(size=(3, 3, 3))
+    for w in (np.array([5e-3, 50e-3, 2e-3]), rng.uniform(1e-3, 1e-1, (3, 3))):
+        wr = np.broadcast_to(w, (3, 3))
+        expect = np.zeros((9, 9))
+        for i in range(3):
+            expect[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = J[i] @ np.diag(wr[i]) @ J[i].T
+        expect += 1e-9 * np.eye(9)
+        np.testing.assert_allclose(joint_torque_weight(J, w), expect, rtol=1e-13, atol=1e-15)
+    with pytest.raises(ValueError, match="w_tau"):
+        joint_torque_weight(J, np.ones(4))
