@@ -95,6 +95,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("bench", help="time the QP and the controller cycle")
     s.add_argument("--repeats", type=int, default=2000, help="timed repetitions per row")
     s.set_defaults(func=_cmd_bench)
+    __import__("steepwalk.experiments.sweep", fromlist=["register"]).register(sub)
+    __import__("steepwalk.experiments.sweep_plot", fromlist=["register"]).register(sub)
     return p
 
 
