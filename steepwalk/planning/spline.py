@@ -59,18 +59,27 @@ class QuinticSpline:
         c4 = (-15.0 * h + 7.0 * dv * T - da * T**2) / T**4
         c5 = (6.0 * h - 3.0 * dv * T + 0.5 * da * T**2) / T**5
         self._c = np.stack([x0, v0, 0.5 * a0, c3, c4, c5])  # (6, n)
-
-    def _out(self, y: np.ndarray):
-        return float(y[0]) if self._scalar else y
+        self._cl = [tuple(row) for row in self._c.T.tolist()]  # per dimension, Python floats
 
     def evaluate(self, t_s: float) -> tuple:
         """Position, velocity and acceleration at ``t_s`` (clamped to ``[0, T]``), s."""
+        p, v, a = self.evaluate_floats(t_s)
+        if self._scalar:
+            return p[0], v[0], a[0]
+        return np.array(p), np.array(v), np.array(a)
+
+    def evaluate_floats(self, t_s: float) -> tuple[list[float], list[float], list[float]]:
+        """Position, velocity, acceleration at ``t_s`` (clamped) as lists of Python floats.
+
+        The allocation-light path for per-cycle callers (no NumPy); :meth:`evaluate` wraps it.
+        """
         t = min(max(float(t_s), 0.0), self.duration_s)
-        c = self._c
-        p = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
-        v = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
-        a = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
-        return self._out(p), self._out(v), self._out(a)
+        p, v, a = [], [], []
+        for c0, c1, c2, c3, c4, c5 in self._cl:
+            p.append(c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5)))))
+            v.append(c1 + t * (2 * c2 + t * (3 * c3 + t * (4 * c4 + t * 5 * c5))))
+            a.append(2 * c2 + t * (6 * c3 + t * (12 * c4 + t * 20 * c5)))
+        return p, v, a
 
     def position(self, t_s: float):
         """Position at ``t_s`` (clamped), [x]."""

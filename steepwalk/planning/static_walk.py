@@ -52,12 +52,29 @@ from steepwalk.planning.swing import (
     SwingTrajectory,
     foothold,
     workspace_limit_reached,
+    workspace_limit_reached_xyz,
 )
-from steepwalk.robot.leg_kinematics import LegKinematics
+from steepwalk.robot.leg_kinematics import LegKinematics, damped_inverse_3x3, damped_rates_3x3
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.terrain import TerrainGeometry
 
 N_LEGS = len(LEGS)
+_FLOAT_FIELDS = (
+    "com_in_world",
+    "com_vel_in_world",
+    "com_acc_in_world",
+    "p_base_in_world",
+    "R_base_to_world_des",
+    "omega_des_in_world",
+    "f_max_n",
+    "p_feet_des_in_world",
+    "v_feet_des_in_world",
+    "p_feet_des_in_base",
+    "q_joints_des",
+    "qd_joints_des",
+    "normals_in_world",
+)  # the order of the planner's output buffer
+_LAM2 = 1e-3**2  # damping of the joint-rate inverse, (min singular value 1e-3 m)^2
 
 
 def _level(R: np.ndarray) -> np.ndarray:
@@ -134,6 +151,12 @@ class StaticWalkPlanner:
         keep_stance_width: keep each foot's place across the slope, taking only the forward
             coordinate of the foothold from the hip (see :mod:`steepwalk.planning.swing`);
             False: the literal projection of the hip along the normal.
+        com_with_jacobian: optional companion of a callable ``com_in_base``: ``q_joints ->
+            (CoM (3,), dCoM/dq_joints (3, 12))`` in the base frame, e.g. Pinocchio's
+            ``jacobianCenterOfMass`` (columns 6:). Given (or found as the attribute
+            ``com_in_base.with_jacobian``), the planner calls it once per cycle instead of
+            ``com_in_base`` twice, and the CoM drift uses the exact Jacobian rather than a
+            finite difference.
     """
 
     def __init__(
@@ -146,6 +169,7 @@ class StaticWalkPlanner:
         foot_radius_m: float = FOOT_RADIUS_M,
         penetration_m: float = 0.0,
         keep_stance_width: bool = True,
+        com_with_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
     ) -> None:
         if not f_max_nominal_n > 0.0:
             raise ValueError(f"f_max_nominal_n = {f_max_nominal_n}: must be > 0")
@@ -158,12 +182,28 @@ class StaticWalkPlanner:
         else:
             c = np.array(com_in_base, dtype=float)
             self._com_in_base = lambda _q: c
+        if com_with_jacobian is None and callable(com_in_base):
+            com_with_jacobian = getattr(com_in_base, "with_jacobian", None)
+        self._com_with_jacobian = com_with_jacobian if self._com_varies else None
+        self._cb_key: list[float] | None = None  # joint angles of the cached CoM in the base
+        self._cb_val = tuple(np.asarray(self._com_in_base(None), dtype=float).tolist()) if (
+            not self._com_varies) else (0.0, 0.0, 0.0)  # fmt: skip
+        default = type(terrain)
+        self._normals_f = (
+            tuple(tuple(f.normal.tolist()) for f in terrain.faces)
+            if default.normal_at is TerrainGeometry.normal_at
+            and default.face_index is TerrainGeometry.face_index
+            else None
+        )  # the faces' normals (the terrain is piecewise planar), None: ask normal_at
         self.f_max_nominal_n = float(f_max_nominal_n)
         self.foot_radius_m = float(foot_radius_m)
         self.penetration_m = float(penetration_m)
         self.keep_stance_width = keep_stance_width
         self.machine = GaitStateMachine(gait)
         self.ref = MotionReference()
+        self._bind_buffers()
+        self._q_scratch = np.zeros(N_JOINTS)
+        self._qd_scratch = np.zeros(N_JOINTS)
         self._feet_stance = np.zeros((N_LEGS, 3))
         self._com_spline: QuinticSpline | None = None
         self._f_spline: QuinticSpline | None = None
@@ -171,6 +211,7 @@ class StaticWalkPlanner:
         self._hold_from: float | None = None
         self._workspace_hit = False
         self._R_des = np.eye(3)
+        self._R_f = tuple(self._R_des.reshape(-1).tolist())
         self._swing_start = 0.0
         self._phase_start = 0.0
         self._last_valid_t_sw = 0.0
@@ -190,6 +231,7 @@ class StaticWalkPlanner:
         self.machine.phase_start_s = t_s
         self._phase_start = t_s
         self._R_des = _level(R_base_to_world)
+        self._R_f = tuple(self._R_des.reshape(-1).tolist())
         self._feet_stance[:] = p_feet_in_world
         r = self.ref
         r.com_in_world[:] = com_in_world
@@ -338,6 +380,172 @@ class StaticWalkPlanner:
 
     # -- references -----------------------------------------------------------------------------
     def _fill(self, t_s: float) -> None:
+        """The per-cycle references: scalar Python per leg, one NumPy write of the outputs.
+
+        The same numbers as :meth:`_reference_fill` (to rounding). The reference's float arrays
+        are views into one buffer (see :meth:`_bind_buffers`), written once per cycle.
+        ``com_in_base`` is called once per cycle with a ``com_with_jacobian`` companion, twice
+        without (its value at the previous joint references is cached from the last cycle).
+        """
+        r, m, kin = self.ref, self.machine, self.kin
+        s = m.state
+        r.t_s = t_s
+        r.state = s
+        leg = m.swing_leg
+        r.swing_leg = None if s is State.STAND or s is State.DONE else leg
+        i = LEG_INDEX[leg]
+        tau = t_s - self._phase_start
+        r.search_stopped = self._workspace_hit
+        if self._com_spline is not None:
+            com, com_v, com_a = self._com_spline.evaluate_floats(tau)
+        else:
+            com, com_v, com_a = r.com_in_world.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        airborne = s is State.SWING or s is State.SEARCH
+        f_nom = self.f_max_nominal_n
+        f_max = [f_nom, f_nom, f_nom, f_nom]
+        stance = [True, True, True, True]
+        if self._f_spline is not None:
+            f_max[i] = self._f_spline.evaluate_floats(tau)[0][0]
+        if airborne:
+            stance[i] = False
+            f_max[i] = 0.0
+        R_f = self._R_f
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
+        cb0, cb1, cb2 = self._com_b(r.q_joints_des)
+        bx = com[0] - (r00 * cb0 + r01 * cb1 + r02 * cb2)
+        by = com[1] - (r10 * cb0 + r11 * cb1 + r12 * cb2)
+        bz = com[2] - (r20 * cb0 + r21 * cb1 + r22 * cb2)
+        feet = self._feet_stance.tolist()
+        v_sw = None
+        if airborne and self._swing is not None:
+            t_sw = t_s - self._swing_start
+            p, v, _ = self._swing.evaluate_floats(t_sw, self._hold_from)
+            if s is State.SEARCH and self._hold_from is None:
+                d0, d1, d2 = p[0] - bx, p[1] - by, p[2] - bz
+                x = d0 * r00 + d1 * r10 + d2 * r20
+                y = d0 * r01 + d1 * r11 + d2 * r21
+                z = d0 * r02 + d1 * r12 + d2 * r22
+                if workspace_limit_reached_xyz(kin, i, x, y, z, self.gait.min_singular_value):
+                    # Stop at the last reference that was still valid.
+                    self._workspace_hit = True
+                    self._hold_from = min(self._last_valid_t_sw, t_sw)
+                    p, v, _ = self._swing.evaluate_floats(t_sw, self._hold_from)
+                else:
+                    self._last_valid_t_sw = t_sw
+            else:
+                self._last_valid_t_sw = t_sw
+            feet[i] = p
+            v_sw = v
+        # Feet in the desired base frame, IK, Jacobians and their damped inverses, per leg.
+        in_base, q, ok, jac = [], [], [], []
+        for k in range(N_LEGS):
+            px, py, pz = feet[k]
+            d0, d1, d2 = px - bx, py - by, pz - bz
+            x = d0 * r00 + d1 * r10 + d2 * r20
+            y = d0 * r01 + d1 * r11 + d2 * r21
+            z = d0 * r02 + d1 * r12 + d2 * r22
+            in_base += (x, y, z)
+            q0, q1, q2, reach, within = kin.leg_inverse(k, x, y, z)
+            q += (q0, q1, q2)
+            ok.append(reach and within)
+            J = kin.leg_jacobian(k, q0, q1, q2)
+            jac.append((J, damped_inverse_3x3(J, _LAM2)))
+        # Eq. (13), integrated: feet velocities relative to the desired base frame (omega_des is
+        # zero). The base moves with the CoM minus the drift of the CoM in the base as the legs
+        # move: v_base = v_com - R dc_b/dq qd, one fixed-point correction.
+        qd = self._rates(jac, v_sw, i, com_v[0], com_v[1], com_v[2])
+        if self._com_varies:
+            q_arr = self._q_scratch
+            q_arr[:] = q
+            if self._com_with_jacobian is not None:
+                c_now, J_com = self._com_with_jacobian(q_arr)
+                qd_arr = self._qd_scratch
+                qd_arr[:] = qd
+                dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
+                c_now = np.asarray(c_now, dtype=float).tolist()
+            else:
+                eps = 1e-6
+                qd_arr = self._qd_scratch
+                qd_arr[:] = [q[j] + eps * qd[j] for j in range(N_JOINTS)]
+                c_plus = np.asarray(self._com_in_base(qd_arr), dtype=float).tolist()
+                c_now = np.asarray(self._com_in_base(q_arr), dtype=float).tolist()
+                dc = [(c_plus[j] - c_now[j]) / eps for j in range(3)]
+            self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
+            d0, d1, d2 = dc
+            qd = self._rates(
+                jac,
+                v_sw,
+                i,
+                com_v[0] - (r00 * d0 + r01 * d1 + r02 * d2),
+                com_v[1] - (r10 * d0 + r11 * d1 + r12 * d2),
+                com_v[2] - (r20 * d0 + r21 * d1 + r22 * d2),
+            )
+        normals = self._normals_f
+        if normals is not None:
+            face_index = self.terrain.face_index
+            nrm = []
+            for p in feet:
+                nrm += normals[face_index(p)]
+        else:
+            nrm = [c for p in feet for c in self.terrain.normal_at(np.asarray(p)).tolist()]
+        v_feet = [0.0] * 12
+        if v_sw is not None:
+            v_feet[3 * i : 3 * i + 3] = v_sw
+        flat_feet = [c for p in feet for c in p]
+        self._fbuf[:] = (
+            com + com_v + com_a + [bx, by, bz] + list(R_f) + [0.0, 0.0, 0.0] + f_max
+            + flat_feet + v_feet + in_base + q + qd + nrm
+        )  # fmt: skip
+        self._bbuf[:] = stance + ok
+
+    def _bind_buffers(self) -> None:
+        """Make the reference's float (bool) arrays views into one float (bool) buffer."""
+        r = self.ref
+        fields = [(name, getattr(r, name)) for name in _FLOAT_FIELDS]
+        self._fbuf = np.empty(sum(a.size for _, a in fields))
+        k = 0
+        for name, a in fields:
+            view = self._fbuf[k : k + a.size].reshape(a.shape)
+            view[...] = a
+            setattr(r, name, view)
+            k += a.size
+        self._bbuf = np.empty(2 * N_LEGS, dtype=bool)
+        for j, name in enumerate(("stance", "ik_ok")):
+            view = self._bbuf[j * N_LEGS : (j + 1) * N_LEGS]
+            view[:] = getattr(r, name)
+            setattr(r, name, view)
+
+    def _rates(self, jac, v_sw, i: int, vbx: float, vby: float, vbz: float) -> list[float]:
+        """Damped joint rates (12,) for feet at rest in world (the swing foot at ``v_sw``)."""
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
+        qd: list[float] = []
+        for k in range(N_LEGS):
+            if v_sw is not None and k == i:
+                d0, d1, d2 = v_sw[0] - vbx, v_sw[1] - vby, v_sw[2] - vbz
+            else:
+                d0, d1, d2 = 0.0 - vbx, 0.0 - vby, 0.0 - vbz
+            J, M = jac[k]
+            qd += damped_rates_3x3(
+                J,
+                M,
+                d0 * r00 + d1 * r10 + d2 * r20,
+                d0 * r01 + d1 * r11 + d2 * r21,
+                d0 * r02 + d1 * r12 + d2 * r22,
+            )
+        return qd
+
+    def _com_b(self, q_joints: np.ndarray) -> tuple[float, float, float]:
+        """CoM in the base at ``q_joints`` (3 floats), from the cache when ``q`` is unchanged."""
+        if not self._com_varies:
+            return self._cb_val
+        key = q_joints.tolist()
+        if key != self._cb_key:
+            self._cb_val = tuple(np.asarray(self._com_in_base(q_joints), dtype=float).tolist())
+            self._cb_key = key
+        return self._cb_val
+
+    def _reference_fill(self, t_s: float) -> None:
+        """The straightforward NumPy version of :meth:`_fill` (the fast path's test reference)."""
         r, m, kin = self.ref, self.machine, self.kin
         s = m.state
         r.t_s = t_s

@@ -144,6 +144,11 @@ class SwingTrajectory:
         self._z_lift = min_jerk(0.5 * self.t_apex_s, z_lift, self.z_top_m)
         self._z_down = min_jerk(self.t_swing_s - self.t_apex_s, self.z_top_m, 0.0)
         self.p_via_in_world = self.p_target_in_world + self.z_top_m * self.normal_in_world
+        self._floats = (
+            tuple(self.p_target_in_world.tolist()),
+            tuple(self.tangent_in_world.tolist()),
+            tuple(self.normal_in_world.tolist()),
+        )
 
     def plane_coordinates(self, t_s: float) -> tuple[tuple[float, float, float], ...]:
         """``(s, sd, sdd)`` and ``(z, zd, zdd)`` in the swing plane at ``t_s`` (no hold)."""
@@ -168,13 +173,20 @@ class SwingTrajectory:
                 workspace limit) at ``hold_from_s``: its position then, zero velocity and
                 acceleration.
         """
+        p, v, a = self.evaluate_floats(t_s, hold_from_s)
+        return np.array(p), np.array(v), np.array(a)
+
+    def evaluate_floats(self, t_s: float, hold_from_s: float | None = None) -> tuple:
+        """:meth:`evaluate` as three 3-tuples of Python floats (no NumPy, for per-cycle use)."""
         held = hold_from_s is not None and t_s >= hold_from_s
         (s, sd, sdd), (z, zd, zdd) = self.plane_coordinates(hold_from_s if held else t_s)
-        e_t, n = self.tangent_in_world, self.normal_in_world
-        p = self.p_target_in_world + (s - self.length_m) * e_t + z * n
+        (px, py, pz), (ex, ey, ez), (nx, ny, nz) = self._floats
+        ds = s - self.length_m
+        p = (px + ds * ex + z * nx, py + ds * ey + z * ny, pz + ds * ez + z * nz)
         if held:
-            return p, np.zeros(3), np.zeros(3)
-        return p, sd * e_t + zd * n, sdd * e_t + zdd * n
+            return p, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+        v = (sd * ex + zd * nx, sd * ey + zd * ny, sd * ez + zd * nz)
+        return p, v, (sdd * ex + zdd * nx, sdd * ey + zdd * ny, sdd * ez + zdd * nz)
 
 
 def workspace_limit_reached(
@@ -191,10 +203,23 @@ def workspace_limit_reached(
         p_foot_in_base: the foot-centre target (3,), m, base frame.
         min_singular_value: threshold on the lowest singular value of the foot Jacobian, m/rad.
     """
-    i = LEG_INDEX[leg]
-    p = kinematics.forward(np.zeros(12))  # other legs: any reachable placeholder
-    p[i] = p_foot_in_base
-    res = kinematics.inverse(p)
-    if not (res.reachable[i] and res.within_limits[i]):
+    x, y, z = (float(c) for c in p_foot_in_base)
+    return workspace_limit_reached_xyz(kinematics, LEG_INDEX[leg], x, y, z, min_singular_value)
+
+
+def workspace_limit_reached_xyz(
+    kinematics: LegKinematics,
+    leg_index: int,
+    x: float,
+    y: float,
+    z: float,
+    min_singular_value: float,
+) -> bool:
+    """:func:`workspace_limit_reached` for leg ``leg_index`` and a target ``(x, y, z)`` (floats).
+
+    Scalar per-leg IK and the closed-form lowest singular value (no arrays, no SVD).
+    """
+    q0, q1, q2, reachable, within = kinematics.leg_inverse(leg_index, x, y, z)
+    if not (reachable and within):
         return True
-    return bool(kinematics.min_singular_values(res.q_joints_rad)[i] < min_singular_value)
+    return kinematics.leg_min_singular_value(leg_index, q0, q1, q2) < min_singular_value

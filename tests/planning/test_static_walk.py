@@ -192,3 +192,17 @@ def test_update_before_reset_raises(setup):
     pl = StaticWalkPlanner(GaitConfig(), GROOVE, kin)
     with pytest.raises(RuntimeError, match="reset"):
         pl.start(0.0)
+
+
+def test_fast_fill_equals_reference_fill(setup):
+    """The scalar per-cycle path equals the straightforward NumPy one (1e-9) over a walk."""
+    fast, _ = _planner(setup, GaitConfig(n_cycles=1))
+    ref, _ = _planner(setup, GaitConfig(n_cycles=1))
+    ref._fill = ref._reference_fill
+    a, b = run_open_loop(fast, 30.0, 0.02), run_open_loop(ref, 30.0, 0.02)
+    assert len(a) == len(b)
+    for x, y in zip(a, b, strict=True):
+        assert x.state is y.state
+        for name, v in x.__dict__.items():
+            if isinstance(v, np.ndarray):
+                np.testing.assert_allclose(v, getattr(y, name), atol=1e-9, err_msg=name)
