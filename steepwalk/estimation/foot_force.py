@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from steepwalk.smallmath import solve3
+
 
 def estimate_foot_forces(
     J_legs_in_world: np.ndarray,
@@ -40,4 +42,4 @@ def estimate_foot_forces(
         tau = tau - g_legs_nm
     # J^T f = -tau  <=>  f = solve(J^T, -tau), batched over legs.
     JT = np.swapaxes(J_legs_in_world, -1, -2)
-    return np.linalg.solve(JT, -tau[..., None])[..., 0]
+    return solve3(JT, -tau)

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from steepwalk.smallmath import cross
+
 
 class LegOdometry:
     """Base position/velocity estimate from stance-foot kinematics.
@@ -57,7 +59,7 @@ class LegOdometry:
         np.matmul(p_feet_in_base, R_base_to_world.T, out=self._pw)  # R p_i, world axes
         if stance.any():
             self.p_base_in_world[:] = (self.anchors_in_world[stance] - self._pw[stance]).mean(0)
-            v_rel = v_feet_in_base[stance] @ R_base_to_world.T + np.cross(
+            v_rel = v_feet_in_base[stance] @ R_base_to_world.T + cross(
                 omega_base_in_world, self._pw[stance]
             )
             self.v_base_in_world[:] = -v_rel.mean(0)

@@ -19,6 +19,7 @@ from steepwalk.estimation.foot_force import estimate_foot_forces
 from steepwalk.estimation.leg_odometry import LegOdometry
 from steepwalk.robot.legs import N_LEGS
 from steepwalk.robot.model import NQ, HyqModel
+from steepwalk.smallmath import cross
 
 
 def _zeros(*shape: int) -> np.ndarray:
@@ -93,6 +94,8 @@ class StateEstimator:
         self._J_base = np.zeros((N_LEGS, 3, 3))
         self._v_feet_b = np.zeros((N_LEGS, 3))
         self._Jcom = np.zeros((3, 12))
+        self._g0 = np.array([0.0, 0.0, -9.81])
+        self._gravity = model.model.gravity.copy()
         self._kinematics(np.asarray(q_joints0_rad, dtype=float))
         self.odometry = LegOdometry(p_base0_in_world, R0_base_to_world, self.state.p_feet_in_base)
         self.contacts = ContactDetector(contact_threshold_n)
@@ -151,7 +154,8 @@ class StateEstimator:
         R = s.R_base_to_world
         np.matmul(R, omega_base_in_base, out=s.omega_base_in_world)
         # Gravity in the base frame tilts with the trunk: set it before the dynamics pass.
-        self.model.model.gravity.linear = R.T @ np.array([0.0, 0.0, -9.81])
+        self._gravity.linear = R.T @ self._g0
+        self.model.model.gravity = self._gravity
         self._kinematics(s.q_joints_rad)
         np.matmul(R, self._J_base, out=s.J_legs_in_world)
         qd_legs = s.qd_joints_rad_s.reshape(N_LEGS, 3)
@@ -173,7 +177,7 @@ class StateEstimator:
         s.com_in_world[:] = s.p_base_in_world + com_rel
         s.com_vel_in_world[:] = (
             s.v_base_in_world
-            + np.cross(s.omega_base_in_world, com_rel)
+            + cross(s.omega_base_in_world, com_rel)
             + R @ (self._Jcom @ s.qd_joints_rad_s)
         )
         return s
