@@ -227,7 +227,7 @@ def _jac_leg(k: _LegConst, q0: float, q1: float, q2: float) -> tuple[float, ...]
     )
 
 
-def _damped_inverse(J: tuple[float, ...], lam2: float) -> tuple[float, ...]:
+def damped_inverse_3x3(J: tuple[float, ...], lam2: float) -> tuple[float, ...]:
     """``(J J^T + lam2 I)^-1`` of a 3x3 ``J`` (row-major), by the adjugate: 6 unique entries."""
     j0, j1, j2, j3, j4, j5, j6, j7, j8 = J
     m00 = j0 * j0 + j1 * j1 + j2 * j2 + lam2
@@ -250,8 +250,8 @@ def _damped_inverse(J: tuple[float, ...], lam2: float) -> tuple[float, ...]:
     )
 
 
-def _damped_rates(J: tuple[float, ...], M: tuple[float, ...], vx: float, vy: float, vz: float):
-    """``J^T M v`` for ``M`` from :func:`_damped_inverse`: the damped joint rates (3 floats)."""
+def damped_rates_3x3(J: tuple[float, ...], M: tuple[float, ...], vx: float, vy: float, vz: float):
+    """``J^T M v`` for ``M`` from :func:`damped_inverse_3x3`: the damped joint rates (3 floats)."""
     m00, m01, m02, m11, m12, m22 = M
     x0 = m00 * vx + m01 * vy + m02 * vz
     x1 = m01 * vx + m11 * vy + m12 * vz
@@ -465,7 +465,7 @@ class LegKinematics:
         qd = []
         for i, k in enumerate(self._k):
             J = _jac_leg(k, *q[3 * i : 3 * i + 3])
-            qd.extend(_damped_rates(J, _damped_inverse(J, lam2), *v[3 * i : 3 * i + 3]))
+            qd.extend(damped_rates_3x3(J, damped_inverse_3x3(J, lam2), *v[3 * i : 3 * i + 3]))
         if out is None:
             return np.array(qd)
         out[:] = qd
