@@ -75,6 +75,19 @@ class TerrainGeometry:
             return 0
         return 0 if p_in_world[1] >= 0.0 else 1
 
+    @functools.cached_property
+    def face_normals(self) -> np.ndarray:
+        """Normals of :attr:`faces` stacked (n_faces, 3)."""
+        return np.array([f.normal for f in self.faces])
+
+    def normals_at(self, points_in_world: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Unit normals (n, 3) of the faces under each of ``points_in_world`` (n, 3)."""
+        if self.kind == "groove":
+            idx = (points_in_world[:, 1] < 0.0).astype(np.intp)
+        else:
+            idx = np.zeros(len(points_in_world), dtype=np.intp)
+        return np.take(self.face_normals, idx, axis=0, out=out)
+
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
         """Unit normal (3,) of the face under ``p_in_world``, pointing into free space."""
         return self.faces[self.face_index(p_in_world)].normal.copy()

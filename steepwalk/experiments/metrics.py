@@ -79,29 +79,25 @@ class RunMetrics:
 
         stance = planned_stance & foot_in_contact
         started = stance & ~self._in_stance
-        self._stance_start[started] = p_feet_in_world[started]
+        if started.any():
+            self._stance_start[started] = p_feet_in_world[started]
         self._in_stance[:] = stance
-        self.current_slip_m[:] = 0.0
-        if stance.any():
-            d = np.linalg.norm(p_feet_in_world[stance] - self._stance_start[stance], axis=1)
-            self.current_slip_m[stance] = d
-            np.maximum(self.slip_per_foot_m, self.current_slip_m, out=self.slip_per_foot_m)
-            self.max_stance_slip_m = float(self.slip_per_foot_m.max())
+        diff = p_feet_in_world - self._stance_start
+        np.sqrt(np.einsum("ij,ij->i", diff, diff), out=self.current_slip_m)
+        self.current_slip_m *= stance
+        np.maximum(self.slip_per_foot_m, self.current_slip_m, out=self.slip_per_foot_m)
+        self.max_stance_slip_m = float(self.slip_per_foot_m.max())
 
-        for i in range(N_LEGS):
-            self.normals_true[i] = self.terrain.faces[
-                self.terrain.face_index(p_feet_in_world[i])
-            ].normal
-        normals = self.normals_true
+        normals = self.terrain.normals_at(p_feet_in_world, out=self.normals_true)
         fn = np.einsum("ij,ij->i", f_feet_in_world, normals)
-        ft = np.linalg.norm(f_feet_in_world - fn[:, None] * normals, axis=1)
+        ft_vec = f_feet_in_world - fn[:, None] * normals
+        ft = np.sqrt(np.einsum("ij,ij->i", ft_vec, ft_vec))
         loaded = stance & (fn >= LOADED_FRACTION * self.weight_n)
-        self.tangential_ratio[:] = 0.0
-        self.tangential_ratio[loaded] = ft[loaded] / fn[loaded]
-        if loaded.any():
-            self.max_tangential_ratio = max(
-                self.max_tangential_ratio, float(self.tangential_ratio.max())
-            )
+        np.divide(ft, fn, out=self.tangential_ratio, where=loaded)
+        self.tangential_ratio *= loaded
+        self.max_tangential_ratio = max(
+            self.max_tangential_ratio, float(self.tangential_ratio.max())
+        )
 
         if self.outcome is None:
             if drop > FALL_DROP_M or tilt > FALL_TILT_DEG:

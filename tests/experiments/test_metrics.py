@@ -1,0 +1,56 @@
+"""Ground-truth metrics: slip from stance start, tangential ratio, fall and slip outcomes."""
+
+import numpy as np
+
+from steepwalk.experiments.metrics import RunMetrics
+from steepwalk.terrain import TerrainGeometry
+
+FEET = np.array([[0.37, 0.33, 0.4], [-0.37, 0.33, 0.4], [0.37, -0.33, 0.4], [-0.37, -0.33, 0.4]])
+
+
+def _metrics():
+    return RunMetrics(TerrainGeometry.from_degrees("groove", 50), 850.0, np.array([0, 0, 1.0]))
+
+
+def _step(m, t, feet, f, stance=None, p_base=(0.0, 0.0, 1.0)):
+    stance = np.ones(4, dtype=bool) if stance is None else stance
+    return m.update(t, np.array(p_base), np.eye(3), feet, f, np.ones(4, dtype=bool), stance)
+
+
+def test_slip_is_measured_from_where_the_stance_began():
+    """A foot moving 1 cm in stance is a 1 cm slip; a foot moving in swing is not."""
+    m = _metrics()
+    f = np.zeros((4, 3))
+    _step(m, 0.0, FEET, f)
+    moved = FEET.copy()
+    moved[0, 0] += 0.01
+    moved[3, 0] += 0.2
+    swing = np.array([True, True, True, False])
+    assert _step(m, 0.001, moved, f, swing) is None
+    np.testing.assert_allclose(m.slip_per_foot_m, [0.01, 0, 0, 0], atol=1e-12)
+
+
+def test_tangential_ratio_uses_the_true_normal_and_only_loaded_feet():
+    """|f_t|/f_n about the wall normal, for feet carrying at least 5 % of the weight."""
+    m = _metrics()
+    T = TerrainGeometry.from_degrees("groove", 50)
+    f = np.zeros((4, 3))
+    n0 = T.normal_at(FEET[0])
+    t2 = np.cross(n0, [1.0, 0, 0])
+    f[0] = 200 * n0 + 60 * t2  # ratio 0.3
+    f[1] = 20 * T.normal_at(FEET[1]) + 20 * np.array([1.0, 0, 0])  # unloaded: ignored
+    _step(m, 0.0, FEET, f)
+    assert abs(m.max_tangential_ratio - 0.3) < 1e-12
+
+
+def test_fall_and_slip_outcomes():
+    """A 0.15 m drop is a fall; a 5 cm stance slip is a slip."""
+    m = _metrics()
+    f = np.zeros((4, 3))
+    _step(m, 0.0, FEET, f)
+    assert _step(m, 1.0, FEET, f, p_base=(0, 0, 0.84)) == "fell"
+    m = _metrics()
+    _step(m, 0.0, FEET, f)
+    moved = FEET.copy()
+    moved[2, 1] -= 0.06
+    assert _step(m, 1.0, moved, f) == "slipped"
