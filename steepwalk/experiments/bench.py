@@ -143,9 +143,6 @@ def format_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["PAPER_QP_MS", "PAPER_QP_TORQUE_ROWS_MS", "format_table", "qp_bench_rows", "time_call"]
-
-
 def planner_bench_rows(repeats: int = 1000) -> list[dict]:
     """Time ``StaticWalkPlanner.update`` in each phase and the analytic leg kinematics.
 
@@ -265,3 +262,110 @@ def planner_bench_rows(repeats: int = 1000) -> list[dict]:
     for name, fn in calls.items():
         rows.append({"name": name, **time_call(fn, repeats, warm)})
     return rows
+
+
+def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dict]:
+    """Time the closed loop's parts on a real MuJoCo stance (after 0.5 s of settling).
+
+    Rows: the estimator, the planner, the whole-body controller (centroidal PD, QP, torque map,
+    joint PD), the whole controller cycle (estimation + PD laws + QP + torque map, the figure
+    comparable to the paper's), and one MuJoCo step with observation and ground truth.
+    """
+    from steepwalk.experiments.config import load_scenario
+    from steepwalk.experiments.runner import build_stack
+
+    stack = build_stack(load_scenario(scenario, ["task.stand_s=0.5"]))
+    backend, est_, planner, ctrl = stack.backend, stack.estimator, stack.planner, stack.controller
+    names = ("estimation", "planner", "wbc", "cycle", "sim")
+    samples = {n: [] for n in names}
+    clock = time.perf_counter_ns
+    for k in range(500 + repeats):
+        t0 = clock()
+        obs = backend.observe()
+        ref = planner.reference
+        est = est_.update(
+            obs.time_s,
+            obs.q_joints_rad,
+            obs.qd_joints_rad_s,
+            obs.tau_joints_measured_nm,
+            obs.R_base_to_world,
+            obs.omega_base_in_base_rad_s,
+            ref.stance,
+            ref.normals_in_world,
+        )
+        t1 = clock()
+        ref = planner.update(obs.time_s, est)
+        t2 = clock()
+        tau = ctrl.update(est, ref)
+        t3 = clock()
+        backend.step(tau)
+        backend.ground_truth()
+        t4 = clock()
+        if k >= 500:
+            samples["estimation"].append(t1 - t0)
+            samples["planner"].append(t2 - t1)
+            samples["wbc"].append(t3 - t2)
+            samples["cycle"].append((t1 - t0) + (t3 - t2))
+            samples["sim"].append(t4 - t3)
+    backend.close()
+    labels = {
+        "estimation": "estimator (IMU, leg odometry, foot forces, contacts)",
+        "planner": "planner (references, IK)",
+        "wbc": "whole-body controller (PD laws, QP, torque map)",
+        "cycle": "whole controller cycle (estimation + PD laws + QP + torque map)",
+        "sim": "MuJoCo step + observation + ground truth",
+    }
+    rows = []
+    for n in names:
+        a = np.asarray(samples[n], dtype=float) * 1e-3
+        rows.append(
+            {
+                "name": labels[n],
+                "median_us": float(np.median(a)),
+                "p99_us": float(np.percentile(a, 99)),
+                "n": len(a),
+            }
+        )
+    return rows
+
+
+def _plain_table(title: str, rows: list[dict]) -> str:
+    lines = [title, f"{'':2s}{'benchmark':66s} {'median us':>10s} {'p99 us':>10s} {'n':>6s}"]
+    for r in rows:
+        lines.append(f"  {r['name']:66s} {r['median_us']:10.1f} {r['p99_us']:10.1f} {r['n']:6d}")
+    return "\n".join(lines)
+
+
+def run_bench(repeats: int = 2000) -> str:
+    """Everything ``steepwalk bench`` prints, measured in one run.
+
+    The QP rows beside the paper's timings, the closed-loop cycle on a MuJoCo stance, and the
+    planner: one table each.
+    """
+    qp = qp_bench_rows(repeats)
+    cycle = cycle_bench_rows(repeats)
+    planner = planner_bench_rows(max(200, repeats // 4))
+    whole = next(r for r in cycle if r["name"].startswith("whole controller cycle"))
+    lines = [
+        "GRF QP (12 variables, 20 inequalities; + 12 rows with torque limits)",
+        format_table(qp),
+        "",
+        _plain_table("Closed loop, 50 deg groove stance (stand50), per 1 ms cycle", cycle),
+        f"  paper, whole-body controller budget at 133 Hz: 7.52 ms; ours "
+        f"{whole['median_us']:.0f} us median",
+        "",
+        _plain_table("Static-walk planner, per cycle", planner),
+    ]
+    return "\n".join(lines)
+
+
+__all__ = [
+    "PAPER_QP_MS",
+    "PAPER_QP_TORQUE_ROWS_MS",
+    "cycle_bench_rows",
+    "format_table",
+    "planner_bench_rows",
+    "qp_bench_rows",
+    "run_bench",
+    "time_call",
+]

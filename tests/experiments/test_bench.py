@@ -23,3 +23,15 @@ def test_format_table_shows_paper_numbers():
     assert "6.34" in text and "9.82" in text
     for r in rows:
         assert r["name"] in text
+
+
+def test_cycle_bench_rows_cover_the_whole_controller_cycle():
+    """The closed-loop rows time estimation, planner, WBC, the whole cycle and the simulator."""
+    from steepwalk.experiments.bench import cycle_bench_rows
+
+    rows = cycle_bench_rows(repeats=20)
+    names = " ".join(r["name"] for r in rows)
+    for part in ("estimator", "planner", "whole-body controller", "whole controller cycle"):
+        assert part in names
+    for r in rows:
+        assert 0 < r["median_us"] <= r["p99_us"] and r["n"] == 20
