@@ -41,9 +41,12 @@ from typing import Any
 import numpy as np
 
 from steepwalk.control.friction import (
-    ROWS_PER_CONTACT,
+    DEFAULT_FACETS,
     block_diagonal_view,
+    check_facets,
     contact_tangents,
+    face_mu,
+    facet_directions,
     pyramid_bounds,
     pyramid_rows,
 )
@@ -122,12 +125,20 @@ class _Workspace:
     the solver, which refactors it) only when the foot positions or ``W`` changed; the pyramid
     rows, normal bounds and torque rows only when their inputs changed. :meth:`build_reference`
     is the straightforward build, kept for the tests.
+
+    The pyramid has ``facets + 1`` rows per contact (friction.py; 5 for eq. 10); with
+    ``inscribed`` its faces are at ``mu cos(pi / facets)`` (``self.mu`` holds that ``mu_face``).
     """
 
-    def __init__(self, c: int, torque_rows: bool) -> None:
+    def __init__(
+        self, c: int, torque_rows: bool, facets: int = DEFAULT_FACETS, inscribed: bool = False
+    ) -> None:
         self.c = c
         self.n = n = 3 * c
-        self.m_pyr = m_pyr = ROWS_PER_CONTACT * c
+        self.facets = facets
+        self.inscribed = inscribed
+        self.rpc = rpc = facets + 1
+        self.m_pyr = m_pyr = rpc * c
         self.m = m = m_pyr + (3 * c if torque_rows else 0)
         self.torque_rows = torque_rows
         # vec(A) = L @ (p_1, ..., p_c, 1): the identity blocks and the skew blocks [p_i x] of
@@ -169,10 +180,10 @@ class _Workspace:
         self.C = np.zeros((m, n))
         self.lower = np.empty(m)
         self.upper = np.empty(m)
-        self.rows = block_diagonal_view(self.C[:m_pyr], c, ROWS_PER_CONTACT, 3)
-        pyramid_bounds(0.0, 0.0, c, self.lower[:m_pyr], self.upper[:m_pyr])
-        self.lower_fn = self.lower[4:m_pyr:ROWS_PER_CONTACT]
-        self.upper_fn = self.upper[4:m_pyr:ROWS_PER_CONTACT]
+        self.rows = block_diagonal_view(self.C[:m_pyr], c, rpc, 3)
+        pyramid_bounds(0.0, 0.0, c, self.lower[:m_pyr], self.upper[:m_pyr], facets=facets)
+        self.lower_fn = self.lower[facets:m_pyr:rpc]
+        self.upper_fn = self.upper[facets:m_pyr:rpc]
         if torque_rows:
             self.torque_view = block_diagonal_view(self.C[m_pyr:], c, 3, 3)
             self.tau_up = self.upper[m_pyr:].reshape(c, 3)
@@ -181,7 +192,7 @@ class _Workspace:
         self.t2 = np.empty((c, 3))
         self.key_rows: tuple = ()
         self.key_bounds: Any = None
-        self.mu = np.empty(c)
+        self.mu = np.empty(c)  # mu_face of the face rows
         self.problem = QpProblem(self.H, self.g, self.C, self.lower, self.upper, 0, 0, 0)
         self.last_solution: QpSolution | None = None
 
@@ -240,13 +251,17 @@ class _Workspace:
         np.dot(b, self.NSA, out=self.g)  # g = -A^T S b
         self._build_constraints(normals, mu, f_min, f_max, J_legs, tau_max)
 
+    def _build_rows(self, normals: np.ndarray, mu: Any) -> None:
+        """Tangents and the ``facets`` face rows plus the normal row per contact, vectorised."""
+        self.mu[...] = face_mu(mu, self.facets, self.inscribed)
+        contact_tangents(normals, self.t1, self.t2)
+        pyramid_rows(normals, self.mu, self.t1, self.t2, out=self.rows, facets=self.facets)
+
     def _build_constraints(self, normals, mu, f_min, f_max, J_legs, tau_max) -> None:
         # Pyramid rows change only with the normals or mu: rebuild them only then.
         key = (normals.tobytes(), mu if isinstance(mu, float | int) else np.asarray(mu).tobytes())
         if key != self.key_rows:
-            self.mu[...] = mu
-            contact_tangents(normals, self.t1, self.t2)
-            pyramid_rows(normals, self.mu, self.t1, self.t2, out=self.rows)
+            self._build_rows(normals, mu)
             self.key_rows = key
             self.problem.C_revision += 1
         if type(f_min) is float and type(f_max) is float:
@@ -306,9 +321,7 @@ class _Workspace:
             self.H += self.Wa
         np.matmul(b, self.SA, out=self.g)  # g = -A^T S b
         np.negative(self.g, out=self.g)
-        self.mu[...] = mu
-        contact_tangents(normals, self.t1, self.t2)
-        pyramid_rows(normals, self.mu, self.t1, self.t2, out=self.rows)
+        self._build_rows(normals, mu)
         self.upper_fn[...] = f_max
         np.minimum(f_min, self.upper_fn, out=self.lower_fn)
         if self.torque_rows:
@@ -346,14 +359,26 @@ class _Workspace:
     def clamp(self, forces: np.ndarray, normals: np.ndarray) -> np.ndarray:
         """Force each contact's force into its pyramid and normal bounds (a feasible point).
 
-        The normal component is clipped to [f_min, f_max] and each tangential component to
-        [-mu f_n, mu f_n]; non-finite forces become ``f_min n``.
+        The normal component is clipped to [f_min, f_max]; for eq. (10) (4 facets) each
+        tangential component is clipped to [-mu_face f_n, mu_face f_n], otherwise the tangential
+        force is scaled towards the axis until every face row holds. Non-finite forces become
+        ``f_min n``.
         """
         f = np.where(np.isfinite(forces), forces, 0.0)
         fn = np.clip(np.einsum("ij,ij->i", f, normals), self.lower_fn, self.upper_fn)
         lim = self.mu * fn
-        f1 = np.clip(np.einsum("ij,ij->i", f, self.t1), -lim, lim)
-        f2 = np.clip(np.einsum("ij,ij->i", f, self.t2), -lim, lim)
+        f1 = np.einsum("ij,ij->i", f, self.t1)
+        f2 = np.einsum("ij,ij->i", f, self.t2)
+        if self.facets == 4:
+            f1 = np.clip(f1, -lim, lim)
+            f2 = np.clip(f2, -lim, lim)
+        else:
+            cos, sin = facet_directions(self.facets)
+            reach = (f1[:, None] * cos + f2[:, None] * sin).max(axis=1)  # max_k d_k . f_t > 0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                scale = np.where(reach > lim, lim / reach, 1.0)
+            f1 = f1 * scale
+            f2 = f2 * scale
         return fn[:, None] * normals + f1[:, None] * self.t1 + f2[:, None] * self.t2
 
 
@@ -475,6 +500,13 @@ class GrfQp:
         warm_start: warm-start the solver from the previous solution of the same size.
         wrench_rtol: relative S-weighted residual above which a solution is ``best_effort``.
         wrench_atol: absolute S-weighted residual allowance.
+        facets: keyword-only, faces ``N >= 3`` of each friction pyramid (friction.py); 4 is
+            eq. (10). Each contact has ``N + 1`` rows, built vectorised only when the normals or
+            ``mu`` change.
+        inscribed: keyword-only. ``False`` (the paper's convention): faces at ``mu``, touching
+            the cone, edges allowing ``|f_t| / f_n = mu / cos(pi / N)`` (``sqrt(2) mu`` for
+            eq. 10). ``True``: faces at ``mu cos(pi / N)``, edges on the cone, so every force
+            returned satisfies ``|f_t| <= mu f_n``.
 
     Attributes:
         n_solves: number of :meth:`solve` calls.
@@ -491,7 +523,12 @@ class GrfQp:
         warm_start: bool = True,
         wrench_rtol: float = WRENCH_RTOL,
         wrench_atol: float = WRENCH_ATOL,
+        *,
+        facets: int = DEFAULT_FACETS,
+        inscribed: bool = False,
     ) -> None:
+        self.facets = check_facets(facets)
+        self.inscribed = bool(inscribed)
         self._s_diag, self._S = _check_S(S)
         if not (np.isfinite(alpha) and alpha > 0):
             raise ValueError(f"alpha must be a finite number > 0, got {alpha}")
@@ -518,7 +555,8 @@ class GrfQp:
         """The preallocated buffers for ``c`` contacts (created on first use)."""
         ws = self._workspaces.get((c, torque_rows))
         if ws is None:
-            ws = self._workspaces[(c, torque_rows)] = _Workspace(c, torque_rows)
+            ws = _Workspace(c, torque_rows, self.facets, self.inscribed)
+            self._workspaces[(c, torque_rows)] = ws
         return ws
 
     def solve(
@@ -637,14 +675,15 @@ class GrfQp:
 _local = threading.local()
 
 
-def _stateless(solver: str) -> GrfQp:
-    """A per-thread, per-solver GrfQp used only for its buffers (no warm start, no history)."""
+def _stateless(solver: str, facets: int, inscribed: bool) -> GrfQp:
+    """A per-thread GrfQp per (solver, pyramid) used only for its buffers (no warm start)."""
     cache = getattr(_local, "qps", None)
     if cache is None:
         cache = _local.qps = {}
-    qp = cache.get(solver)
+    key = (solver, facets, inscribed)
+    qp = cache.get(key)
     if qp is None:
-        qp = cache[solver] = GrfQp(solver=solver, warm_start=False)
+        qp = cache[key] = GrfQp(solver=solver, warm_start=False, facets=facets, inscribed=inscribed)
     return qp
 
 
@@ -664,6 +703,8 @@ def solve_grf(
     solver: str = "daqp",
     wrench_rtol: float = WRENCH_RTOL,
     wrench_atol: float = WRENCH_ATOL,
+    facets: int = DEFAULT_FACETS,
+    inscribed: bool = False,
 ) -> GrfResult:
     """Solve the GRF QP of eq. (7)-(10) once, with every argument validated.
 
@@ -688,6 +729,13 @@ def solve_grf(
         solver: ``"daqp"`` or ``"quadprog"``.
         wrench_rtol: relative S-weighted residual above which the result is ``best_effort``.
         wrench_atol: absolute S-weighted residual allowance.
+        facets: faces ``N >= 3`` of each friction pyramid (friction.py); 4 (default) is eq. (10)
+            exactly.
+        inscribed: ``False`` (default, the paper's convention): faces at ``mu``, touching the
+            cone; the edges allow ``|f_t| / f_n`` up to ``mu / cos(pi / N)`` (``sqrt(2) mu`` for
+            eq. 10). ``True``: faces at ``mu cos(pi / N)``, edges on the cone, so every returned
+            force has ``|f_t| <= mu f_n`` (at the price of excluding forces in the cone beyond
+            ``mu cos(pi / N)`` between the edges).
 
     Returns:
         :class:`GrfResult` with ``.forces`` (c, 3), N, and ``.status``.
@@ -713,7 +761,8 @@ def solve_grf(
     J, tau = _check_torque(J_legs, tau_max, c)
     if solver not in ("daqp", "quadprog"):
         raise ValueError(f"solver={solver!r} is unknown; valid solvers are daqp, quadprog")
-    qp = _stateless(solver)
+    facets = check_facets(facets)
+    qp = _stateless(solver, facets, bool(inscribed))
     qp.wrench_rtol, qp.wrench_atol = float(wrench_rtol), float(wrench_atol)
     ws = qp.workspace(c, J is not None)
     return qp._run(

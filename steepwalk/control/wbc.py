@@ -60,7 +60,11 @@ class WholeBodyController(Controller):
             mass_kg, cfg.kp_com_n_m, cfg.kd_com_ns_m, cfg.kp_base_nm_rad, cfg.kd_base_nms_rad
         )
         self.qp = GrfQp(
-            S=np.asarray(cfg.wrench_weights, dtype=float), alpha=cfg.alpha, solver=cfg.solver
+            S=np.asarray(cfg.wrench_weights, dtype=float),
+            alpha=cfg.alpha,
+            solver=cfg.solver,
+            facets=cfg.friction_facets,
+            inscribed=(cfg.friction_pyramid == "inscribed"),
         )
         self.I_com_in_base = np.asarray(I_com_in_base, dtype=float)
         self.decimation = max(1, int(round(1000.0 / cfg.rate_hz)))
@@ -74,9 +78,6 @@ class WholeBodyController(Controller):
         self._kp = np.empty(3 * N_LEGS)
         self._kd = np.empty(3 * N_LEGS)
         self.last_result = None
-        # Eq. (10) with mu puts the pyramid's faces on the cone; its edges then allow sqrt(2) mu.
-        # Inscribed (edges on the cone): every force the QP may choose has |f_t| <= mu f_n.
-        self.mu_pyramid = cfg.mu / np.sqrt(2.0) if cfg.friction_pyramid == "inscribed" else cfg.mu
 
     def _regulariser(self, J_legs: np.ndarray, normals: np.ndarray) -> np.ndarray | None:
         kind = self.cfg.regulariser
@@ -116,7 +117,7 @@ class WholeBodyController(Controller):
                 p_rel,
                 normals,
                 wrench,
-                self.mu_pyramid,
+                self.cfg.mu,  # the QP puts faces (circumscribed) or edges (inscribed) on mu
                 self.cfg.f_min_n,
                 f_max,
                 W=self._regulariser(J, normals),

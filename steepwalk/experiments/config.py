@@ -182,7 +182,11 @@ class ControllerConfig:
         friction_pyramid: ``inscribed`` (default) puts the pyramid's edges on the cone of
             ``mu`` (faces at ``mu / sqrt 2``), so every allowed force has ``|f_t| <= mu f_n``;
             ``circumscribed`` uses eq. (10) with ``mu`` itself, whose faces touch the cone and
-            whose edges allow ``sqrt(2) mu`` (see docs/results.md for what that does).
+            whose edges allow ``sqrt(2) mu`` (see docs/results.md for what that does). With
+            ``friction_facets = N``: edges on the cone (faces at ``mu cos(pi / N)``), or faces on
+            it (edges at ``mu / cos(pi / N)``).
+        friction_facets: faces N of each friction pyramid, 3 to 64; 4 (default) is eq. (10)'s
+            square pyramid, 8 or 16 approximate the cone within 8 % or 2 %.
         leg_gravity: add the legs' own gravity torques to eq. (11) (exact quasi-statics);
             off is the paper's eq. (11) verbatim.
     """
@@ -216,11 +220,15 @@ class ControllerConfig:
     kd_pd_gravity_nms_rad: float = 3.0
     contact_threshold_n: float = 30.0
     friction_pyramid: str = "inscribed"
+    friction_facets: int = 4
     leg_gravity: bool = True
 
     def __post_init__(self) -> None:
         p = "controller."
         _check_choice(p + "friction_pyramid", self.friction_pyramid, ("inscribed", "circumscribed"))
+        nf = self.friction_facets
+        if isinstance(nf, bool) or not isinstance(nf, int) or not 3 <= nf <= 64:
+            _fail(p + "friction_facets", nf, "must be an integer in [3, 64]")
         _check_choice(p + "kind", self.kind, ("wbc", "joint_pd", "wbc_flat", "pd_gravity"))
         _check_range(p + "mu", self.mu, 0.0, None, lo_open=True)
         _check_range(p + "rate_hz", self.rate_hz, 10.0, 1000.0)

@@ -116,3 +116,87 @@ def test_normal_bounds_violation():
     n = np.array([[0, 0, 1.0]])
     assert pyramid_violation(np.array([[0, 0, 120.0]]), n, 0.5, 10, 100)[0] == pytest.approx(20)
     assert pyramid_violation(np.array([[0, 0, 4.0]]), n, 0.5, 10, 100)[0] == pytest.approx(6)
+
+
+def test_facets_4_is_eq10_bit_for_bit():
+    """facets=4 gives eq. (10)'s rows and bounds exactly; inscribed=True is mu / sqrt(2)."""
+    n = random_normals(6)
+    mu = RNG.uniform(0.3, 1.0, 6)
+    np.testing.assert_array_equal(pyramid_rows(n, mu, facets=4), pyramid_rows(n, mu))
+    t1, t2 = contact_tangents(n)
+    m = mu[:, None]
+    expected = np.stack([-m * n + t1, -m * n + t2, m * n + t2, m * n + t1, n], axis=1)
+    np.testing.assert_array_equal(pyramid_rows(n, mu, facets=4), expected)
+    np.testing.assert_array_equal(
+        pyramid_rows(n, mu, facets=4, inscribed=True), pyramid_rows(n, mu / np.sqrt(2.0))
+    )
+    lo, up = pyramid_bounds(1.0, 9.0, 6, facets=4)
+    lo0, up0 = pyramid_bounds(1.0, 9.0, 6)
+    np.testing.assert_array_equal(lo, lo0)
+    np.testing.assert_array_equal(up, up0)
+    con = friction_pyramid(n, mu, 1.0, 9.0, facets=4)
+    np.testing.assert_array_equal(con.C, friction_pyramid(n, mu, 1.0, 9.0).C)
+
+
+@pytest.mark.parametrize("facets", [3, 5, 8, 16])
+def test_facet_rows_and_bounds(facets):
+    """Rows d_k - mu_face n (d_k = cos phi_k t1 + sin phi_k t2) then n; bounds (-inf, 0], f_n."""
+    n = random_normals(3)
+    mu = 0.6
+    t1, t2 = contact_tangents(n)
+    for inscribed, mu_face in ((False, mu), (True, mu * np.cos(np.pi / facets))):
+        rows = pyramid_rows(n, mu, facets=facets, inscribed=inscribed)
+        assert rows.shape == (3, facets + 1, 3)
+        for k in range(facets):
+            phi = 2 * np.pi * k / facets
+            d = np.cos(phi) * t1 + np.sin(phi) * t2
+            np.testing.assert_allclose(rows[:, k], d - mu_face * n, atol=1e-15)
+        np.testing.assert_array_equal(rows[:, facets], n)
+    lo, up = pyramid_bounds(np.array([1.0, 2, 3]), 50.0, 3, facets=facets)
+    r = facets + 1
+    assert lo.shape == up.shape == (3 * r,)
+    np.testing.assert_array_equal(lo.reshape(3, r)[:, :facets], -np.inf)
+    np.testing.assert_array_equal(up.reshape(3, r)[:, :facets], 0.0)
+    np.testing.assert_array_equal(lo.reshape(3, r)[:, facets], [1, 2, 3])
+    np.testing.assert_array_equal(up.reshape(3, r)[:, facets], 50.0)
+    con = friction_pyramid(n, mu, 1.0, 50.0, facets=facets)
+    assert con.C.shape == (3 * r, 9)
+    view = block_diagonal_view(con.C, 3, r, 3)
+    np.testing.assert_array_equal(view, pyramid_rows(n, mu, facets=facets))
+
+
+@pytest.mark.parametrize("facets", [3, 4, 6, 8, 16])
+def test_facet_edges_and_faces_on_the_cone(facets):
+    """Circumscribed: faces at mu, edges at mu / cos(pi/N). Inscribed: edges at mu, faces lower."""
+    n = random_normals(5)
+    mu, fn = 0.5, 100.0
+    t1, t2 = contact_tangents(n)
+    half = np.pi / facets
+    for inscribed, face in ((False, mu), (True, mu * np.cos(half))):
+        edge = face / np.cos(half)
+        kw = {"facets": facets, "inscribed": inscribed}
+        for k in range(facets):
+            phi_face, phi_edge = 2 * k * half, (2 * k + 1) * half
+            on_face = fn * n + face * fn * (np.cos(phi_face) * t1 + np.sin(phi_face) * t2)
+            on_edge = fn * n + edge * fn * (np.cos(phi_edge) * t1 + np.sin(phi_edge) * t2)
+            for f in (on_face, on_edge):
+                assert np.all(np.abs(pyramid_violation(f, n, mu, 0, 1e4, **kw)) < 1e-9)
+            beyond = fn * n + 1.001 * edge * fn * (np.cos(phi_edge) * t1 + np.sin(phi_edge) * t2)
+            assert np.all(pyramid_violation(beyond, n, mu, 0, 1e4, **kw) > 0)
+        if inscribed:
+            np.testing.assert_allclose(edge, mu)  # every allowed force has |f_t| <= mu f_n
+        else:
+            np.testing.assert_allclose(edge, mu / np.cos(half))
+            for ang in np.linspace(0, 2 * np.pi, 73):  # the cone is inside
+                f = fn * n + mu * fn * (np.cos(ang) * t1 + np.sin(ang) * t2)
+                assert np.all(pyramid_violation(f, n, mu, 0, 1e4, **kw) < 1e-9)
+
+
+@pytest.mark.parametrize("bad", [2, 0, -4, 8.0, 4.5, "8", None, True])
+def test_bad_facets_raise_naming_facets(bad):
+    """facets must be an integer >= 3."""
+    n = random_normals(2)
+    with pytest.raises(ValueError, match="facets"):
+        pyramid_rows(n, 0.5, facets=bad)
+    with pytest.raises(ValueError, match="facets"):
+        friction_pyramid(n, 0.5, 0.0, 10.0, facets=bad)

@@ -372,3 +372,136 @@ def test_stateless_weights_change_between_calls():
         b = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0, S=S2, alpha=0.1)
         np.testing.assert_allclose(b.forces, expect, rtol=0, atol=1e-9 * np.abs(expect).max())
         assert np.abs(a.forces - b.forces).max() > 1e-3
+
+
+def tangential_ratio(forces, normals):
+    fn = np.einsum("ij,ij->i", forces, normals)
+    ft = forces - fn[:, None] * normals
+    return np.linalg.norm(ft, axis=1), fn
+
+
+def _random_problem(rng):
+    c = int(rng.integers(1, 5))
+    p, n = random_stance(rng, c)
+    mu = rng.uniform(0.2, 1.0, c)
+    fmin = rng.uniform(0, 20, c)
+    fmax = fmin + rng.uniform(50, 800, c)
+    # Large sideways wrenches push the forces onto the pyramids' boundaries.
+    b = np.concatenate([rng.normal(0, 300, 3) + [0, 0, 800], rng.normal(0, 60, 3)])
+    return p, n, b, mu, fmin, fmax
+
+
+@pytest.mark.parametrize("facets", [8, 16])
+@pytest.mark.parametrize("solver", ["daqp", "quadprog"])
+def test_inscribed_facets_keep_forces_in_the_cone(facets, solver):
+    """Inscribed N-gon pyramids: every returned force has |f_t| <= mu f_n (1e-9) on random QPs."""
+    rng = np.random.default_rng(facets)
+    worst = 0.0
+    for _ in range(60):
+        p, n, b, mu, fmin, fmax = _random_problem(rng)
+        res = solve_grf(p, n, b, mu, fmin, fmax, facets=facets, inscribed=True, solver=solver)
+        assert res.status in ("optimal", "best_effort")
+        ft, fn = tangential_ratio(res.forces, n)
+        assert np.all(ft <= mu * fn + 1e-9)
+        kw = {"facets": facets, "inscribed": True}
+        assert np.all(pyramid_violation(res.forces, n, mu, fmin, fmax, **kw) < 1e-6)
+        worst = max(worst, float(np.max(ft / (mu * fn))))
+    assert worst > np.cos(np.pi / facets)  # the constraints were active, not vacuous
+
+
+@pytest.mark.parametrize("facets", [4, 8, 16])
+def test_circumscribed_facets_reach_mu_over_cos(facets):
+    """Circumscribed: a big sideways force drives feet to the edges, |f_t|/f_n -> mu / cos(pi/N)."""
+    n = np.tile([0, 0, 1.0], (4, 1))
+    mu = 0.5
+    edge = mu / np.cos(np.pi / facets)
+    # The first edge is at phi = pi / N: push along it, far beyond what friction allows.
+    d = np.array([np.cos(np.pi / facets), np.sin(np.pi / facets), 0.0])
+    b = np.concatenate([2000.0 * d + [0, 0, MASS_KG * G], np.zeros(3)])
+    res = solve_grf(P_GROOVE, n, b, mu, 10, 8500, facets=facets)
+    assert res.status == "best_effort"
+    ft, fn = tangential_ratio(res.forces, n)
+    assert np.all(ft <= edge * fn + 1e-9)
+    np.testing.assert_allclose(ft / fn, edge, rtol=1e-6)
+    ins = solve_grf(P_GROOVE, n, b, mu, 10, 8500, facets=facets, inscribed=True)
+    ft, fn = tangential_ratio(ins.forces, n)
+    np.testing.assert_allclose(ft / fn, mu, rtol=1e-6)
+
+
+def test_facets_4_default_equals_explicit_and_inscribed_equals_old_trick():
+    """facets=4 is the paper's problem; inscribed=True with 4 facets is mu / sqrt(2) as before."""
+    a = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10, 8500)
+    b = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10, 8500, facets=4, inscribed=False)
+    np.testing.assert_array_equal(a.forces, b.forces)
+    c = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5 / np.sqrt(2), 10, 8500)
+    d = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10, 8500, facets=4, inscribed=True)
+    np.testing.assert_array_equal(c.forces, d.forces)
+    e = GrfQp(facets=4, inscribed=True).solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
+    np.testing.assert_allclose(e.forces, d.forces, rtol=0, atol=1e-9 * np.abs(d.forces).max())
+
+
+@pytest.mark.parametrize("seed", range(10))
+@pytest.mark.parametrize("inscribed", [False, True])
+def test_daqp_and_quadprog_agree_with_8_facets(seed, inscribed):
+    """DAQP and quadprog agree with 8-facet pyramids, with and without torque rows."""
+    rng = np.random.default_rng(200 + seed)
+    p, n = random_stance(rng, 4)
+    b = np.concatenate([rng.normal(0, 200, 3) + [0, 0, 850], rng.normal(0, 40, 3)])
+    J = rng.normal(0, 0.3, (4, 3, 3))
+    for kw in ({}, {"J_legs": J, "tau_max": 80.0}):
+        kw = {**kw, "facets": 8, "inscribed": inscribed}
+        a = solve_grf(p, n, b, 0.6, 10, 800, solver="daqp", **kw)
+        q = solve_grf(p, n, b, 0.6, 10, 800, solver="quadprog", **kw)
+        scale = np.abs(q.forces).max()
+        np.testing.assert_allclose(a.forces, q.forces, rtol=0, atol=1e-6 * scale)
+        assert a.status == q.status
+
+
+@pytest.mark.parametrize("bad", [2, 0, -1, 8.0, 3.5, "8", None, True])
+def test_bad_facets_raise(bad):
+    """solve_grf and GrfQp reject facets < 3 or non-integers with a ValueError naming facets."""
+    with pytest.raises(ValueError, match="facets"):
+        solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10, 8500, facets=bad)
+    with pytest.raises(ValueError, match="facets"):
+        GrfQp(facets=bad)
+
+
+@pytest.mark.parametrize("facets", [3, 8, 16])
+@pytest.mark.parametrize("torque", [False, True])
+def test_fast_build_matches_reference_with_facets(facets, torque):
+    """The incremental build with N facets equals the reference build (C exactly, forces 1e-9)."""
+    rng = np.random.default_rng(facets + 7 * torque)
+    fast = GrfQp(facets=facets, inscribed=True)
+    ref = GrfQp(facets=facets, inscribed=True)
+    ref._reference_build = True
+    for p, n, b, mu, fmin, fmax, kw in _sequence(rng, 4, 40, torque):
+        a = fast.solve(p, n, b, mu, fmin, fmax, **kw)
+        r = ref.solve(p, n, b, mu, fmin, fmax, **kw)
+        wa, wr = fast.workspace(4, torque), ref.workspace(4, torque)
+        assert wa.C.shape[0] == 4 * (facets + 1) + (12 if torque else 0)
+        np.testing.assert_array_equal(wa.C, wr.C)
+        np.testing.assert_array_equal(wa.lower, wr.lower)
+        np.testing.assert_array_equal(wa.upper, wr.upper)
+        f_scale = max(np.abs(r.forces).max(), 1.0)
+        np.testing.assert_allclose(a.forces, r.forces, rtol=0, atol=1e-9 * f_scale)
+        s = solve_grf(p, n, b, mu, np.minimum(fmin, fmax), fmax, facets=facets, inscribed=True,
+                      **kw)  # fmt: skip
+        np.testing.assert_allclose(a.forces, s.forces, rtol=0, atol=1e-6 * f_scale)
+    assert fast.n_fallback == ref.n_fallback == 0
+
+
+@pytest.mark.parametrize("facets", [4, 8])
+def test_fallback_clamp_inside_facet_pyramid(facets):
+    """The fallback's clamp of a last good force outside the pyramid lands inside it."""
+    from steepwalk.control.qp_solvers import DaqpSolver
+
+    solver = FailingSolver(DaqpSolver())
+    qp = GrfQp(solver=solver, facets=facets, inscribed=True)
+    qp.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.9, 10, 8500, stance="s")
+    solver.fail = True  # now with a much smaller mu: the last good forces stick out
+    res = qp.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.05, 10, 8500, stance="s")
+    assert res.status == "fallback"
+    kw = {"facets": facets, "inscribed": True}
+    assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.05, 10, 8500, **kw) < 1e-9)
+    ft, fn = tangential_ratio(res.forces, N_GROOVE)
+    assert np.all(ft <= 0.05 * fn + 1e-9)
