@@ -20,6 +20,8 @@ from steepwalk.control.controller import Controller
 from steepwalk.control.torque_map import joint_pd
 from steepwalk.robot.model import NV, HyqModel, quat_xyzw_from_matrix
 
+_RCOND = 1e-9
+
 
 class JointPDController(Controller):
     """Baseline 1: joint PD only, ``tau = K (q_d - q) + D (qd_d - qd)``."""
@@ -52,10 +54,12 @@ def gravity_compensation_torques(J_c: np.ndarray, g: np.ndarray) -> np.ndarray:
         g: (n + 6,) generalised gravity vector.
     """
     nv = J_c.shape[1]
-    N_c = np.eye(nv) - np.linalg.pinv(J_c) @ J_c
+    # N_c S^T has rank 6 at most, its other singular values are round-off (~1e-15): NumPy's
+    # default cut-off (1e-15 relative) keeps some of them and the pseudo-inverse explodes.
+    N_c = np.eye(nv) - np.linalg.pinv(J_c, rcond=_RCOND) @ J_c
     ST = np.zeros((nv, nv - 6))
     ST[6:, :] = np.eye(nv - 6)
-    return np.linalg.pinv(N_c @ ST) @ (N_c @ g)
+    return np.linalg.pinv(N_c @ ST, rcond=_RCOND) @ (N_c @ g)
 
 
 class PDGravityController(Controller):

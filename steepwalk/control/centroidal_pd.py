@@ -15,6 +15,8 @@ vector of the orientation error, world axes.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 GRAVITY_M_S2 = 9.81
@@ -24,19 +26,23 @@ def so3_log(R: np.ndarray) -> np.ndarray:
     """Rotation vector ``theta * axis`` (3,) of a rotation matrix (the ``e(.)`` of eq. 6).
 
     Accurate for all angles in [0, pi): near zero it uses the first-order expansion, near pi
-    the symmetric part of ``R``.
+    the symmetric part of ``R``. Scalar arithmetic: it runs every control cycle.
     """
-    cos_t = np.clip((np.trace(R) - 1.0) * 0.5, -1.0, 1.0)
-    theta = np.arccos(cos_t)
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    r = R.tolist()
+    cos_t = min(1.0, max(-1.0, (r[0][0] + r[1][1] + r[2][2] - 1.0) * 0.5))
+    theta = math.acos(cos_t)
+    wx, wy, wz = r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]
     if theta < 1e-6:
-        return 0.5 * w
-    if np.pi - theta < 1e-4:
+        return np.array([0.5 * wx, 0.5 * wy, 0.5 * wz])
+    if math.pi - theta < 1e-4:
         # R ~ 2 a a^T - I: take the axis from the largest diagonal entry.
-        k = int(np.argmax(np.diag(R)))
-        a = (R[:, k] + np.eye(3)[:, k]) / np.sqrt(2.0 * (1.0 + R[k, k]))
-        return theta * a * (1.0 if a @ w >= 0 else -1.0)
-    return theta / (2.0 * np.sin(theta)) * w
+        k = max(range(3), key=lambda i: r[i][i])
+        a = np.array([r[0][k], r[1][k], r[2][k]])
+        a[k] += 1.0
+        a /= math.sqrt(2.0 * (1.0 + r[k][k]))
+        return theta * a * (1.0 if a[0] * wx + a[1] * wy + a[2] * wz >= 0 else -1.0)
+    k = theta / (2.0 * math.sin(theta))
+    return np.array([k * wx, k * wy, k * wz])
 
 
 class CentroidalPD:

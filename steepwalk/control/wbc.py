@@ -74,10 +74,21 @@ class WholeBodyController(Controller):
         if cfg.torque_limit_rows and torque_limit_nm is not None:
             self.tau_max = np.asarray(torque_limit_nm, dtype=float).reshape(N_LEGS, 3)
         self._k = 0
+        self._stance_cache: dict[int, tuple[np.ndarray, int, bool]] = {}
+        self._vertical = np.tile(_VERTICAL, (N_LEGS, 1))
         self._w_tau = np.asarray(cfg.w_tau, dtype=float)
         self._kp = np.empty(3 * N_LEGS)
         self._kd = np.empty(3 * N_LEGS)
         self.last_result = None
+
+    def _stance_index(self, stance: np.ndarray) -> tuple[np.ndarray, int, bool]:
+        """Indices of the stance feet, a small key for the QP's fallback memory, all-four flag."""
+        key = int(np.packbits(stance, bitorder="little")[0])
+        hit = self._stance_cache.get(key)
+        if hit is None:
+            idx = np.flatnonzero(stance)
+            hit = self._stance_cache[key] = (idx, key, idx.size == N_LEGS)
+        return hit
 
     def _regulariser(self, J_legs: np.ndarray, normals: np.ndarray) -> np.ndarray | None:
         kind = self.cfg.regulariser
@@ -103,16 +114,21 @@ class WholeBodyController(Controller):
             ref.omega_des_in_world,
             I_world,
         )
-        idx = np.flatnonzero(ref.stance)
+        idx, key, all_feet = self._stance_index(ref.stance)
         self.f_des_in_world[:] = 0.0
         if idx.size:
-            p_rel = est.p_feet_in_world[idx] - est.com_in_world
-            if self.vertical_normals:
-                normals = np.tile(_VERTICAL, (idx.size, 1))
+            if all_feet:  # whole arrays: no fancy-indexing copies
+                p_rel = est.p_feet_in_world - est.com_in_world
+                normals = ref.normals_in_world
+                J = est.J_legs_in_world
+                f_max = ref.f_max_n
             else:
+                p_rel = est.p_feet_in_world[idx] - est.com_in_world
                 normals = np.ascontiguousarray(ref.normals_in_world[idx])
-            J = est.J_legs_in_world[idx]
-            f_max = ref.f_max_n[idx]
+                J = est.J_legs_in_world[idx]
+                f_max = ref.f_max_n[idx]
+            if self.vertical_normals:
+                normals = self._vertical[: idx.size]
             res = self.qp.solve(
                 p_rel,
                 normals,
@@ -123,7 +139,7 @@ class WholeBodyController(Controller):
                 W=self._regulariser(J, normals),
                 J_legs=J if self.tau_max is not None else None,
                 tau_max=self.tau_max[idx] if self.tau_max is not None else None,
-                stance=tuple(idx),
+                stance=key,
             )
             self.f_des_in_world[idx] = res.forces
             self.last_result = res

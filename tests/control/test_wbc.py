@@ -1,0 +1,119 @@
+"""The whole-body controller on a HyQ stance in the 50 deg groove (no simulator)."""
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from steepwalk.control.factory import centroidal_inertia_in_base
+from steepwalk.control.wbc import WholeBodyController
+from steepwalk.estimation.state_estimator import StateEstimator
+from steepwalk.experiments.config import ControllerConfig
+from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+from steepwalk.robot.model import HyqModel
+from steepwalk.terrain import TerrainGeometry
+
+GROOVE = TerrainGeometry.from_degrees("groove", 50)
+
+
+def _setup(cfg=None):
+    model = HyqModel()
+    kin = LegKinematics(model.model)
+
+    def com_b(q):
+        qq = model.neutral()
+        qq[7:] = q
+        model.update(qq, with_jacobians=False)
+        return model.com_in_world()
+
+    st = nominal_stance(
+        kin,
+        GROOVE,
+        foot_x_offset_m=0.0,
+        stance_width_m=0.33,
+        height_m=0.6,
+        foot_penetration_m=0.002,
+        com_in_base=com_b,
+    )
+    est_ = StateEstimator(HyqModel(), st.p_base_in_world, st.q_joints_rad, st.R_base_to_world, 30)
+    normals = GROOVE.normals_at(st.p_feet_in_world)
+    est = est_.update(
+        0.0,
+        st.q_joints_rad,
+        np.zeros(12),
+        np.zeros(12),
+        np.eye(3),
+        np.zeros(3),
+        np.ones(4, dtype=bool),
+        normals,
+    )
+    ref = SimpleNamespace(
+        com_in_world=est.com_in_world.copy(),
+        com_vel_in_world=np.zeros(3),
+        com_acc_in_world=np.zeros(3),
+        R_base_to_world_des=np.eye(3),
+        omega_des_in_world=np.zeros(3),
+        stance=np.ones(4, dtype=bool),
+        f_max_n=np.full(4, 8500.0),
+        normals_in_world=normals,
+        q_joints_des=st.q_joints_rad,
+        qd_joints_des=np.zeros(12),
+    )
+    cfg = cfg or ControllerConfig()
+    wbc = WholeBodyController(
+        cfg, model.mass_kg, centroidal_inertia_in_base(model, st.q_joints_rad), np.full(12, 150.0)
+    )
+    return wbc, est, ref, model
+
+
+def _ratios(f, n):
+    fn = np.einsum("ij,ij->i", f, n)
+    ft = np.linalg.norm(f - fn[:, None] * n, axis=1)
+    return ft / fn, fn
+
+
+def test_forces_balance_gravity_inside_the_cones():
+    """On target, the QP's forces carry m g with no moment about the CoM, inside mu = 0.5."""
+    wbc, est, ref, model = _setup(ControllerConfig(friction_facets=8))
+    wbc.update(est, ref)
+    f = wbc.f_des_in_world
+    np.testing.assert_allclose(f.sum(0), [0, 0, model.mass_kg * 9.81], atol=1.0)
+    moment = np.cross(est.p_feet_in_world - est.com_in_world, f).sum(0)
+    np.testing.assert_allclose(moment, 0.0, atol=1.0)
+    ratio, fn = _ratios(f, ref.normals_in_world)
+    assert np.all(ratio <= 0.5 + 1e-6) and np.all(fn >= 10.0 - 1e-6)
+
+
+def test_an_unloaded_leg_gets_no_force_and_swing_gains():
+    """A leg out of stance gets zero force; its PD uses K_sw, D_sw (Table 1)."""
+    wbc, est, ref, _ = _setup()
+    ref.stance[3] = False
+    q_des = ref.q_joints_des.copy()
+    q_des[9:12] += 0.01
+    ref.q_joints_des = q_des
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.f_des_in_world[3], 0.0)
+    np.testing.assert_allclose(wbc.tau_pd_nm[9:12], 300.0 * 0.01)
+    np.testing.assert_allclose(wbc.tau_pd_nm[:9], 0.0)
+
+
+def test_vertical_normals_is_baseline_two():
+    """Told theta = 0, the QP treats every normal as vertical (wrong in the groove)."""
+    wbc, est, ref, _ = _setup()
+    wbc.vertical_normals = True
+    wbc.update(est, ref)
+    ratio, _ = _ratios(wbc.f_des_in_world, np.tile([0.0, 0.0, 1.0], (4, 1)))
+    assert np.all(ratio <= 0.5 / np.sqrt(2) + 1e-6)
+
+
+def test_rate_below_1khz_holds_the_feedforward():
+    """At 100 Hz the QP runs every 10th cycle; the feedforward torque is held in between."""
+    wbc, est, ref, _ = _setup(ControllerConfig(rate_hz=100.0))
+    wbc.update(est, ref)
+    tau0 = wbc.tau_ff_nm.copy()
+    ref.com_in_world = ref.com_in_world + np.array([0.01, 0, 0])
+    for _ in range(9):
+        wbc.update(est, ref)
+        np.testing.assert_array_equal(wbc.tau_ff_nm, tau0)
+    wbc.update(est, ref)
+    assert not np.array_equal(wbc.tau_ff_nm, tau0)
+    assert wbc.qp.n_solves == 2
