@@ -9,8 +9,8 @@ never sees it). Definitions, as in the ``summary.json`` contract:
 * ``max_base_tilt_deg``: largest angle between the trunk's z axis and the world's.
 * ``max_tangential_ratio``: largest ``|f_t| / f_n`` of a stance foot carrying at least 5 % of
   the robot's weight, from the measured contact force and the true terrain normal.
-* Outcome ``fell``: the trunk 0.15 m below its nominal height above the terrain, or tilted more
-  than 30 deg. ``slipped``: a stance foot moved more than 5 cm.
+* Outcome ``fell``: the trunk 0.15 m below its starting height above the terrain's mid-line
+  (the groove's bottom line, the slope under the trunk), or tilted more than 30 deg. ``slipped``: a stance foot moved more than 5 cm.
 """
 
 from __future__ import annotations
@@ -58,7 +58,9 @@ class RunMetrics:
         self.tangential_ratio = np.zeros(N_LEGS)
 
     def _height_above_terrain(self, p: np.ndarray) -> float:
-        return float(p[2] - self.terrain.height_at(float(p[0]), float(p[1])))
+        # Along the groove's (or slope's) mid-line: in the V the wall height under a trunk that
+        # shifts sideways is not the trunk's height above the walk.
+        return float(p[2] - self.terrain.height_at(float(p[0]), 0.0))
 
     def update(
         self,
