@@ -198,7 +198,8 @@ def plot_feasibility(
     seen = _unique(r["majority"] for r in rows)
     colours = {o: OUTCOME_COLOURS.get(o, "#377eb8") for o in seen}
     scatter = len(xs) > SCATTER_ABOVE or len(ys) > SCATTER_ABOVE
-    fig, ax = plt.subplots(figsize=(max(5.0, 1.1 * min(len(xs), 12) + 2.5), 4.5))
+    width = 7.5 if scatter else max(5.0, 1.1 * min(len(xs), 12) + 2.5)
+    fig, ax = plt.subplots(figsize=(width, 4.5))
     if scatter:
         for r in rows:
             xv = float(r["x"])
