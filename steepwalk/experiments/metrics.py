@@ -10,7 +10,8 @@ never sees it). Definitions, as in the ``summary.json`` contract:
 * ``max_tangential_ratio``: largest ``|f_t| / f_n`` of a stance foot carrying at least 5 % of
   the robot's weight, from the measured contact force and the true terrain normal.
 * Outcome ``fell``: the trunk 0.15 m below its starting height above the terrain's mid-line
-  (the groove's bottom line, the slope under the trunk), or tilted more than 30 deg. ``slipped``: a stance foot moved more than 5 cm.
+  (the groove's bottom line, the slope under the trunk), or tilted more than 30 deg.
+  ``slipped``: a stance foot moved more than 5 cm.
 """
 
 from __future__ import annotations
