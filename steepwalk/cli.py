@@ -4,6 +4,10 @@ Commands:
     list                 the scenarios under configs/ with their descriptions
     run SCENARIO         one simulation: summary.json, log.npz, plots, optionally a video
     bench                timing of the GRF QP and of the whole controller cycle
+    sweep SCENARIO       parameter sweeps on Ray (or in-process), resumable
+    sweep-plot DIR       feasibility map and success rates of a sweep
+    identify-com         CoM identification from static poses (section 5.2)
+    estimate-friction    friction estimation by pushing until a foot slips (section 5.1)
 """
 
 from __future__ import annotations
@@ -12,7 +16,9 @@ import argparse
 import sys
 from pathlib import Path
 
+from steepwalk.experiments import sweep, sweep_plot
 from steepwalk.experiments.config import ConfigError, available_scenarios, load_scenario
+from steepwalk.identification import com_experiment, friction_experiment
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -95,8 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("bench", help="time the QP and the controller cycle")
     s.add_argument("--repeats", type=int, default=2000, help="timed repetitions per row")
     s.set_defaults(func=_cmd_bench)
-    __import__("steepwalk.experiments.sweep", fromlist=["register"]).register(sub)
-    __import__("steepwalk.experiments.sweep_plot", fromlist=["register"]).register(sub)
+    for module in (sweep, sweep_plot, com_experiment, friction_experiment):
+        module.register(sub)
     return p
 
 
