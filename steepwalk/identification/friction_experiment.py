@@ -35,8 +35,9 @@ import numpy as np
 
 from steepwalk.experiments.config import Scenario, load_scenario
 from steepwalk.identification.closed_loop import ClosedLoop
+from steepwalk.identification.com import skew
 from steepwalk.identification.friction import detect_slip, friction_from_forces
-from steepwalk.robot.legs import LEG_INDEX, LEGS
+from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS
 
 PAIRS: tuple[tuple[str, str], ...] = (("LF", "RF"), ("LH", "RH"))
 """Feet pushed apart, (left, right)."""
@@ -66,6 +67,47 @@ class PushSchedule:
         for name in ("rate_n_s", "max_force_n", "slip_threshold_m", "label_threshold_m"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} = {getattr(self, name)}: must be > 0")
+
+
+class ContactPointForces:
+    """Ground forces from joint torques with the Jacobian of the contact point, not the foot centre.
+
+    The estimator maps torques to forces with the Jacobian of the foot sphere's centre, but the
+    ground pushes at the sphere's lowest point ``c = p - r n``. The lower leg is rigid, so
+    ``v_c = v_p + omega x (c - p) = (J_p + [r n]_x J_w) qd``, and a tangential force acting at
+    ``c`` loads the joints more than the same force at ``p``: by about ``r / h`` (4 % for
+    HyQ's 2.2 cm feet at 0.6 m height), which the centre Jacobian reads as extra tangential force.
+
+    Args:
+        model: the robot's :class:`~steepwalk.robot.model.HyqModel` (kinematics only).
+        radius_m: foot sphere radius, m.
+    """
+
+    def __init__(self, model, radius_m: float = FOOT_RADIUS_M) -> None:
+        import pinocchio as pin
+
+        self._pin = pin
+        self.model = model
+        self._data = model.model.createData()
+        self._q = model.neutral()
+        self.radius_m = radius_m
+
+    def __call__(self, est, normals_in_world: np.ndarray) -> np.ndarray:
+        """(4, 3) ground forces, N, world frame, from the estimated state ``est``."""
+        pin, m, d = self._pin, self.model.model, self._data
+        self._q[7:] = est.q_joints_rad
+        pin.computeJointJacobians(m, d, self._q)
+        pin.updateFramePlacements(m, d)
+        R = est.R_base_to_world
+        tau = (est.tau_joints_nm - est.g_joints_nm).reshape(len(LEGS), 3)
+        f = np.zeros((len(LEGS), 3))
+        for i, fid in enumerate(self.model.foot_frame_ids):
+            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            cols = slice(6 + 3 * i, 9 + 3 * i)
+            rn_b = self.radius_m * (R.T @ normals_in_world[i])
+            Jc = R @ (J[:3, cols] + skew(rn_b) @ J[3:, cols])
+            f[i] = np.linalg.solve(Jc.T, -tau[i])
+        return f
 
 
 def squeeze_torques(
@@ -102,12 +144,15 @@ def push_until_slip(scenario: Scenario, schedule: PushSchedule) -> dict:
     """
     scenario = replace(scenario, task=replace(scenario.task, kind="stand"))
     loop = ClosedLoop(scenario)
+    contact_forces = ContactPointForces(loop.stack.estimator.model)
+    up = np.tile([0.0, 0.0, 1.0], (len(LEGS), 1))
     rows: dict[str, list] = {
         k: []
         for k in (
             "time_s",
             "push_n",
             "f_est_in_world",
+            "f_contact_est_in_world",
             "f_meas_in_world",
             "p_feet_est_in_world",
             "p_feet_true_in_world",
@@ -132,6 +177,7 @@ def push_until_slip(scenario: Scenario, schedule: PushSchedule) -> dict:
             rows["time_s"].append(est.time_s)
             rows["push_n"].append(s_n)
             rows["f_est_in_world"].append(est.f_feet_in_world.copy())
+            rows["f_contact_est_in_world"].append(contact_forces(est, up))
             rows["f_meas_in_world"].append(gt.f_feet_in_world.copy())
             rows["p_feet_est_in_world"].append(est.p_feet_in_world.copy())
             rows["p_feet_true_in_world"].append(gt.p_feet_in_world.copy())
@@ -180,6 +226,11 @@ def estimate_friction(scenario: Scenario, schedule: PushSchedule = PushSchedule(
     res["mu_est"] = (
         friction_from_forces(rec["f_est_in_world"], n, rs.onset_index + 1, rs.foot) if rs else None
     )
+    res["mu_est_contact_point"] = (
+        friction_from_forces(rec["f_contact_est_in_world"], n, rs.onset_index + 1, rs.foot)
+        if rs
+        else None
+    )
     res["mu_est_at_detection"] = (
         friction_from_forces(rec["f_est_in_world"], n, rs.index, rs.foot) if rs else None
     )
@@ -227,16 +278,17 @@ def friction_table(rows: list[dict]) -> str:
         return "-" if v is None else fmt.format(v)
 
     lines = [
-        "| true mu | estimate (robot-side onset) | estimate at robot detection | estimate at "
-        "true onset | MuJoCo forces at true onset | slipping foot | push at slip [N] | "
-        "detection delay [ms] |",
-        "|---|---|---|---|---|---|---|---|",
+        "| true mu | estimate (robot-side onset) | same, contact-point Jacobian | estimate at "
+        "robot detection | estimate at true onset | MuJoCo forces at true onset | slipping foot "
+        "| push at slip [N] | detection delay [ms] |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         rs = r["robot_slip"] or {}
         delay_ms = None if r["detection_delay_s"] is None else 1e3 * r["detection_delay_s"]
         lines.append(
-            f"| {r['mu_true']:.2f} | {f(r['mu_est'])} | {f(r['mu_est_at_detection'])} | "
+            f"| {r['mu_true']:.2f} | {f(r['mu_est'])} | {f(r['mu_est_contact_point'])} | "
+            f"{f(r['mu_est_at_detection'])} | "
             f"{f(r['mu_est_at_true_slip'])} | "
             f"{f(r['mu_measured_forces_at_true_slip'])} | {rs.get('foot', '-')} | "
             f"{f(rs.get('push_n'), '{:.0f}')} | "
