@@ -220,7 +220,9 @@ def run_scenario(
     if video and out_dir is not None:
         from steepwalk.sim.video import VideoRecorder
 
-        recorder = VideoRecorder(backend, out_dir / "video.mp4")
+        # Real time for short runs; a long walk is sped up to about a minute and a half of video.
+        speedup = max(1.0, round(duration / 90.0))
+        recorder = VideoRecorder(backend, out_dir / "video.mp4", speedup=speedup)
     view = None
     if viewer:
         view = backend.launch_viewer()

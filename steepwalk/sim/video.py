@@ -75,7 +75,8 @@ class VideoRecorder:
     """Render a backend's scene at a fixed frame rate into an MP4 file.
 
     Call :meth:`capture` every control step with the simulated time; a frame is rendered only
-    when the time has reached the next frame's time, so the video plays in real time.
+    when the time has reached the next frame's time, so the video plays ``speedup`` times faster
+    than real time (1: real time; a 13-minute static walk is watchable at 8x).
 
     Args:
         backend: a ``MujocoBackend`` (anything with ``model`` and ``data``).
@@ -83,6 +84,7 @@ class VideoRecorder:
         fps: frames per second of the video.
         width, height: frame size, pixels (at most 1920 x 1080, the MJCF's offscreen buffer).
         camera: MJCF camera name; the robot-tracking camera by default.
+        speedup: simulated seconds per second of video (> 0).
     """
 
     def __init__(
@@ -93,9 +95,13 @@ class VideoRecorder:
         width: int = 640,
         height: int = 480,
         camera: str = TRACKING_CAMERA,
+        speedup: float = 1.0,
     ) -> None:
         if fps <= 0:
             raise ValueError(f"fps={fps}: must be a positive integer")
+        if not speedup > 0:
+            raise ValueError(f"speedup={speedup}: must be > 0 (simulated s per video s)")
+        self.speedup = float(speedup)
         self.backend = backend
         self.path = Path(path)
         self.fps = fps
@@ -121,7 +127,7 @@ class VideoRecorder:
             return False
         self._writer.append_data(self.render())
         self.frames_written += 1
-        self._next_time_s = self.frames_written / self.fps
+        self._next_time_s = self.frames_written * self.speedup / self.fps
         return True
 
     def close(self) -> None:

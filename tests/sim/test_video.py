@@ -33,3 +33,29 @@ def test_recorder_writes_frames_at_the_video_rate(tmp_path):
         assert rec.render().shape == (120, 160, 3)
     assert rec.frames_written == 7
     assert (tmp_path / "v.mp4").stat().st_size > 1000
+
+
+def test_speedup_renders_fewer_frames(tmp_path):
+    """At 2x, 0.2 s of simulation at 30 fps gives 4 frames (t = 0, 2/30, 4/30, 6/30)."""
+    from steepwalk.sim.video import VideoRecorder
+
+    b = MujocoBackend(
+        TerrainGeometry.from_degrees("flat", 0),
+        1.0,
+        SimConfig(),
+        RobotConfig(),
+        visual_meshes=False,
+    )
+    b.reset(np.array([0.0, 0.0, 1.2]), np.eye(3), np.zeros(N_JOINTS))
+    with pytest.raises(ValueError, match="speedup"):
+        VideoRecorder(b, tmp_path / "x.mp4", speedup=0.0)
+    try:
+        rec = VideoRecorder(b, tmp_path / "v.mp4", width=160, height=120, speedup=2.0)
+    except RuntimeError as exc:
+        pytest.skip(f"no offscreen OpenGL: {exc}")
+    with rec:
+        rec.capture(b.time_s)
+        for _ in range(200):
+            b.step(np.zeros(N_JOINTS))
+            rec.capture(b.time_s)
+    assert rec.frames_written == 4
