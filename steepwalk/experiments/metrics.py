@@ -4,8 +4,11 @@ Everything here reads the simulator's ground truth (for logs and metrics only; t
 never sees it). Definitions, as in the ``summary.json`` contract:
 
 * ``distance_m``: forward (world +x) travel of the trunk since the start.
-* ``max_stance_slip_m``: largest displacement of any foot while in stance, measured from where
-  it was when that stance began (planned stance and true contact).
+* ``max_stance_slip_m``: largest slip of any foot while in stance: the displacement, since that
+  stance began (planned stance and true contact), of the foot's material point at the contact,
+  i.e. the integral of the sliding velocity the simulator reports. The displacement of the foot
+  sphere's centre, which also moves when the sphere rolls as the leg turns over it (a few mm per
+  CoM shift, without any sliding), is reported beside it as ``max_stance_foot_displacement_m``.
 * ``max_base_tilt_deg``: largest angle between the trunk's z axis and the world's.
 * ``max_tangential_ratio``: largest ``|f_t| / f_n`` of a stance foot carrying at least 5 % of
   the robot's weight, from the measured contact force and the true terrain normal.
@@ -49,6 +52,11 @@ class RunMetrics:
         self.distance_m = 0.0
         self.max_stance_slip_m = 0.0
         self.slip_per_foot_m = np.zeros(N_LEGS)
+        self.max_stance_foot_displacement_m = 0.0
+        self.displacement_per_foot_m = np.zeros(N_LEGS)
+        self.current_displacement_m = np.zeros(N_LEGS)
+        self._slip_vec = np.zeros((N_LEGS, 3))
+        self._last_time_s: float | None = None
         self.max_base_tilt_deg = 0.0
         self.max_tangential_ratio = 0.0
         self.min_height_drop_m = 0.0
@@ -72,8 +80,13 @@ class RunMetrics:
         f_feet_in_world: np.ndarray,
         foot_in_contact: np.ndarray,
         planned_stance: np.ndarray,
+        v_feet_slip_in_world: np.ndarray | None = None,
     ) -> str | None:
-        """Add one cycle; return ``fell`` or ``slipped`` when that happened, else None."""
+        """Add one cycle; return ``fell`` or ``slipped`` when that happened, else None.
+
+        ``v_feet_slip_in_world`` (4, 3) is the simulator's sliding velocity of each foot at its
+        contact (m/s); without it the slip is the foot centre's displacement.
+        """
         self.distance_m = float(p_base_in_world[0]) - self.x0_m
         tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R_base_to_world[2, 2])))))
         self.max_base_tilt_deg = max(self.max_base_tilt_deg, tilt)
@@ -86,8 +99,23 @@ class RunMetrics:
             self._stance_start[started] = p_feet_in_world[started]
         self._in_stance[:] = stance
         diff = p_feet_in_world - self._stance_start
-        np.sqrt(np.einsum("ij,ij->i", diff, diff), out=self.current_slip_m)
-        self.current_slip_m *= stance
+        np.sqrt(np.einsum("ij,ij->i", diff, diff), out=self.current_displacement_m)
+        self.current_displacement_m *= stance
+        np.maximum(
+            self.displacement_per_foot_m,
+            self.current_displacement_m,
+            out=self.displacement_per_foot_m,
+        )
+        self.max_stance_foot_displacement_m = float(self.displacement_per_foot_m.max())
+        if v_feet_slip_in_world is None:
+            self.current_slip_m[:] = self.current_displacement_m
+        else:
+            dt = 0.0 if self._last_time_s is None else time_s - self._last_time_s
+            self._slip_vec[started] = 0.0
+            self._slip_vec += v_feet_slip_in_world * (dt * stance)[:, None]
+            np.sqrt(np.einsum("ij,ij->i", self._slip_vec, self._slip_vec), out=self.current_slip_m)
+            self.current_slip_m *= stance
+        self._last_time_s = time_s
         np.maximum(self.slip_per_foot_m, self.current_slip_m, out=self.slip_per_foot_m)
         self.max_stance_slip_m = float(self.slip_per_foot_m.max())
 

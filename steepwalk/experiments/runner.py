@@ -151,7 +151,8 @@ def _log_channels() -> dict:
         "ft_meas_n": ((4,), "N (measured tangential force norm)"),
         "stance_planned": ((4,), "1 (planner intent)"),
         "stance_true": ((4,), "1 (planned stance and true contact)"),
-        "slip_m": ((4,), "m (displacement since the stance began)"),
+        "slip_m": ((4,), "m (sliding at the contact since the stance began)"),
+        "foot_displacement_m": ((4,), "m (foot centre displacement since the stance began)"),
         "p_feet_true_in_world": ((4, 3), "m"),
         "p_feet_des_in_world": ((4, 3), "m"),
         "q_rad": ((12,), "rad"),
@@ -264,6 +265,7 @@ def run_scenario(
                 gt.f_feet_in_world,
                 gt.foot_in_contact,
                 ref.stance,
+                gt.v_feet_slip_in_world,
             )
             if step % log_every == 0:
                 _append_log(log, gt, est, ref, ctrl, metrics)
@@ -320,6 +322,8 @@ def run_scenario(
         # Beyond the contract:
         "outcome_reason": metrics.reason or error_text,
         "slip_per_foot_m": metrics.slip_per_foot_m.tolist(),
+        "max_stance_foot_displacement_m": metrics.max_stance_foot_displacement_m,
+        "foot_displacement_per_foot_m": metrics.displacement_per_foot_m.tolist(),
         "max_height_drop_m": metrics.max_height_drop_m,
         "com_tracking_rms_m": _com_rms(log),
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
@@ -384,6 +388,7 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         stance_planned=ref.stance,
         stance_true=ref.stance & gt.foot_in_contact,
         slip_m=metrics.current_slip_m,
+        foot_displacement_m=metrics.current_displacement_m,
         p_feet_true_in_world=gt.p_feet_in_world,
         p_feet_des_in_world=ref.p_feet_des_in_world,
         q_rad=est.q_joints_rad,

@@ -87,6 +87,10 @@ class GroundTruth:
         foot_in_contact: (4,) bool, True when the foot carries a positive normal force.
         other_terrain_contacts: number of contacts between the terrain and any robot geom
             that is not a foot (shins, thighs, trunk).
+        v_feet_slip_in_world: (4, 3) sliding velocity of each foot at its contact point, m/s:
+            the velocity of the foot's material point touching the terrain, tangential part
+            (zero for a foot in the air). A foot sphere that rolls as the leg turns moves its
+            centre without sliding; this is the velocity whose integral is a slip.
     """
 
     time_s: float
@@ -99,6 +103,9 @@ class GroundTruth:
     f_feet_in_world: np.ndarray
     foot_in_contact: np.ndarray
     other_terrain_contacts: int
+    v_feet_slip_in_world: np.ndarray = dataclasses.field(
+        default_factory=lambda: np.zeros((N_LEGS, 3))
+    )
 
     def copy(self) -> GroundTruth:
         """A deep copy whose arrays the backend will not overwrite."""

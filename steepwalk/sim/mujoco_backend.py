@@ -155,6 +155,7 @@ class MujocoBackend(Backend):
         visual_meshes: bool = True,
     ) -> None:
         self.terrain = terrain
+        self._vel6 = np.zeros(6)
         self.sim = sim
         self.robot = robot
         self.nuisance = nuisance or NuisanceConfig()
@@ -295,7 +296,29 @@ class MujocoBackend(Backend):
             f_feet_in_world=self._f_feet.copy(),
             foot_in_contact=self._in_contact.copy(),
             other_terrain_contacts=self._n_other,
+            v_feet_slip_in_world=self._slip_velocities(),
         )
+
+    def _slip_velocities(self) -> np.ndarray:
+        """Tangential velocity of each touching foot's material point at the contact, m/s."""
+        m, d = self.model, self.data
+        out = np.zeros((len(self._foot_geoms), 3))
+        p = d.geom_xpos[self._foot_geoms]
+        normals = self.terrain.normals_at(p)
+        vel = self._vel6
+        for i, g in enumerate(self._foot_geoms):
+            if not self._in_contact[i]:
+                continue
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_GEOM, int(g), vel, 0)
+            n = normals[i]
+            r = float(m.geom_size[g, 0])
+            w, v = vel[:3], vel[3:]
+            # material point at the contact: centre - r n; v_c = v + w x (-r n)
+            vc = v - r * np.array(
+                [w[1] * n[2] - w[2] * n[1], w[2] * n[0] - w[0] * n[2], w[0] * n[1] - w[1] * n[0]]
+            )
+            out[i] = vc - (vc @ n) * n
+        return out
 
     def close(self) -> None:
         """Drop the MuJoCo data."""

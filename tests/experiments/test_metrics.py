@@ -54,3 +54,37 @@ def test_fall_and_slip_outcomes():
     moved = FEET.copy()
     moved[2, 1] -= 0.06
     assert _step(m, 1.0, moved, f) == "slipped"
+
+
+def test_rolling_is_not_slip():
+    """A foot centre that moves while its contact does not slide is displacement, not slip."""
+    m = _metrics()
+    f = np.zeros((4, 3))
+    _step(m, 0.0, FEET, f)
+    moved = FEET.copy()
+    moved[0, 0] += 0.004  # rolled 4 mm
+    m.update(
+        0.001,
+        np.array([0, 0, 1.0]),
+        np.eye(3),
+        moved,
+        f,
+        np.ones(4, dtype=bool),
+        np.ones(4, dtype=bool),
+        np.zeros((4, 3)),
+    )
+    assert m.max_stance_slip_m == 0.0
+    assert abs(m.max_stance_foot_displacement_m - 0.004) < 1e-12
+    v = np.zeros((4, 3))
+    v[1] = [0.0, 0.0, 2.0]  # sliding 2 m/s for 1 ms = 2 mm
+    m.update(
+        0.002,
+        np.array([0, 0, 1.0]),
+        np.eye(3),
+        moved,
+        f,
+        np.ones(4, dtype=bool),
+        np.ones(4, dtype=bool),
+        v,
+    )
+    assert abs(m.slip_per_foot_m[1] - 0.002) < 1e-12
