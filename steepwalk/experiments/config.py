@@ -173,7 +173,9 @@ class ControllerConfig:
         f_min_n: lower bound on each stance foot's normal force, N.
         f_max_n: nominal upper bound on each normal force, N (the paper: 10 m g).
         solver: QP solver, ``daqp`` or ``quadprog``.
-        kp_stance_nm_rad, kd_stance_nms_rad: joint PD gains of stance legs (low), eq. (12).
+        kp_stance_nm_rad, kd_stance_nms_rad: joint PD gains of stance legs, eq. (12). Table 1
+            does not give them (the paper says "low"); with 30 / 2 the trunk rolled over in the
+            first three-leg phase in the groove (docs/results.md), 300 / 6 holds it.
         kp_swing_nm_rad, kd_swing_nms_rad: joint PD gains of the swing leg (Table 1 K_sw, D_sw).
         kp_joint_pd_nm_rad, kd_joint_pd_nms_rad: gains of baseline 1 (K = 500, D = 6).
         kp_pd_gravity_nm_rad, kd_pd_gravity_nms_rad: gains of baseline 3 (K = 150, D = 3).
@@ -185,8 +187,10 @@ class ControllerConfig:
             whose edges allow ``sqrt(2) mu`` (see docs/results.md for what that does). With
             ``friction_facets = N``: edges on the cone (faces at ``mu cos(pi / N)``), or faces on
             it (edges at ``mu / cos(pi / N)``).
-        friction_facets: faces N of each friction pyramid, 3 to 64; 4 (default) is eq. (10)'s
-            square pyramid, 8 or 16 approximate the cone within 8 % or 2 %.
+        friction_facets: faces N of each friction pyramid, 3 to 64; 4 is eq. (10)'s square
+            pyramid, 8 (default) or 16 approximate the cone within 8 % or 2 %: inscribed, the
+            square loses 29 % of mu and made the three-leg stances infeasible, circumscribed it
+            let the measured |f_t|/f_n reach 0.72 at mu = 0.5 (docs/results.md).
         leg_gravity: add the legs' own gravity torques to eq. (11) (exact quasi-statics);
             off is the paper's eq. (11) verbatim.
     """
@@ -210,8 +214,8 @@ class ControllerConfig:
     f_min_n: float = 10.0
     f_max_n: float = 8500.0
     solver: str = "daqp"
-    kp_stance_nm_rad: float = 30.0
-    kd_stance_nms_rad: float = 2.0
+    kp_stance_nm_rad: float = 300.0
+    kd_stance_nms_rad: float = 6.0
     kp_swing_nm_rad: float = 300.0
     kd_swing_nms_rad: float = 6.0
     kp_joint_pd_nm_rad: float = 500.0
@@ -220,7 +224,7 @@ class ControllerConfig:
     kd_pd_gravity_nms_rad: float = 3.0
     contact_threshold_n: float = 30.0
     friction_pyramid: str = "inscribed"
-    friction_facets: int = 4
+    friction_facets: int = 8
     leg_gravity: bool = True
 
     def __post_init__(self) -> None:
