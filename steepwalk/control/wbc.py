@@ -118,12 +118,12 @@ class WholeBodyController(Controller):
         self.f_des_in_world[:] = 0.0
         if idx.size:
             if all_feet:  # whole arrays: no fancy-indexing copies
-                p_rel = est.p_feet_in_world - est.com_in_world
+                p_rel = est.p_contacts_in_world - est.com_in_world
                 normals = ref.normals_in_world
                 J = est.J_legs_in_world
                 f_max = ref.f_max_n
             else:
-                p_rel = est.p_feet_in_world[idx] - est.com_in_world
+                p_rel = est.p_contacts_in_world[idx] - est.com_in_world
                 normals = np.ascontiguousarray(ref.normals_in_world[idx])
                 J = est.J_legs_in_world[idx]
                 f_max = ref.f_max_n[idx]

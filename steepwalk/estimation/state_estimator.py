@@ -17,7 +17,7 @@ import pinocchio as pin
 from steepwalk.estimation.contact import ContactDetector
 from steepwalk.estimation.foot_force import estimate_foot_forces
 from steepwalk.estimation.leg_odometry import LegOdometry
-from steepwalk.robot.legs import N_LEGS
+from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
 from steepwalk.robot.model import NQ, HyqModel
 from steepwalk.smallmath import cross
 
@@ -40,7 +40,10 @@ class EstimatedState:
         com_in_world, com_vel_in_world: whole-body CoM of the controller's model, m, m/s.
         com_in_base: the same CoM in the base frame, m.
         p_feet_in_base, p_feet_in_world: (4, 3) foot sphere centres, m.
-        J_legs_in_world: (4, 3, 3) leg Jacobians, joint rates to foot velocity, world axes.
+        p_contacts_in_world: (4, 3) contact points, one foot radius below each centre along
+            the (believed) terrain normal, m: where the ground force acts.
+        J_legs_in_world: (4, 3, 3) leg Jacobians of the contact points (joint rates to the
+            velocity of the foot's material point at the contact), world axes.
         g_joints_nm: (12,) joint part of the generalised gravity vector, Nm.
         f_feet_in_world: (4, 3) ground force on each foot estimated from joint torques, N.
         contact: (4,) bool, detected contact (threshold on the normal force).
@@ -60,6 +63,7 @@ class EstimatedState:
     com_in_base: np.ndarray = field(default_factory=lambda: _zeros(3))
     p_feet_in_base: np.ndarray = field(default_factory=lambda: _zeros(N_LEGS, 3))
     p_feet_in_world: np.ndarray = field(default_factory=lambda: _zeros(N_LEGS, 3))
+    p_contacts_in_world: np.ndarray = field(default_factory=lambda: _zeros(N_LEGS, 3))
     J_legs_in_world: np.ndarray = field(default_factory=lambda: _zeros(N_LEGS, 3, 3))
     g_joints_nm: np.ndarray = field(default_factory=lambda: _zeros(12))
     f_feet_in_world: np.ndarray = field(default_factory=lambda: _zeros(N_LEGS, 3))
@@ -92,6 +96,10 @@ class StateEstimator:
         self._q = np.zeros(NQ)
         self._q[6] = 1.0  # identity quaternion (x, y, z, w)
         self._J_base = np.zeros((N_LEGS, 3, 3))
+        self._Jw_base = np.zeros((N_LEGS, 3, 3))
+        self._Jc_base = np.zeros((N_LEGS, 3, 3))
+        self._d_base = np.zeros((N_LEGS, 3))
+        self._dxJw = np.zeros((N_LEGS, 3, 3))
         self._v_feet_b = np.zeros((N_LEGS, 3))
         self._Jcom = np.zeros((3, 12))
         self._g0 = np.array([0.0, 0.0, -9.81])
@@ -114,6 +122,7 @@ class StateEstimator:
             s.p_feet_in_base[i] = d.oMf[fid].translation
             J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
             self._J_base[i] = J[:3, 6 + 3 * i : 9 + 3 * i]
+            self._Jw_base[i] = J[3:, 6 + 3 * i : 9 + 3 * i]
         self._Jcom[:] = pin.jacobianCenterOfMass(m, d, self._q, False)[:, 6:]
         # Gravity torques do not depend on the base position, only on its orientation,
         # which is handled by rotating gravity: g_joints(q, R) = g computed with gravity R^T g0.
@@ -157,9 +166,16 @@ class StateEstimator:
         self._gravity.linear = R.T @ self._g0
         self.model.model.gravity = self._gravity
         self._kinematics(s.q_joints_rad)
-        np.matmul(R, self._J_base, out=s.J_legs_in_world)
+        # The ground pushes at the contact point d = -r n below the foot centre, not at the
+        # centre: J_contact = J_v - [d]x J_w (the shank's angular Jacobian J_w). With the centre's
+        # Jacobian a tangential force of 150 N would be mapped with a 3 Nm error per foot.
+        np.matmul(normals_in_world, R, out=self._d_base)  # R^T n, per row
+        self._d_base *= -FOOT_RADIUS_M
+        cross(self._d_base[:, None, :], np.swapaxes(self._Jw_base, 1, 2), out=self._dxJw)
+        np.subtract(self._J_base, np.swapaxes(self._dxJw, 1, 2), out=self._Jc_base)
+        np.matmul(R, self._Jc_base, out=s.J_legs_in_world)
         qd_legs = s.qd_joints_rad_s.reshape(N_LEGS, 3)
-        np.einsum("lij,lj->li", self._J_base, qd_legs, out=self._v_feet_b)
+        np.einsum("lij,lj->li", self._Jc_base, qd_legs, out=self._v_feet_b)
         f = estimate_foot_forces(
             s.J_legs_in_world, s.tau_joints_nm.reshape(N_LEGS, 3), s.g_joints_nm.reshape(N_LEGS, 3)
         )
@@ -173,6 +189,8 @@ class StateEstimator:
         s.v_base_in_world[:] = self.odometry.v_base_in_world
         np.matmul(s.p_feet_in_base, R.T, out=s.p_feet_in_world)
         s.p_feet_in_world += s.p_base_in_world
+        np.multiply(normals_in_world, -FOOT_RADIUS_M, out=s.p_contacts_in_world)
+        s.p_contacts_in_world += s.p_feet_in_world
         com_rel = R @ s.com_in_base
         s.com_in_world[:] = s.p_base_in_world + com_rel
         s.com_vel_in_world[:] = (

@@ -77,7 +77,7 @@ def test_forces_balance_gravity_inside_the_cones():
     wbc.update(est, ref)
     f = wbc.f_des_in_world
     np.testing.assert_allclose(f.sum(0), [0, 0, model.mass_kg * 9.81], atol=1.0)
-    moment = np.cross(est.p_feet_in_world - est.com_in_world, f).sum(0)
+    moment = np.cross(est.p_contacts_in_world - est.com_in_world, f).sum(0)
     np.testing.assert_allclose(moment, 0.0, atol=1.0)
     ratio, fn = _ratios(f, ref.normals_in_world)
     assert np.all(ratio <= 0.5 + 1e-6) and np.all(fn >= 10.0 - 1e-6)
