@@ -52,7 +52,8 @@ def _check_range(
     if not ok:
         lo_s = "-inf" if lo is None else f"{lo:g}"
         hi_s = "inf" if hi is None else f"{hi:g}"
-        br = ("(" if lo_open else "[") + f"{lo_s}, {hi_s}" + (")" if hi_open else "]")
+        br = ("(" if lo_open or lo is None else "[") + f"{lo_s}, {hi_s}"
+        br += ")" if hi_open or hi is None else "]"
         _fail(key, value, f"must be a finite number in {br}")
 
 
