@@ -16,7 +16,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from steepwalk.experiments import sweep, sweep_plot
+from steepwalk.experiments import compare, report, sweep, sweep_plot
 from steepwalk.experiments.config import ConfigError, available_scenarios, load_scenario
 from steepwalk.identification import com_experiment, friction_experiment
 
@@ -101,7 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("bench", help="time the QP and the controller cycle")
     s.add_argument("--repeats", type=int, default=2000, help="timed repetitions per row")
     s.set_defaults(func=_cmd_bench)
-    for module in (sweep, sweep_plot, com_experiment, friction_experiment):
+    for module in (sweep, sweep_plot, com_experiment, friction_experiment, compare, report):
         module.register(sub)
     return p
 
