@@ -311,16 +311,24 @@ class StaticWalkPlanner:
         )
         if changed:
             est = (np.asarray(p_base_in_world), np.asarray(R_base_to_world))
-            self._leave(t_s, before, swing_i, p_feet_in_world)
+            self._leave(t_s, before, swing_i, p_feet_in_world, est)
             self._enter(t_s, est, p_feet_in_world)
         self._fill(t_s)
         return self.ref
 
     # -- phase changes --------------------------------------------------------------------------
-    def _leave(self, t_s: float, state: State, swing_i: int, p_feet_in_world) -> None:
+    def _leave(self, t_s: float, state: State, swing_i: int, p_feet_in_world, est) -> None:
         if state in (State.SWING, State.SEARCH) and self.machine.state is State.LOAD:
-            # Touchdown (or stop at the workspace limit): keep the foot where it is.
-            self._feet_stance[swing_i] = p_feet_in_world[swing_i]
+            # Touchdown (or stop at the workspace limit): keep the foot where it is *relative
+            # to the trunk*, placed in the world from the desired base pose, so that the joint
+            # reference of the new stance leg equals its measured angles at touchdown. Anchored
+            # at the estimated world position instead, the reference would jump by the trunk's
+            # tracking error (1-2 cm, several degrees at the knee) and the stiff stance PD would
+            # kick the just-landed foot sideways.
+            p_base, R = est
+            p_in_base = R.T @ (np.asarray(p_feet_in_world[swing_i]) - p_base)
+            r = self.ref
+            self._feet_stance[swing_i] = r.p_base_in_world + r.R_base_to_world_des @ p_in_base
             self._hold_from = t_s - self._swing_start
 
     def _enter(self, t_s: float, est, p_feet_in_world) -> None:
