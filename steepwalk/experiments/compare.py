@@ -38,10 +38,10 @@ CONTROLLERS: tuple[str, ...] = ("wbc", "joint_pd", "wbc_flat", "pd_gravity")
 """The values of ``controller.kind`` compared, the paper's controller first."""
 
 CONTROLLER_LABELS: dict[str, str] = {
-    "wbc": "WBC (the paper's QP controller)",
-    "joint_pd": "baseline 1: joint PD, K 500, D 6",
-    "wbc_flat": "baseline 2: WBC told theta = 0",
-    "pd_gravity": "baseline 3: PD K 150, D 3 + gravity comp. (eq. 15)",
+    "wbc": "the paper's QP controller",
+    "joint_pd": "baseline 1: joint PD, K 500 Nm/rad, D 6 Nms/rad",
+    "wbc_flat": "baseline 2: the QP controller told theta = 0",
+    "pd_gravity": "baseline 3: PD, K 150, D 3, + gravity compensation, eq. 15",
 }
 """One-line description of each controller, for tables."""
 
@@ -109,17 +109,17 @@ def _num(value: float | None, fmt: str, unit: str, scale: float = 1.0) -> str:
 def compare_table(rows: list[dict[str, Any]]) -> str:
     """The rows as a markdown table (units in every cell)."""
     lines = [
-        "| controller | outcome | time to slip/fall | largest stance slip | largest tilt "
+        "| controller | what | outcome | time to slip/fall | largest stance slip | largest tilt "
         "| distance | steps |",
-        "|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         ttf = r["time_to_failure_s"]
         ttf_s = _num(ttf, ".2f", "s") if ttf is not None else ("-" if r["outcome"] else "")
         steps = "-" if r["steps_completed"] is None else str(r["steps_completed"])
         lines.append(
-            f"| {r['controller']} ({r['label']}) | {r['outcome'] or 'not run yet'} | {ttf_s} | "
-            f"{_num(r['max_stance_slip_m'], '.1f', 'mm', 1e3)} | "
+            f"| {r['controller']} | {r['label']} | {r['outcome'] or 'not run yet'} | {ttf_s} | "
+            f"{_num(r['max_stance_slip_m'], '.2f', 'mm', 1e3)} | "
             f"{_num(r['max_base_tilt_deg'], '.1f', 'deg')} | "
             f"{_num(r['distance_m'], '.3f', 'm')} | {steps} |"
         )

@@ -76,6 +76,14 @@ NOT_RUN = "not run yet"
 QUICK_MARK = "quick: not the paper's full experiment"
 MANIFEST = "report.json"
 FIG6_9 = ("com_tracking", "orientation_tracking", "lf_contact_force", "friction_cones")
+REPORT_FIGURES = (
+    *FIG6_9,
+    "torque_limits_theta",
+    "slope_error",
+    "controller_mu",
+    "identify_com_rls",
+)
+"""Every PNG the report writes into its figures directory (names without extension)."""
 
 ITEMS = (
     "groove50",
@@ -239,12 +247,21 @@ def fmt(value: float | None, spec: str, unit: str, scale: float = 1.0) -> str:
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return "n/a"
     text = format(scale * float(value), spec)
+    if text.startswith("-") and text.lstrip("-").strip("0.") == "":
+        text = text[1:]  # no "-0.000"
     return f"{text} {unit}" if unit else text
 
 
 def _clean(text: str) -> str:
-    """One line, no table separators (outcome reasons go into table cells)."""
-    return " ".join(str(text).replace("|", "/").split())
+    """One line with its pipes escaped (a table cell)."""
+    return " ".join(str(text).replace("|", "\\|").split())
+
+
+def _disagree(text: str, quick: bool, outcome: str | None) -> str:
+    """A disagreement note; a quick run that only ran out of time has not decided anything."""
+    if quick and outcome == "timeout":
+        return f"not decided by the shortened run ({text})"
+    return f"disagrees: {text}"
 
 
 def survived(outcome: str | None, quick: bool) -> bool:
@@ -270,6 +287,15 @@ def joint_types(names: list[str]) -> list[str]:
         if t not in out:
             out.append(t)
     return out
+
+
+def shortened(s: dict[str, Any]) -> str:
+    """A note when a single run stopped at a time limit shorter than its scenario's, else ""."""
+    limit = (s.get("config") or {}).get("task", {}).get("duration_s")
+    t = s.get("sim_time_s")
+    if s.get("outcome") == "timeout" and limit is not None and t is not None and t < limit - 1e-6:
+        return f"run cut at {t:g} s of the scenario's {limit:g} s"
+    return ""
 
 
 def _outcome_text(s: dict[str, Any]) -> str:
@@ -363,10 +389,14 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         dist = g.get("distance_m") or 0.0
         note = ""
         if g.get("outcome") != "completed" or dist < PAPER_WALK_M:
-            note = f"disagrees: did not walk the {PAPER_WALK_M:g} m"
+            note = _disagree(
+                f"did not walk the {PAPER_WALK_M:g} m",
+                data.quick or bool(shortened(g)),
+                g.get("outcome"),
+            )
             if g.get("outcome_reason"):
                 note += f" ({_clean(g['outcome_reason'])})"
-        note = _note(note, q)
+        note = _note(note, shortened(g), q)
     rows.append(
         Row(
             "1",
@@ -447,8 +477,8 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
     parts, notes = [], []
     if g60 is not None:
         parts.append(f"with limits: {_outcome_text(g60)}, {_sat_text(g60)}")
-        if survived(g60.get("outcome"), data.quick):
-            notes.append("disagrees: 60 deg with limits did not fail")
+        if g60.get("outcome") in ("completed", "timeout"):
+            notes.append(_disagree("60 deg with limits did not fail", data.quick, g60["outcome"]))
         types = joint_types(saturated_joints(g60.get("saturated_joint_cycles")))
         if types and set(types) != set(PAPER_SATURATING_JOINTS):
             notes.append(f"saturating joint types {', '.join(types)} (paper: HFE, HAA)")
@@ -456,8 +486,10 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         parts.append(
             f"without limits: {_outcome_text(g60n)}, {fmt(g60n.get('distance_m'), '.3f', 'm')}"
         )
-        if not survived(g60n.get("outcome"), data.quick):
-            notes.append("disagrees: 60 deg without limits did not succeed")
+        if g60n.get("outcome") != "completed":
+            notes.append(
+                _disagree("60 deg without limits did not walk", data.quick, g60n.get("outcome"))
+            )
     if theta:
         parts.append(_theta_band_text(theta, data.quick))
     ours = "; ".join(parts) if parts else NOT_RUN
@@ -479,7 +511,7 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
     else:
         rr = _by_value(se, "controller.slope_error_deg")
         band = tolerated_range(rr, data.quick)
-        tried = f"{rr[0][0]:+g}..{rr[-1][0]:+g} deg, {len(rr)} runs"
+        tried = f"tried {rr[0][0]:+g}..{rr[-1][0]:+g} deg, {len(rr)} runs"
         if band is None:
             ours = f"the run without error failed ({tried})"
             note = "disagrees"
@@ -491,6 +523,8 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
                 note = f"tolerates less than the paper's 18 deg (symmetric band {tol:g} deg)"
             elif tol > PAPER_SLOPE_ERROR_DEG:
                 note = f"tolerates more than the paper's 18 deg (symmetric band {tol:g} deg)"
+            if data.quick and note:
+                note = f"within the shortened runs only: {note}"
         note = _note(note, q, "table below")
     rows.append(
         Row(
@@ -537,8 +571,13 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         ours = f"{_outcome_text(co)}, {co.get('steps_completed', 'n/a')} steps"
         if co.get("outcome_reason"):
             ours += f" ({_clean(co['outcome_reason'])})"
+        failed = co.get("outcome") in ("fell", "slipped")
         note = _note(
-            "disagrees: did not fall" if survived(co.get("outcome"), data.quick) else "", q
+            ""
+            if failed
+            else _disagree("did not fall", data.quick or bool(shortened(co)), co.get("outcome")),
+            shortened(co),
+            q,
         )
     rows.append(
         Row(
@@ -583,8 +622,13 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         ours, note = NOT_RUN, ""
     else:
         ours = _walk_text(ci)
+        ok = survived(ci.get("outcome"), data.quick)
         note = _note(
-            "" if survived(ci.get("outcome"), data.quick) else "disagrees: still failed", q
+            ""
+            if ok
+            else _disagree("did not walk", data.quick or bool(shortened(ci)), ci.get("outcome")),
+            shortened(ci),
+            q,
         )
     rows.append(
         Row(
@@ -611,7 +655,8 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
             if r["controller"] == "wbc" and r.get("outcome") in ("fell", "slipped", "error"):
                 notes.append("disagrees: the QP controller failed too")
             if r["controller"] != "wbc" and r.get("outcome") not in (None, "fell", "slipped"):
-                notes.append(f"disagrees: {r['controller']} did not slip or fall")
+                text = f"{r['controller']} did not slip or fall"
+                notes.append(_disagree(text, data.quick, r.get("outcome")))
         ours = "; ".join(bits)
         note = _note(*notes, q, "table below")
     rows.append(
@@ -783,7 +828,10 @@ def _sweep_table(rows: list[tuple[float, dict[str, Any]]], label: str, unit: str
 def _section_torque(data: ReportData, figures: Collection[str], plan, data_dir: str) -> str:
     out = ["## 4. Torque limits", ""]
     pair = []
-    for key, label in (("groove60", "60 deg, limits on"), ("groove60_nolimits", "60 deg, off")):
+    for key, label in (
+        ("groove60", "60 deg, limits on"),
+        ("groove60_nolimits", "60 deg, limits off"),
+    ):
         s = data.runs.get(key)
         if s is None:
             pair.append([label, NOT_RUN, "", "", f"`{plan[key].command(data_dir)}`"])
@@ -943,7 +991,8 @@ def _section_timing(data: ReportData, plan, data_dir: str) -> str:
             ]
         )
     for r in b.get("cycle", []):
-        paper = f"{PAPER_BUDGET_MS} ms budget" if r["name"].startswith("whole") else "-"
+        whole = r["name"].startswith("whole controller cycle")
+        paper = f"{PAPER_BUDGET_MS} ms budget at 133 Hz" if whole else "-"
         body.append(
             [r["name"], fmt(r["median_us"], ".1f", "us"), fmt(r["p99_us"], ".1f", "us"), paper]
         )
@@ -1244,33 +1293,40 @@ def collect_results(
 
 
 # -- figures --------------------------------------------------------------------------------------
-def _plot_sweep(series: dict[str, list[tuple[float, dict]]], path: Path, xlabel: str, quick: bool):
+def _plot_sweep(
+    series: dict[str, list[tuple[float, dict]]],
+    path: Path,
+    xlabel: str,
+    quick: bool,
+    saturation: bool = False,
+) -> None:
+    """Distance, largest slip (and torque saturation) against the swept value, one line each."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    panels = [("distance_m", 1.0, "distance walked [m]"),
+              ("max_stance_slip_m", 1e3, "largest stance slip [mm]")]  # fmt: skip
+    if saturation:
+        panels.append(("torque_saturation_fraction", 100.0, "torque saturation [% cycles]"))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels) + 0.5), sharex=True)
     for k, (label, rows) in enumerate(series.items()):
         x = [v for v, _ in rows]
-        dist = [s.get("distance_m") or 0.0 for _, s in rows]
-        slip = [1e3 * (s.get("max_stance_slip_m") or 0.0) for _, s in rows]
         ok = [survived(s.get("outcome"), quick) for _, s in rows]
         c = f"C{k}"
-        axes[0].plot(x, dist, "-", color=c, lw=1, label=label)
-        axes[1].plot(x, slip, "-", color=c, lw=1)
-        for xi, di, si, oi in zip(x, dist, slip, ok, strict=True):
-            m = "o" if oi else "x"
-            axes[0].plot(xi, di, m, color=c, ms=7, mfc="none" if oi else c)
-            axes[1].plot(xi, si, m, color=c, ms=7, mfc="none" if oi else c)
+        for ax, (name, scale, _) in zip(axes, panels, strict=True):
+            y = [scale * (s.get(name) or 0.0) for _, s in rows]
+            ax.plot(x, y, "-", color=c, lw=1, label=label)
+            for xi, yi, oi in zip(x, y, ok, strict=True):
+                ax.plot(xi, yi, "o" if oi else "x", color=c, ms=7, mfc="none" if oi else c)
     axes[0].plot([], [], "ko", mfc="none", label="survived")
     axes[0].plot([], [], "kx", label="fell / slipped / error")
-    axes[0].set_ylabel("distance walked [m]")
     axes[0].legend(fontsize=8)
-    axes[1].set_ylabel("largest stance slip [mm]")
-    axes[1].set_xlabel(xlabel)
-    for ax in axes:
+    for ax, (_, _, ylabel) in zip(axes, panels, strict=True):
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(xlabel)
     if quick:
         axes[0].set_title(QUICK_MARK, fontsize=9)
     fig.tight_layout()
@@ -1289,28 +1345,28 @@ def write_figures(data: ReportData, run_dirs: dict[str, Path], fig_dir: Path | s
     names: list[str] = []
     g_dir = run_dirs.get("groove50")
     if g_dir is not None:
-        if (
-            not all((g_dir / f"{n}.png").is_file() for n in FIG6_9)
-            and (g_dir / "log.npz").is_file()
-        ):
+        if all((g_dir / f"{n}.png").is_file() for n in FIG6_9):
+            for n in FIG6_9:
+                shutil.copyfile(g_dir / f"{n}.png", fig_dir / f"{n}.png")
+            names += FIG6_9
+        elif (g_dir / "log.npz").is_file():
+            # Drawn here, not in the run's directory (which may belong to someone else).
             from steepwalk.experiments.plots import plot_run
             from steepwalk.experiments.run_log import load_log
 
             s = data.runs["groove50"]
             cfg = s.get("config", {})
             log, _ = load_log(g_dir / "log.npz")
-            plot_run(
+            written = plot_run(
                 log,
-                g_dir,
+                fig_dir,
                 cfg.get("terrain", {}).get("mu", 1.0),
                 cfg.get("controller", {}).get("mu", 0.5),
                 (s.get("mass_kg") or 86.8) * 9.81,
                 None,
             )
-        for n in FIG6_9:
-            if (g_dir / f"{n}.png").is_file():
-                shutil.copyfile(g_dir / f"{n}.png", fig_dir / f"{n}.png")
-                names.append(n)
+            names += [p.stem for p in written if p.stem in FIG6_9]
+            (fig_dir / "slip_and_torques.png").unlink(missing_ok=True)
     theta = data.sweeps.get("theta_sweep")
     if theta:
         rows = _theta_rows(theta)
@@ -1319,8 +1375,8 @@ def write_figures(data: ReportData, run_dirs: dict[str, Path], fig_dir: Path | s
             for lim in ("on", "off")
             if any(li == lim for (_, li), _ in rows)
         }
-        _plot_sweep(series, fig_dir / "torque_limits_theta.png", "wall inclination theta [deg]",
-                    data.quick)  # fmt: skip
+        path = fig_dir / "torque_limits_theta.png"
+        _plot_sweep(series, path, "wall inclination theta [deg]", data.quick, saturation=True)
         names.append("torque_limits_theta")
     for key, ov, fig, xlabel in (
         ("slope_error_sweep", "controller.slope_error_deg", "slope_error",
@@ -1336,6 +1392,8 @@ def write_figures(data: ReportData, run_dirs: dict[str, Path], fig_dir: Path | s
     if ic_dir is not None and (ic_dir / "com_rls.png").is_file():
         shutil.copyfile(ic_dir / "com_rls.png", fig_dir / "identify_com_rls.png")
         names.append("identify_com_rls")
+    for stale in set(REPORT_FIGURES) - set(names):  # a figure of data no longer found
+        (fig_dir / f"{stale}.png").unlink(missing_ok=True)
     return names
 
 
