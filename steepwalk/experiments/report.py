@@ -1029,6 +1029,11 @@ def render_report(
         "depend on the mass are for the example-robot-data HyQ (86.8 kg, 150 Nm joint limits), "
         "not the paper's 75 kg robot.",
         "",
+        "Regenerate with `steepwalk report` (every experiment in full: hours of simulation), "
+        "`steepwalk report --quick` (shortened runs), or `steepwalk report --from DIR` (no runs: "
+        "re-render from earlier outputs); `--items` runs a subset. Each command below also "
+        "runs its experiment on its own, into the directory the report reads.",
+        "",
     ]
     if data.quick:
         head += [
@@ -1529,14 +1534,19 @@ def _cmd(args: argparse.Namespace) -> int:
     if args.workers < 0:
         raise ConfigError(f"--workers {args.workers} is invalid: must be >= 0")
     items = _parse_items(args.items)
-    plan = make_plan(args.quick, args.duration)
+    quick, duration = args.quick, args.duration
+    if args.from_dir:  # the commands shown are those that made the data found there
+        manifest = _read_json(Path(args.from_dir) / MANIFEST) or {}
+        quick = quick or bool(manifest.get("quick", False))
+        duration = duration if duration is not None else manifest.get("duration_s")
+    plan = make_plan(quick, duration)
     out = Path(args.out)
     generated_by = "steepwalk " + " ".join(sys.argv[1:]) if sys.argv[1:] else "steepwalk report"
     if args.from_dir:
         root = Path(args.from_dir)
         if not root.is_dir():
             raise ConfigError(f"--from {root}: not a directory")
-        data = write_report(root, out, plan, True if args.quick else None, generated_by)
+        data = write_report(root, out, plan, True if quick else None, generated_by)
     else:
         data_dir = Path(args.data or ("runs/report-quick" if args.quick else "runs/report"))
         _check_manifest(data_dir, args.quick, args.duration)
