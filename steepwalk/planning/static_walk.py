@@ -216,6 +216,10 @@ class StaticWalkPlanner:
         self._phase_start = 0.0
         self._last_valid_t_sw = 0.0
         self._initialised = False
+        self._blend = None
+        self._blend_leg = 0
+        self._blend_offset = np.zeros(3)
+        self._blend_start = 0.0
 
     # -- set-up ---------------------------------------------------------------------------------
     def reset(
@@ -245,6 +249,7 @@ class StaticWalkPlanner:
             (np.asarray(p_feet_in_world) - p_base_in_world) @ np.asarray(R_base_to_world)
         ).q_joints_rad
         self._com_spline = self._f_spline = self._swing = None
+        self._blend = None
         self._initialised = True
         self._fill(t_s)
         return r
@@ -314,22 +319,44 @@ class StaticWalkPlanner:
             self._leave(t_s, before, swing_i, p_feet_in_world, est)
             self._enter(t_s, est, p_feet_in_world)
         self._fill(t_s)
+        self._apply_blend(t_s)
         return self.ref
 
     # -- phase changes --------------------------------------------------------------------------
     def _leave(self, t_s: float, state: State, swing_i: int, p_feet_in_world, est) -> None:
         if state in (State.SWING, State.SEARCH) and self.machine.state is State.LOAD:
-            # Touchdown (or stop at the workspace limit): keep the foot where it is *relative
-            # to the trunk*, placed in the world from the desired base pose, so that the joint
-            # reference of the new stance leg equals its measured angles at touchdown. Anchored
-            # at the estimated world position instead, the reference would jump by the trunk's
-            # tracking error (1-2 cm, several degrees at the knee) and the stiff stance PD would
-            # kick the just-landed foot sideways.
-            p_base, R = est
-            p_in_base = R.T @ (np.asarray(p_feet_in_world[swing_i]) - p_base)
-            r = self.ref
-            self._feet_stance[swing_i] = r.p_base_in_world + r.R_base_to_world_des @ p_in_base
+            # Touchdown (or stop at the workspace limit): keep the foot where it is.
+            self._feet_stance[swing_i] = p_feet_in_world[swing_i]
             self._hold_from = t_s - self._swing_start
+            # Bumpless transfer: the stance reference of the landed foot is placed from the
+            # *desired* trunk pose, so its joint reference differs from the measured angles by
+            # the trunk's tracking error (1-2 cm, several degrees at the knee), which a stiff
+            # stance PD turns into a kick. Start from the measured angles and blend the
+            # difference out over the load phase.
+            p_base, R = est
+            r = self.ref
+            q_meas = self.kin.leg_inverse(swing_i, *(R.T @ (p_feet_in_world[swing_i] - p_base)))
+            q_ref = self.kin.leg_inverse(
+                swing_i,
+                *(r.R_base_to_world_des.T @ (p_feet_in_world[swing_i] - r.p_base_in_world)),
+            )
+            self._blend_leg = swing_i
+            self._blend_offset = np.asarray(q_meas[:3], dtype=float) - np.asarray(
+                q_ref[:3], dtype=float
+            )
+            self._blend = min_jerk(self.gait.t_load_s, 1.0, 0.0)
+            self._blend_start = t_s
+
+    def _apply_blend(self, t_s: float) -> None:
+        """Add the decaying touchdown offset to the landed leg's joint references."""
+        if self._blend is None:
+            return
+        w, wd, _ = self._blend.evaluate(t_s - self._blend_start)
+        sl = slice(3 * self._blend_leg, 3 * self._blend_leg + 3)
+        self.ref.q_joints_des[sl] += w * self._blend_offset
+        self.ref.qd_joints_des[sl] += wd * self._blend_offset
+        if t_s - self._blend_start >= self.gait.t_load_s:
+            self._blend = None
 
     def _enter(self, t_s: float, est, p_feet_in_world) -> None:
         g, r, m = self.gait, self.ref, self.machine

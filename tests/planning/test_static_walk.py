@@ -206,3 +206,33 @@ def test_fast_fill_equals_reference_fill(setup):
         for name, v in x.__dict__.items():
             if isinstance(v, np.ndarray):
                 np.testing.assert_allclose(v, getattr(y, name), atol=1e-9, err_msg=name)
+
+
+def test_touchdown_joint_reference_is_bumpless(setup):
+    """Touchdown is bumpless: the landed leg's reference starts at its measured angles.
+
+    The trunk is 1 cm off its desired pose; the offset is blended out over the load phase.
+    """
+    _, kin, _ = setup
+    gait = GaitConfig(n_cycles=1)
+    pl, _ = _planner(setup, gait)
+    pl.start(0.0)
+    t, dt = 0.0, 0.01
+    r = pl.ref
+    offset = np.array([0.01, -0.008, 0.005])  # the trunk 1 cm off its desired position
+    while r.state is not State.LOAD:
+        t += dt
+        feet = r.p_feet_des_in_world.copy()
+        contact = np.array([GROOVE.signed_distance(p) <= 0.0197 + 1e-4 for p in feet])
+        p_base_told = r.p_base_in_world + offset
+        pl.update(t, p_base_told, np.eye(3), r.com_in_world + offset, feet, contact)
+    i = LEG_INDEX[r.swing_leg]
+    q_measured = kin.leg_inverse(i, *(feet[i] - p_base_told))[:3]
+    np.testing.assert_allclose(r.q_joints_des[3 * i : 3 * i + 3], q_measured, atol=1e-6)
+    for _ in range(int(gait.t_load_s / dt) + 2):
+        t += dt
+        feet = r.p_feet_des_in_world.copy()
+        pl.update(t, r.p_base_in_world, np.eye(3), r.com_in_world, feet, np.ones(4, dtype=bool))
+    assert pl._blend is None
+    q_ref = kin.leg_inverse(i, *(r.p_feet_des_in_world[i] - r.p_base_in_world))[:3]
+    np.testing.assert_allclose(r.q_joints_des[3 * i : 3 * i + 3], q_ref, atol=1e-4)
