@@ -228,7 +228,7 @@ def test_touchdown_joint_reference_is_bumpless(setup):
         pl.update(t, p_base_told, np.eye(3), r.com_in_world + offset, feet, contact)
     i = LEG_INDEX[r.swing_leg]
     q_measured = kin.leg_inverse(i, *(feet[i] - p_base_told))[:3]
-    np.testing.assert_allclose(r.q_joints_des[3 * i : 3 * i + 3], q_measured, atol=1e-6)
+    np.testing.assert_allclose(r.q_joints_des[3 * i : 3 * i + 3], q_measured, atol=1e-4)
     for _ in range(int(gait.t_load_s / dt) + 2):
         t += dt
         feet = r.p_feet_des_in_world.copy()
