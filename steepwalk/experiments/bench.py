@@ -275,26 +275,15 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
     from steepwalk.experiments.runner import build_stack
 
     stack = build_stack(load_scenario(scenario, ["task.stand_s=0.5"]))
-    backend, est_, planner, ctrl = stack.backend, stack.estimator, stack.planner, stack.controller
+    backend, planner, ctrl = stack.backend, stack.planner, stack.controller
     names = ("estimation", "planner", "wbc", "cycle", "sim")
     samples = {n: [] for n in names}
     clock = time.perf_counter_ns
     for k in range(500 + repeats):
         t0 = clock()
-        obs = backend.observe()
-        ref = planner.reference
-        est = est_.update(
-            obs.time_s,
-            obs.q_joints_rad,
-            obs.qd_joints_rad_s,
-            obs.tau_joints_measured_nm,
-            obs.R_base_to_world,
-            obs.omega_base_in_base_rad_s,
-            ref.stance,
-            ref.normals_in_world,
-        )
+        est = stack.estimate(backend.observe())
         t1 = clock()
-        ref = planner.update(obs.time_s, est)
+        ref = planner.update(est.time_s, est)
         t2 = clock()
         tau = ctrl.update(est, ref)
         t3 = clock()

@@ -79,7 +79,11 @@ def controller_model(scenario: Scenario) -> HyqModel:
 
 @dataclass
 class Stack:
-    """Everything one run is made of."""
+    """Everything one run is made of, and the one-way data flow of a control period.
+
+    Attributes:
+        planner: the task (:mod:`steepwalk.experiments.tasks`), which owns the planner.
+    """
 
     scenario: Scenario
     backend: object
@@ -89,6 +93,46 @@ class Stack:
     metrics: RunMetrics
     true_model: HyqModel
     start: object
+
+    def estimate(self, obs):
+        """The estimated state from one observation and the planner's current intent."""
+        ref = self.planner.reference
+        return self.estimator.update(
+            obs.time_s,
+            obs.q_joints_rad,
+            obs.qd_joints_rad_s,
+            obs.tau_joints_measured_nm,
+            obs.R_base_to_world,
+            obs.omega_base_in_base_rad_s,
+            ref.stance,
+            ref.normals_in_world,
+        )
+
+    def control(self):
+        """Sensors to torques for one period: observe, estimate, plan, control.
+
+        Returns:
+            ``(est, ref, tau)``: the estimate, the reference and the torques (12,) to apply.
+        """
+        obs = self.backend.observe()
+        est = self.estimate(obs)
+        ref = self.planner.update(obs.time_s, est)
+        return est, ref, self.controller.update(est, ref)
+
+    def judge(self, ref):
+        """Ground truth after a step and the metrics' verdict (``fell``, ``slipped`` or None)."""
+        gt = self.backend.ground_truth()
+        outcome = self.metrics.update(
+            gt.time_s,
+            gt.p_base_in_world,
+            gt.R_base_to_world,
+            gt.p_feet_in_world,
+            gt.f_feet_in_world,
+            gt.foot_in_contact,
+            ref.stance,
+            gt.v_feet_slip_in_world,
+        )
+        return gt, outcome
 
 
 def build_stack(scenario: Scenario) -> Stack:
@@ -209,13 +253,9 @@ def run_scenario(
 
     wall0 = time.perf_counter()
     stack = build_stack(scenario)
-    backend, est_, planner, ctrl, metrics = (
-        stack.backend,
-        stack.estimator,
-        stack.planner,
-        stack.controller,
-        stack.metrics,
-    )
+    backend, planner, ctrl, metrics = stack.backend, stack.planner, stack.controller, stack.metrics
+    clock = time.perf_counter_ns
+    cycle_us = np.zeros(n_steps)
     log = RunLog(_log_channels(), capacity=max(16, n_steps // log_every + 2))
     recorder = None
     if video and out_dir is not None:
@@ -240,33 +280,11 @@ def run_scenario(
     loop_wall0 = time.perf_counter()
     try:
         for step in range(n_steps):
-            obs = backend.observe()
-            ref = planner.reference
-            est = est_.update(
-                obs.time_s,
-                obs.q_joints_rad,
-                obs.qd_joints_rad_s,
-                obs.tau_joints_measured_nm,
-                obs.R_base_to_world,
-                obs.omega_base_in_base_rad_s,
-                ref.stance,
-                ref.normals_in_world,
-            )
-            ref = planner.update(obs.time_s, est)
-            tau = ctrl.update(est, ref)
+            t0 = clock()
+            est, ref, tau = stack.control()
+            cycle_us[step] = (clock() - t0) * 1e-3
             backend.step(tau)
-
-            gt = backend.ground_truth()
-            outcome = metrics.update(
-                gt.time_s,
-                gt.p_base_in_world,
-                gt.R_base_to_world,
-                gt.p_feet_in_world,
-                gt.f_feet_in_world,
-                gt.foot_in_contact,
-                ref.stance,
-                gt.v_feet_slip_in_world,
-            )
+            gt, outcome = stack.judge(ref)
             if step % log_every == 0:
                 _append_log(log, gt, est, ref, ctrl, metrics)
                 if recorder is not None:
@@ -317,7 +335,7 @@ def run_scenario(
         "max_tangential_ratio": metrics.max_tangential_ratio,
         "torque_saturation_fraction": ctrl.saturation.fraction,
         "qp_solve_us": _percentiles(ctrl.qp_solve_us),
-        "wbc_cycle_us": _percentiles(ctrl.cycle_us),
+        "wbc_cycle_us": _percentiles(cycle_us[: step + 1].tolist()),
         "steps_completed": planner.steps_completed,
         # Beyond the contract:
         "outcome_reason": metrics.reason or error_text,

@@ -50,33 +50,11 @@ class ClosedLoop:
             The estimated state after the observation of this period.
         """
         s = self.stack
-        obs = s.backend.observe()
-        ref = s.planner.reference
-        est = s.estimator.update(
-            obs.time_s,
-            obs.q_joints_rad,
-            obs.qd_joints_rad_s,
-            obs.tau_joints_measured_nm,
-            obs.R_base_to_world,
-            obs.omega_base_in_base_rad_s,
-            ref.stance,
-            ref.normals_in_world,
-        )
-        ref = s.planner.update(obs.time_s, est)
-        tau = s.controller.update(est, ref)
+        est, ref, tau = s.control()
         if extra_tau_nm is not None:
             tau = tau + extra_tau_nm
         s.backend.step(tau)
-        gt = s.backend.ground_truth()
-        out = s.metrics.update(
-            gt.time_s,
-            gt.p_base_in_world,
-            gt.R_base_to_world,
-            gt.p_feet_in_world,
-            gt.f_feet_in_world,
-            gt.foot_in_contact,
-            ref.stance,
-        )
+        gt, out = s.judge(ref)
         self.outcome = self.outcome or out
         self.est, self.gt = est, gt
         return est
