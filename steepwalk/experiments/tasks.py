@@ -37,6 +37,29 @@ def _com_in_base_fn(model: HyqModel):
     return com_in_base
 
 
+def _planner_at_start(
+    scenario: Scenario,
+    believed: TerrainGeometry,
+    kinematics: LegKinematics,
+    model: HyqModel,
+    start: NominalStance,
+) -> tuple[StaticWalkPlanner, MotionReference, np.ndarray]:
+    """A planner reset at the start stance, its first reference and the believed start CoM."""
+    com_in_base = _com_in_base_fn(model)
+    planner = StaticWalkPlanner(
+        scenario.gait,
+        believed,
+        kinematics,
+        com_in_base=com_in_base,
+        f_max_nominal_n=scenario.controller.f_max_n,
+        penetration_m=scenario.sim.foot_penetration_m,
+    )
+    R0 = start.R_base_to_world
+    com0 = start.p_base_in_world + R0 @ com_in_base(start.q_joints_rad)
+    ref = planner.reset(0.0, start.p_base_in_world, R0, com0, start.p_feet_in_world)
+    return planner, ref, com0
+
+
 class WalkTask:
     """Stand for ``task.stand_s``, then walk until the distance goal, then stop."""
 
@@ -49,19 +72,8 @@ class WalkTask:
         start: NominalStance,
     ) -> None:
         self.scenario = scenario
-        com_in_base = _com_in_base_fn(model)
-        self.planner = StaticWalkPlanner(
-            scenario.gait,
-            believed,
-            kinematics,
-            com_in_base=com_in_base,
-            f_max_nominal_n=scenario.controller.f_max_n,
-            penetration_m=scenario.sim.foot_penetration_m,
-        )
-        R0 = start.R_base_to_world
-        com0 = start.p_base_in_world + R0 @ com_in_base(start.q_joints_rad)
-        self.reference: MotionReference = self.planner.reset(
-            0.0, start.p_base_in_world, R0, com0, start.p_feet_in_world
+        self.planner, self.reference, _ = _planner_at_start(
+            scenario, believed, kinematics, model, start
         )
         self.x0_m = float(start.p_base_in_world[0])
         self.started = False
@@ -124,19 +136,8 @@ class ShiftTask:
         start: NominalStance,
     ) -> None:
         self.scenario = scenario
-        com_in_base = _com_in_base_fn(model)
-        self.planner = StaticWalkPlanner(
-            scenario.gait,
-            believed,
-            kinematics,
-            com_in_base=com_in_base,
-            f_max_nominal_n=scenario.controller.f_max_n,
-            penetration_m=scenario.sim.foot_penetration_m,
-        )
-        R0 = start.R_base_to_world
-        com0 = start.p_base_in_world + R0 @ com_in_base(start.q_joints_rad)
-        self.reference = self.planner.reset(
-            0.0, start.p_base_in_world, R0, com0, start.p_feet_in_world
+        self.planner, self.reference, com0 = _planner_at_start(
+            scenario, believed, kinematics, model, start
         )
         g = scenario.gait
         self._schedule: list[tuple[float, np.ndarray, float]] = []
