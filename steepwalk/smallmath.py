@@ -15,7 +15,14 @@ def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.nda
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     if out is None:
-        out = np.empty(np.broadcast_shapes(np.shape(a), np.shape(b)))
+        sa, sb = a.shape, b.shape
+        if sa == sb or len(sb) == 1:
+            shape = sa
+        elif len(sa) == 1:
+            shape = sb
+        else:
+            shape = np.broadcast_shapes(sa, sb)
+        out = np.empty(shape)
     out[..., 0] = a1 * b2 - a2 * b1
     out[..., 1] = a2 * b0 - a0 * b2
     out[..., 2] = a0 * b1 - a1 * b0

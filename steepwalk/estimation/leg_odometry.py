@@ -57,12 +57,12 @@ class LegOdometry:
             stance: (n,) bool: the feet assumed fixed. With none, the estimate coasts.
         """
         np.matmul(p_feet_in_base, R_base_to_world.T, out=self._pw)  # R p_i, world axes
-        if stance.any():
-            self.p_base_in_world[:] = (self.anchors_in_world[stance] - self._pw[stance]).mean(0)
-            v_rel = v_feet_in_base[stance] @ R_base_to_world.T + cross(
-                omega_base_in_world, self._pw[stance]
-            )
-            self.v_base_in_world[:] = -v_rel.mean(0)
+        n = int(np.count_nonzero(stance))
+        if n:
+            w = stance / n  # mean over the stance feet as a weighted sum (no boolean copies)
+            np.matmul(w, self.anchors_in_world - self._pw, out=self.p_base_in_world)
+            v_rel = v_feet_in_base @ R_base_to_world.T + cross(omega_base_in_world, self._pw)
+            np.matmul(-w, v_rel, out=self.v_base_in_world)
         # Feet in flight (or not yet loaded) carry their anchor with them.
         free = ~stance
         self.anchors_in_world[free] = self.p_base_in_world + self._pw[free]
