@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import json
 import math
+import signal
+import threading
 import time
 import traceback
 from dataclasses import dataclass
@@ -271,6 +273,11 @@ def run_scenario(
     outcome = None
     error_text = ""
     step = 0
+    # SIGTERM (a job scheduler, `kill`, a sweep's time limit) ends the run like Ctrl-C does:
+    # the summary and the log of what ran are still written.
+    previous_sigterm = None
+    if threading.current_thread() is threading.main_thread():
+        previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
     bar = tqdm(
         total=round(duration, 3),
         unit="sim-s",
@@ -305,14 +312,16 @@ def run_scenario(
                 break
         else:
             outcome = planner.outcome_at_time_limit()
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         outcome = outcome or "timeout"
-        error_text = "interrupted by the user"
+        error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
     except Exception:  # noqa: BLE001 - a crash still leaves its summary and log
         outcome = "error"
         error_text = traceback.format_exc()
     finally:
         bar.close()
+        if previous_sigterm is not None:
+            signal.signal(signal.SIGTERM, previous_sigterm)
     loop_wall = time.perf_counter() - loop_wall0
     sim_time = (step + 1) * CONTROL_PERIOD_S
     if recorder is not None:
@@ -366,6 +375,10 @@ def run_scenario(
     if error_text and outcome == "error":
         summary["traceback"] = error_text
     return summary
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def _json(o):

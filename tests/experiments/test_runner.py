@@ -113,3 +113,39 @@ def test_a_crash_in_the_loop_is_an_error_outcome(tmp_path, monkeypatch):
     assert summary["outcome"] == "error"
     assert "injected failure" in summary["outcome_reason"]
     assert (tmp_path / "summary.json").exists()
+
+
+def test_sigterm_also_leaves_summary_and_log(tmp_path):
+    """A run killed with SIGTERM (scheduler, kill) writes its summary like Ctrl-C."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "run"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "steepwalk.cli",
+            "run",
+            "stand50",
+            "--duration",
+            "60",
+            "--out",
+            str(out),
+            "-q",
+        ],
+    )
+    deadline = time.time() + 120
+    log = out / "log.npz"
+    # wait until the loop is running (the output folder exists early; give it a moment)
+    while not out.exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(8)
+    os.kill(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=120)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"] == "timeout" and "interrupted" in summary["outcome_reason"]
+    assert 0 < summary["sim_time_s"] < 60 and log.exists()
