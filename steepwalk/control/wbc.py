@@ -72,7 +72,8 @@ class WholeBodyController(Controller):
         self.leg_gravity = cfg.leg_gravity
         self.tau_max = None
         if cfg.torque_limit_rows and torque_limit_nm is not None:
-            self.tau_max = np.asarray(torque_limit_nm, dtype=float).reshape(N_LEGS, 3)
+            limit = np.asarray(torque_limit_nm, dtype=float) - cfg.torque_limit_margin_nm
+            self.tau_max = np.maximum(limit, 0.0).reshape(N_LEGS, 3)
         self._k = 0
         self._stance_cache: dict[int, tuple[np.ndarray, int, bool]] = {}
         self._vertical = np.tile(_VERTICAL, (N_LEGS, 1))

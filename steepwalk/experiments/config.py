@@ -171,6 +171,8 @@ class ControllerConfig:
         w_tau: W_tau diagonal per leg (HAA, HFE, KFE), section 5.3.
         tangential_weights: (Kt1, Kt2) of eq. (18).
         torque_limit_rows: add hard joint-torque limits to the QP (beyond the paper).
+        torque_limit_margin_nm: headroom left for the joint PD under the QP's torque rows:
+            the rows bound the feedforward torques by the limit minus this, Nm.
         f_min_n: lower bound on each stance foot's normal force, N.
         f_max_n: nominal upper bound on each normal force, N (the paper: 10 m g).
         solver: QP solver, ``daqp`` or ``quadprog``.
@@ -212,6 +214,7 @@ class ControllerConfig:
     w_tau: tuple[float, float, float] = (5e-3, 50e-3, 2e-3)
     tangential_weights: tuple[float, float] = (10.0, 10.0)
     torque_limit_rows: bool = False
+    torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0
     f_max_n: float = 8500.0
     solver: str = "daqp"
@@ -249,6 +252,7 @@ class ControllerConfig:
         _check_choice(p + "regulariser", self.regulariser, ("force", "torque", "tangential"))
         _check_positive_vector(p + "w_tau", self.w_tau, 3)
         _check_positive_vector(p + "tangential_weights", self.tangential_weights, 2)
+        _check_range(p + "torque_limit_margin_nm", self.torque_limit_margin_nm, 0.0, 1e3)
         _check_range(p + "f_min_n", self.f_min_n, 0.0, None)
         _check_range(p + "f_max_n", self.f_max_n, 0.0, None, lo_open=True)
         if self.f_min_n > self.f_max_n:
