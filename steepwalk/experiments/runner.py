@@ -18,7 +18,10 @@ and the log of what happened until then.
 ``sim_time_s``, ``wall_time_s``, ``realtime_factor``, ``max_stance_slip_m``,
 ``max_base_tilt_deg``, ``feedback_ratio``, ``max_tangential_ratio``,
 ``torque_saturation_fraction``, ``qp_solve_us`` and ``wbc_cycle_us`` (each ``{median, p99}``),
-``steps_completed``.
+``steps_completed``. Beyond the contract, among others: ``com_tracking_rms_m`` (desired CoM
+vs the true one: it includes the drift of leg odometry) and ``com_tracking_rms_est_m``
+(desired vs the controller's own estimate: the tracking the controller is responsible for),
+``odometry_error_m``, ``max_stance_foot_displacement_m``, ``saturated_joint_cycles``.
 """
 
 from __future__ import annotations
@@ -352,7 +355,9 @@ def run_scenario(
         "max_stance_foot_displacement_m": metrics.max_stance_foot_displacement_m,
         "foot_displacement_per_foot_m": metrics.displacement_per_foot_m.tolist(),
         "max_height_drop_m": metrics.max_height_drop_m,
-        "com_tracking_rms_m": _com_rms(log),
+        "com_tracking_rms_m": _com_rms(log, "com_true_in_world"),
+        "com_tracking_rms_est_m": _com_rms(log, "com_est_in_world"),
+        "odometry_error_m": _odometry_error(log),
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
         "qp_counts": ctrl.qp_counts(),
         "mass_kg": stack.true_model.mass_kg,
@@ -391,11 +396,19 @@ def _json(o):
     raise TypeError(type(o))
 
 
-def _com_rms(log: RunLog) -> float | None:
+def _com_rms(log: RunLog, actual: str) -> float | None:
+    """RMS distance of the desired CoM from the true (or the estimated) one, m."""
     if log.n == 0:
         return None
-    e = log["com_des_in_world"] - log["com_true_in_world"]
+    e = log["com_des_in_world"] - log[actual]
     return float(np.sqrt(np.mean(np.sum(e**2, axis=1))))
+
+
+def _odometry_error(log: RunLog) -> list[float] | None:
+    """Leg odometry's base-position error at the end of the log (estimate - truth), m."""
+    if log.n == 0:
+        return None
+    return (log["p_base_est_in_world"][-1] - log["p_base_true_in_world"][-1]).tolist()
 
 
 def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
