@@ -171,9 +171,11 @@ class ControllerConfig:
         w_tau: W_tau diagonal per leg (HAA, HFE, KFE), section 5.3.
         tangential_weights: (Kt1, Kt2) of eq. (18).
         torque_limit_rows: add hard joint-torque limits to the QP (beyond the paper, which could
-            not afford them in real time: 9.82 ms). On by default: without them the groove50
-            walk saturated LH/RH HFE and RF HAA in 4.5 % of its cycles (docs/results.md);
-            ``false`` is the paper's controller.
+            not afford them in real time: 9.82 ms). Off by default, as in the paper: with them
+            the groove50 walk no longer saturates (it does in 4.5 % of its cycles without), but
+            the forces jump by up to 80 Nm of joint torque at the ends of unload and load, where
+            the rows and the vanishing f_max meet in a weakly regularised QP
+            (docs/results.md).
         torque_limit_margin_nm: headroom left for the joint PD under the QP's torque rows:
             the rows bound the feedforward torques by the limit minus this, Nm.
         f_min_n: lower bound on each stance foot's normal force, N.
@@ -216,7 +218,7 @@ class ControllerConfig:
     regulariser: str = "torque"
     w_tau: tuple[float, float, float] = (5e-3, 50e-3, 2e-3)
     tangential_weights: tuple[float, float] = (10.0, 10.0)
-    torque_limit_rows: bool = True
+    torque_limit_rows: bool = False
     torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0
     f_max_n: float = 8500.0

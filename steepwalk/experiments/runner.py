@@ -209,7 +209,10 @@ def _log_channels() -> dict:
         "tau_cmd_nm": ((12,), "Nm (after saturation)"),
         "tau_pd_nm": ((12,), "Nm (joint PD part)"),
         "f_max_n": ((4,), "N (normal-force upper bound of each foot)"),
-        "gait_state": ((), "enum value of steepwalk.planning.gait.State"),
+        "gait_state": (
+            (),
+            "index in steepwalk.planning.gait.State: 0 stand, 1 move_com, 2 unload, 3 swing, 4 search, 5 load, 6 done",
+        ),
         "qp_status": ((), "0 optimal, 1 best effort, 2 fallback, -1 no QP this cycle"),
     }
 
