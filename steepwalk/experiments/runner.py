@@ -211,7 +211,8 @@ def _log_channels() -> dict:
         "f_max_n": ((4,), "N (normal-force upper bound of each foot)"),
         "gait_state": (
             (),
-            "index in steepwalk.planning.gait.State: 0 stand, 1 move_com, 2 unload, 3 swing, 4 search, 5 load, 6 done",
+            "index in steepwalk.planning.gait.State: 0 stand, 1 move_com, 2 unload, 3 swing, "
+            "4 search, 5 load, 6 done",
         ),
         "qp_status": ((), "0 optimal, 1 best effort, 2 fallback, -1 no QP this cycle"),
     }
