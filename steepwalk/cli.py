@@ -111,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))
-    except ConfigError as exc:
+    except ValueError as exc:  # ConfigError, an unreachable start pose, ...: bad input
         print(f"steepwalk: error: {exc}", file=sys.stderr)
         return 2
 
