@@ -91,13 +91,29 @@ class WholeBodyController(Controller):
             hit = self._stance_cache[key] = (idx, key, idx.size == N_LEGS)
         return hit
 
-    def _regulariser(self, J_legs: np.ndarray, normals: np.ndarray) -> np.ndarray | None:
+    def _regulariser(
+        self, J_legs: np.ndarray, normals: np.ndarray, f_max: np.ndarray
+    ) -> np.ndarray | None:
         kind = self.cfg.regulariser
+        W = None
         if kind == "torque":
-            return joint_torque_weight(J_legs, self._w_tau)
-        if kind == "tangential":
-            return tangential_weight(normals, *self.cfg.tangential_weights)
-        return None
+            W = joint_torque_weight(J_legs, self._w_tau)
+        elif kind == "tangential":
+            W = tangential_weight(normals, *self.cfg.tangential_weights)
+        k = self.cfg.transition_tangential_weight
+        loading = f_max < self.cfg.f_max_n
+        if k > 0 and loading.any():
+            # A foot being loaded or unloaded carries little normal force, so a few newtons of
+            # difference between the QP's force and the contact's make a large |f_t|/f_n: keep
+            # its force near the normal with eq. (18)'s tangential penalty on that foot alone.
+            if W is None:
+                W = np.eye(3 * len(f_max))
+            else:
+                W = W.copy()
+            for i in np.flatnonzero(loading):
+                n = normals[i]
+                W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] += k * (np.eye(3) - np.outer(n, n))
+        return W
 
     def _solve_forces(self, est, ref) -> None:
         t0 = time.perf_counter_ns()
@@ -137,7 +153,7 @@ class WholeBodyController(Controller):
                 self.cfg.mu,  # the QP puts faces (circumscribed) or edges (inscribed) on mu
                 self.cfg.f_min_n,
                 f_max,
-                W=self._regulariser(J, normals),
+                W=self._regulariser(J, normals, f_max),
                 J_legs=J if self.tau_max is not None else None,
                 tau_max=self.tau_max[idx] if self.tau_max is not None else None,
                 stance=key,
@@ -160,9 +176,19 @@ class WholeBodyController(Controller):
             self._solve_forces(est, ref)
         self._k += 1
         stance3 = np.repeat(ref.stance, 3)
-        np.copyto(self._kp, np.where(stance3, self.cfg.kp_stance_nm_rad, self.cfg.kp_swing_nm_rad))
+        # A stance leg's stiffness follows its load: a foot that is being loaded or unloaded
+        # can take little tangential force before it slides, and the PD's response to the
+        # trunk's tracking error is mostly tangential at the foot.
+        ramp = self.cfg.pd_load_ramp_n
+        scale = np.minimum(1.0, ref.f_max_n / ramp) if ramp > 0 else np.ones(N_LEGS)
+        scale3 = np.repeat(scale, 3)
         np.copyto(
-            self._kd, np.where(stance3, self.cfg.kd_stance_nms_rad, self.cfg.kd_swing_nms_rad)
+            self._kp,
+            np.where(stance3, self.cfg.kp_stance_nm_rad * scale3, self.cfg.kp_swing_nm_rad),
+        )
+        np.copyto(
+            self._kd,
+            np.where(stance3, self.cfg.kd_stance_nms_rad * scale3, self.cfg.kd_swing_nms_rad),
         )
         joint_pd(
             est.q_joints_rad,

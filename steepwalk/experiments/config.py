@@ -170,6 +170,8 @@ class ControllerConfig:
         regulariser: ``force`` (W = I), ``torque`` (section 5.3), ``tangential`` (eq. 18).
         w_tau: W_tau diagonal per leg (HAA, HFE, KFE), section 5.3.
         tangential_weights: (Kt1, Kt2) of eq. (18).
+        transition_tangential_weight: eq. (18)'s tangential penalty added to the regulariser of
+            a foot being loaded or unloaded (f_max below f_max_n) only, 1/N^2; 0 turns it off.
         torque_limit_rows: add hard joint-torque limits to the QP (beyond the paper, which could
             not afford them in real time: 9.82 ms). Off by default, as in the paper: with them
             the groove50 walk no longer saturates (it does in 4.5 % of its cycles without), but
@@ -185,6 +187,8 @@ class ControllerConfig:
             does not give them (the paper says "low"); with 30 / 2 the trunk rolled over in the
             first three-leg phase in the groove (docs/results.md), 300 / 6 holds it.
         kp_swing_nm_rad, kd_swing_nms_rad: joint PD gains of the swing leg (Table 1 K_sw, D_sw).
+        pd_load_ramp_n: a stance leg's PD gains scale with its f_max up to this bound, N: a leg
+            being loaded or unloaded is soft (0 turns the scaling off).
         kp_joint_pd_nm_rad, kd_joint_pd_nms_rad: gains of baseline 1 (K = 500, D = 6).
         kp_pd_gravity_nm_rad, kd_pd_gravity_nms_rad: gains of baseline 3 (K = 150, D = 3).
         contact_threshold_n: normal force (estimated from joint torques) above which a foot is
@@ -218,6 +222,7 @@ class ControllerConfig:
     regulariser: str = "torque"
     w_tau: tuple[float, float, float] = (5e-3, 50e-3, 2e-3)
     tangential_weights: tuple[float, float] = (10.0, 10.0)
+    transition_tangential_weight: float = 1.0
     torque_limit_rows: bool = False
     torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0
@@ -227,6 +232,7 @@ class ControllerConfig:
     kd_stance_nms_rad: float = 6.0
     kp_swing_nm_rad: float = 300.0
     kd_swing_nms_rad: float = 6.0
+    pd_load_ramp_n: float = 200.0
     kp_joint_pd_nm_rad: float = 500.0
     kd_joint_pd_nms_rad: float = 6.0
     kp_pd_gravity_nm_rad: float = 150.0
@@ -257,6 +263,7 @@ class ControllerConfig:
         _check_choice(p + "regulariser", self.regulariser, ("force", "torque", "tangential"))
         _check_positive_vector(p + "w_tau", self.w_tau, 3)
         _check_positive_vector(p + "tangential_weights", self.tangential_weights, 2)
+        _check_range(p + "transition_tangential_weight", self.transition_tangential_weight, 0, 1e6)
         _check_range(p + "torque_limit_margin_nm", self.torque_limit_margin_nm, 0.0, 1e3)
         _check_range(p + "f_min_n", self.f_min_n, 0.0, None)
         _check_range(p + "f_max_n", self.f_max_n, 0.0, None, lo_open=True)
@@ -277,6 +284,7 @@ class ControllerConfig:
         ):
             _check_range(p + name, getattr(self, name), 0.0, 1e5)
         _check_range(p + "contact_threshold_n", self.contact_threshold_n, 0.0, 1e4)
+        _check_range(p + "pd_load_ramp_n", self.pd_load_ramp_n, 0.0, 1e5)
 
 
 @dataclass(frozen=True)
