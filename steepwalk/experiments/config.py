@@ -171,7 +171,8 @@ class ControllerConfig:
         w_tau: W_tau diagonal per leg (HAA, HFE, KFE), section 5.3.
         tangential_weights: (Kt1, Kt2) of eq. (18).
         transition_tangential_weight: eq. (18)'s tangential penalty added to the regulariser of
-            a foot being loaded or unloaded (f_max below f_max_n) only, 1/N^2; 0 turns it off.
+            a foot being loaded or unloaded (f_max below f_max_n) only, 1/N^2 (times alpha: 100
+            makes it comparable with the wrench error); 0 turns it off.
         torque_limit_rows: add hard joint-torque limits to the QP (beyond the paper, which could
             not afford them in real time: 9.82 ms). Off by default, as in the paper: with them
             the groove50 walk no longer saturates (it does in 4.5 % of its cycles without), but
@@ -222,7 +223,7 @@ class ControllerConfig:
     regulariser: str = "torque"
     w_tau: tuple[float, float, float] = (5e-3, 50e-3, 2e-3)
     tangential_weights: tuple[float, float] = (10.0, 10.0)
-    transition_tangential_weight: float = 1.0
+    transition_tangential_weight: float = 100.0
     torque_limit_rows: bool = False
     torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0

@@ -117,3 +117,26 @@ def test_rate_below_1khz_holds_the_feedforward():
     wbc.update(est, ref)
     assert not np.array_equal(wbc.tau_ff_nm, tau0)
     assert wbc.qp.n_solves == 2
+
+
+def test_a_leg_being_loaded_is_soft():
+    """A stance leg's PD gains scale with its f_max up to pd_load_ramp_n (here 100/200 N)."""
+    wbc, est, ref, _ = _setup()
+    ref.f_max_n[1] = 100.0
+    q_des = ref.q_joints_des.copy()
+    q_des[3:6] += 0.01
+    ref.q_joints_des = q_des
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.tau_pd_nm[3:6], 0.5 * 300.0 * 0.01)
+
+
+def test_a_loading_foot_is_kept_near_its_normal():
+    """The transition penalty lowers |f_t|/f_n of a foot whose f_max is being ramped."""
+    ratios = []
+    for k in (0.0, 100.0):
+        wbc, est, ref, _ = _setup(ControllerConfig(transition_tangential_weight=k))
+        ref.f_max_n[2] = 80.0
+        wbc.update(est, ref)
+        r, _ = _ratios(wbc.f_des_in_world, ref.normals_in_world)
+        ratios.append(r[2])
+    assert ratios[1] < 0.5 * ratios[0]
