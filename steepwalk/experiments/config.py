@@ -223,7 +223,7 @@ class ControllerConfig:
     regulariser: str = "torque"
     w_tau: tuple[float, float, float] = (5e-3, 50e-3, 2e-3)
     tangential_weights: tuple[float, float] = (10.0, 10.0)
-    transition_tangential_weight: float = 100.0
+    transition_tangential_weight: float = 0.0
     torque_limit_rows: bool = False
     torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0
@@ -233,7 +233,7 @@ class ControllerConfig:
     kd_stance_nms_rad: float = 6.0
     kp_swing_nm_rad: float = 300.0
     kd_swing_nms_rad: float = 6.0
-    pd_load_ramp_n: float = 200.0
+    pd_load_ramp_n: float = 500.0
     kp_joint_pd_nm_rad: float = 500.0
     kd_joint_pd_nms_rad: float = 6.0
     kp_pd_gravity_nm_rad: float = 150.0

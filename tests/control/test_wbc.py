@@ -121,7 +121,7 @@ def test_rate_below_1khz_holds_the_feedforward():
 
 def test_a_leg_being_loaded_is_soft():
     """A stance leg's PD gains scale with its f_max up to pd_load_ramp_n (here 100/200 N)."""
-    wbc, est, ref, _ = _setup()
+    wbc, est, ref, _ = _setup(ControllerConfig(pd_load_ramp_n=200.0))
     ref.f_max_n[1] = 100.0
     q_des = ref.q_joints_des.copy()
     q_des[3:6] += 0.01
