@@ -3,7 +3,7 @@
 A controller maps an :class:`~steepwalk.estimation.state_estimator.EstimatedState` and a motion
 reference from the planner to the 12 joint torques of one 1 ms control period, and keeps what the
 logs and the summary report: the desired contact forces (zero where it has none), the PD part of
-the torques (for the feedback ratio ``int|tau_PD| / int|tau|``), saturation counts, timings.
+the torques (for the feedback ratio ``int|tau_PD| / int|tau|``), saturation counts, QP timings.
 """
 
 from __future__ import annotations
@@ -32,7 +32,6 @@ class Controller(abc.ABC):
         self.tau_ff_nm = np.zeros(N_JOINTS)
         self.tau_pd_nm = np.zeros(N_JOINTS)
         self.qp_solve_us: list[float] = []
-        self.cycle_us: list[float] = []
         self.last_qp_status_code = -1
         self._sum_abs_pd = 0.0
         self._sum_abs_tau = 0.0

@@ -16,8 +16,6 @@ torque loop under a slower whole-body controller would.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from steepwalk.control.centroidal_pd import CentroidalPD
@@ -116,7 +114,6 @@ class WholeBodyController(Controller):
         return W
 
     def _solve_forces(self, est, ref) -> None:
-        t0 = time.perf_counter_ns()
         R = est.R_base_to_world
         I_world = R @ self.I_com_in_base @ R.T
         wrench = self.pd.update(
@@ -168,7 +165,6 @@ class WholeBodyController(Controller):
             est.g_joints_nm if self.leg_gravity else None,
             out=self.tau_ff_nm,
         )
-        self.cycle_us.append((time.perf_counter_ns() - t0) * 1e-3)
 
     def compute(self, est, ref) -> None:
         """QP forces at the WBC rate, joint PD every period."""
