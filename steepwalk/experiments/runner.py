@@ -149,12 +149,6 @@ def build_stack(scenario: Scenario) -> Stack:
     true_model = HyqModel()
     kin = LegKinematics(true_model.model)
 
-    def com_in_base(q_joints: np.ndarray) -> np.ndarray:
-        q = true_model.neutral()
-        q[7:] = q_joints
-        true_model.update(q, with_jacobians=False)
-        return true_model.com_in_world()
-
     start = nominal_stance(
         kin,
         world,
@@ -162,7 +156,7 @@ def build_stack(scenario: Scenario) -> Stack:
         stance_width_m=scenario.gait.stance_width_m,
         height_m=scenario.gait.height_m,
         foot_penetration_m=scenario.sim.foot_penetration_m,
-        com_in_base=com_in_base,
+        com_in_base=true_model.com_in_base,
     )
     backend = MujocoBackend(
         world, scenario.terrain.mu, scenario.sim, scenario.robot, scenario.nuisance

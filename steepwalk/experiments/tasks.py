@@ -23,20 +23,6 @@ from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import TerrainGeometry
 
 
-def _com_in_base_fn(model: HyqModel):
-    """Callable ``q_joints -> CoM in the base frame`` of the controller's model."""
-    import pinocchio as pin
-
-    q = model.neutral()
-    data = model.model.createData()
-
-    def com_in_base(q_joints: np.ndarray) -> np.ndarray:
-        q[7:] = q_joints
-        return pin.centerOfMass(model.model, data, q, False).copy()
-
-    return com_in_base
-
-
 def _planner_at_start(
     scenario: Scenario,
     believed: TerrainGeometry,
@@ -45,7 +31,7 @@ def _planner_at_start(
     start: NominalStance,
 ) -> tuple[StaticWalkPlanner, MotionReference, np.ndarray]:
     """A planner reset at the start stance, its first reference and the believed start CoM."""
-    com_in_base = _com_in_base_fn(model)
+    com_in_base = model.com_in_base
     planner = StaticWalkPlanner(
         scenario.gait,
         believed,

@@ -77,6 +77,8 @@ class HyqModel:
         self.effort_limit_nm = np.array(model.effortLimit[6:], dtype=float)
         self.q_lower_rad = np.array(model.lowerPositionLimit[7:], dtype=float)
         self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)
+        self._com_data = None
+        self._com_q = None
 
     # -- configuration helpers -------------------------------------------------------------
     @staticmethod
@@ -89,6 +91,17 @@ class HyqModel:
         q[3:7] = quat_xyzw_from_matrix(R_base_to_world)
         q[7:] = q_joints
         return q
+
+    def com_in_base(self, q_joints: np.ndarray) -> np.ndarray:
+        """Whole-body CoM (3,) in the base frame at joint angles ``q_joints``, m.
+
+        Uses its own ``pinocchio.Data``, so it does not disturb :attr:`data`.
+        """
+        if self._com_data is None:
+            self._com_data = self.model.createData()
+            self._com_q = pin.neutral(self.model)
+        self._com_q[7:] = q_joints
+        return pin.centerOfMass(self.model, self._com_data, self._com_q, False).copy()
 
     def neutral(self) -> np.ndarray:
         """Pinocchio's neutral configuration (base at the origin, zero joint angles)."""

@@ -42,3 +42,19 @@ def test_foot_jacobians_match_finite_differences(hyq):
 def test_effort_limits_are_150_nm(hyq):
     """Every joint's effort limit is the URDF's 150 Nm."""
     np.testing.assert_allclose(hyq.effort_limit_nm, 150.0)
+
+
+def test_com_in_base_matches_the_whole_body_com_with_the_base_at_the_origin():
+    """com_in_base(q) is the CoM of the model with an identity base pose, without side effects."""
+    import numpy as np
+
+    from steepwalk.robot.model import HyqModel
+
+    m = HyqModel()
+    q = m.neutral()
+    q[7:] = np.linspace(-0.5, 0.5, 12)
+    m.update(q)
+    expected = m.com_in_world()
+    before = m.data.com[0].copy()
+    np.testing.assert_allclose(m.com_in_base(q[7:]), expected, atol=1e-12)
+    np.testing.assert_array_equal(m.data.com[0], before)
