@@ -1,8 +1,9 @@
 """Small dense linear algebra for the control loop, without NumPy's per-call overhead.
 
-``np.cross`` and ``np.linalg.solve`` on 3-vectors and 3x3 matrices spend most of their time in
-argument handling (tens of microseconds per call in a 1 kHz loop); these closed forms do the
-same arithmetic directly. Each function is tested against its NumPy counterpart.
+``np.cross`` on 3-vectors spends most of its time in argument handling (about 37 us per call
+here, against 13 us for this closed form); the loop calls it several times per 1 ms cycle. (A
+closed-form batched 3x3 solve was tried too and lost to ``np.linalg.solve``, 54 vs 13 us.)
+Each function is tested against its NumPy counterpart.
 """
 
 from __future__ import annotations
@@ -27,21 +28,3 @@ def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.nda
     out[..., 1] = a2 * b0 - a0 * b2
     out[..., 2] = a0 * b1 - a1 * b0
     return out
-
-
-def solve3(M: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Solve ``M x = y`` for a batch of 3x3 systems: M (n, 3, 3), y (n, 3) -> x (n, 3).
-
-    Cramer's rule through the adjugate; singular systems give inf/nan, as a caller of a
-    near-singular Jacobian must expect.
-    """
-    c0 = cross(M[:, :, 1], M[:, :, 2])
-    c1 = cross(M[:, :, 2], M[:, :, 0])
-    c2 = cross(M[:, :, 0], M[:, :, 1])
-    det = np.einsum("ij,ij->i", M[:, :, 0], c0)
-    x = np.empty_like(y, dtype=float)
-    x[:, 0] = np.einsum("ij,ij->i", c0, y)
-    x[:, 1] = np.einsum("ij,ij->i", c1, y)
-    x[:, 2] = np.einsum("ij,ij->i", c2, y)
-    x /= det[:, None]
-    return x

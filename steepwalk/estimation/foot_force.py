@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from steepwalk.smallmath import solve3
-
 
 def estimate_foot_forces(
     J_legs_in_world: np.ndarray,
@@ -42,4 +40,4 @@ def estimate_foot_forces(
         tau = tau - g_legs_nm
     # J^T f = -tau  <=>  f = solve(J^T, -tau), batched over legs.
     JT = np.swapaxes(J_legs_in_world, -1, -2)
-    return solve3(JT, -tau)
+    return np.linalg.solve(JT, -tau[..., None])[..., 0]

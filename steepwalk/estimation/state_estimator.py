@@ -100,6 +100,7 @@ class StateEstimator:
         self._Jc_base = np.zeros((N_LEGS, 3, 3))
         self._d_base = np.zeros((N_LEGS, 3))
         self._dxJw = np.zeros((N_LEGS, 3, 3))
+        self._skew = np.zeros((N_LEGS, 3, 3))
         self._v_feet_b = np.zeros((N_LEGS, 3))
         self._Jcom = np.zeros((3, 12))
         self._g0 = np.array([0.0, 0.0, -9.81])
@@ -171,8 +172,11 @@ class StateEstimator:
         # Jacobian a tangential force of 150 N would be mapped with a 3 Nm error per foot.
         np.matmul(normals_in_world, R, out=self._d_base)  # R^T n, per row
         self._d_base *= -FOOT_RADIUS_M
-        cross(self._d_base[:, None, :], np.swapaxes(self._Jw_base, 1, 2), out=self._dxJw)
-        np.subtract(self._J_base, np.swapaxes(self._dxJw, 1, 2), out=self._Jc_base)
+        d, K = self._d_base, self._skew  # K = [d]x per foot (zero diagonal kept from init)
+        K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -d[:, 2], d[:, 1], -d[:, 0]
+        K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = d[:, 2], -d[:, 1], d[:, 0]
+        np.matmul(K, self._Jw_base, out=self._dxJw)
+        np.subtract(self._J_base, self._dxJw, out=self._Jc_base)
         np.matmul(R, self._Jc_base, out=s.J_legs_in_world)
         qd_legs = s.qd_joints_rad_s.reshape(N_LEGS, 3)
         np.einsum("lij,lj->li", self._Jc_base, qd_legs, out=self._v_feet_b)
