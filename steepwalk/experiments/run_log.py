@@ -1,4 +1,4 @@
-"""The time-series log of a run: named arrays in ``log.npz``, with their units.
+"""The time-series log of a run: named float32 arrays in ``log.npz``, with their units.
 
 Rows are appended at a fixed decimation of the control loop into preallocated arrays (grown by
 doubling), so logging costs a few array copies per logged cycle. ``save`` writes whatever was
@@ -47,7 +47,9 @@ class RunLog:
         """Write ``log.npz`` (arrays plus a ``units`` JSON entry) atomically."""
         path = Path(path)
         tmp = path.with_suffix(".tmp.npz")
-        np.savez_compressed(tmp, units=np.array(json.dumps(self.units)), **self.arrays())
+        # float32 halves the file (a 2.5 m walk logs ~87k rows); it resolves 0.25 um at 2.5 m.
+        arrays = {k: v.astype(np.float32) for k, v in self.arrays().items()}
+        np.savez_compressed(tmp, units=np.array(json.dumps(self.units)), **arrays)
         tmp.replace(path)
 
 
