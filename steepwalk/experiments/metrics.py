@@ -26,6 +26,25 @@ import numpy as np
 from steepwalk.robot.legs import N_LEGS
 from steepwalk.terrain import TerrainGeometry
 
+SUMMARY_FIELDS = (
+    "scenario",
+    "controller",
+    "outcome",
+    "distance_m",
+    "sim_time_s",
+    "wall_time_s",
+    "realtime_factor",
+    "max_stance_slip_m",
+    "max_base_tilt_deg",
+    "feedback_ratio",
+    "max_tangential_ratio",
+    "torque_saturation_fraction",
+    "qp_solve_us",
+    "wbc_cycle_us",
+    "steps_completed",
+)
+"""The ``summary.json`` fields other tools rely on (a contract: add fields, rename none)."""
+
 FALL_DROP_M = 0.15
 FALL_TILT_DEG = 30.0
 SLIP_LIMIT_M = 0.05

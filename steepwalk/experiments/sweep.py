@@ -54,6 +54,7 @@ from pathlib import Path
 from typing import Any
 
 from steepwalk.experiments.config import SECTIONS, ConfigError, load_scenario, parse_override
+from steepwalk.experiments.metrics import SUMMARY_FIELDS as CONTRACT_FIELDS
 
 SEED_KEY = "nuisance.seed"
 RESULTS_FILE = "results.jsonl"
@@ -65,24 +66,7 @@ INSTALL_HINT = (
     "(or pip install 'ray[default]>=2.9,<3'); --workers 0 runs the sweep in-process without Ray"
 )
 #: The summary fields every record has, also for runs that never produced a summary.
-SUMMARY_FIELDS = (
-    "scenario",
-    "controller",
-    "outcome",
-    "distance_m",
-    "sim_time_s",
-    "wall_time_s",
-    "realtime_factor",
-    "max_stance_slip_m",
-    "max_base_tilt_deg",
-    "feedback_ratio",
-    "max_tangential_ratio",
-    "torque_saturation_fraction",
-    "qp_solve_us",
-    "wbc_cycle_us",
-    "steps_completed",
-    "outcome_reason",
-)
+SUMMARY_FIELDS = (*CONTRACT_FIELDS, "outcome_reason")
 
 RunFn = Callable[..., dict]
 
