@@ -9,18 +9,23 @@ from steepwalk.sim.mujoco_backend import MujocoBackend
 from steepwalk.terrain import TerrainGeometry
 
 
-def test_recorder_writes_frames_at_the_video_rate(tmp_path):
-    """0.2 s of simulation at 30 fps gives 7 frames (t = 0, 1/30, ..., 6/30) in a non-empty MP4."""
-    from steepwalk.sim.video import VideoRecorder
-
+def _backend(kind="groove", theta_deg=50):
     b = MujocoBackend(
-        TerrainGeometry.from_degrees("groove", 50),
+        TerrainGeometry.from_degrees(kind, theta_deg),
         1.0,
         SimConfig(),
         RobotConfig(),
         visual_meshes=False,
     )
     b.reset(np.array([0.0, 0.0, 1.2]), np.eye(3), np.zeros(N_JOINTS))
+    return b
+
+
+def test_recorder_writes_frames_at_the_video_rate(tmp_path):
+    """0.2 s of simulation at 30 fps gives 7 frames (t = 0, 1/30, ..., 6/30) in a non-empty MP4."""
+    from steepwalk.sim.video import VideoRecorder
+
+    b = _backend()
     try:
         rec = VideoRecorder(b, tmp_path / "v.mp4", fps=30, width=160, height=120)
     except RuntimeError as exc:
