@@ -44,14 +44,7 @@ def test_speedup_renders_fewer_frames(tmp_path):
     """At 2x, 0.2 s of simulation at 30 fps gives 4 frames (t = 0, 2/30, 4/30, 6/30)."""
     from steepwalk.sim.video import VideoRecorder
 
-    b = MujocoBackend(
-        TerrainGeometry.from_degrees("flat", 0),
-        1.0,
-        SimConfig(),
-        RobotConfig(),
-        visual_meshes=False,
-    )
-    b.reset(np.array([0.0, 0.0, 1.2]), np.eye(3), np.zeros(N_JOINTS))
+    b = _backend("flat", 0)
     with pytest.raises(ValueError, match="speedup"):
         VideoRecorder(b, tmp_path / "x.mp4", speedup=0.0)
     try:
