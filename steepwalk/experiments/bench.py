@@ -185,6 +185,7 @@ def planner_bench_rows(repeats: int = 1000) -> list[dict]:
         terrain,
         foot_x_offset_m=gait.foot_x_offset_m,
         stance_width_m=gait.stance_width_m,
+        trunk_pitch_rad=np.deg2rad(gait.trunk_pitch_deg),
         height_m=gait.height_m,
         foot_penetration_m=0.002,
         com_in_base=com_in_base,

@@ -304,7 +304,12 @@ class GaitConfig:
         height_m: desired height of the CoM above the feet, m (h_d).
         foot_x_offset_m: initial x offset of the feet (Appendix A): front feet forward and hind
             feet backward of the hips by this much at the start, m.
-        stance_width_m: lateral distance of each foot from the trunk's mid-plane at start, m.
+        stance_width_m: lateral distance of each foot from the trunk's mid-plane at start, m
+            (kept through the walk). Not in Table 1; 0.45 puts the feet higher on the groove's
+            walls, where the hips' and knees' torques are lower (docs/results.md).
+        trunk_pitch_deg: desired trunk pitch, deg, nose up positive (0: level, the paper's
+            groove). On an incline walked uphill a trunk parallel to the slope keeps the hind
+            legs off full extension (slope20).
         search_speed_m_s: speed of the searching motion along the terrain normal, m/s.
         min_singular_value: lowest singular value of the foot Jacobian below which the leg
             stops (the searching motion's singularity guard).
@@ -322,6 +327,7 @@ class GaitConfig:
     height_m: float = 0.6
     foot_x_offset_m: float = 0.0
     stance_width_m: float = 0.33
+    trunk_pitch_deg: float = 0.0
     search_speed_m_s: float = 0.05
     min_singular_value: float = 0.05
     swing_touchdown_fraction: float = 0.3
@@ -343,6 +349,7 @@ class GaitConfig:
         _check_range(p + "height_m", self.height_m, 0.3, 0.8)
         _check_range(p + "foot_x_offset_m", self.foot_x_offset_m, -0.2, 0.2)
         _check_range(p + "stance_width_m", self.stance_width_m, 0.15, 0.5)
+        _check_range(p + "trunk_pitch_deg", self.trunk_pitch_deg, -30.0, 30.0)
         _check_range(p + "search_speed_m_s", self.search_speed_m_s, 0.0, 1.0, lo_open=True)
         _check_range(p + "min_singular_value", self.min_singular_value, 0.0, 1.0)
         _check_range(p + "swing_touchdown_fraction", self.swing_touchdown_fraction, 0.05, 0.95)

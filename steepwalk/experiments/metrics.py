@@ -9,7 +9,8 @@ never sees it). Definitions, as in the ``summary.json`` contract:
   i.e. the integral of the sliding velocity the simulator reports. The displacement of the foot
   sphere's centre, which also moves when the sphere rolls as the leg turns over it (a few mm per
   CoM shift, without any sliding), is reported beside it as ``max_stance_foot_displacement_m``.
-* ``max_base_tilt_deg``: largest angle between the trunk's z axis and the world's.
+* ``max_base_tilt_deg``: largest angle between the trunk's z axis and the world's (or, for a
+  trunk planned at a pitch, ``gait.trunk_pitch_deg``, the desired trunk z axis).
 * ``max_tangential_ratio``: largest ``|f_t| / f_n`` of a stance foot carrying at least 5 % of
   the robot's weight, from the measured contact force and the true terrain normal.
 * Outcome ``fell``: the trunk 0.15 m below its starting height above the terrain's mid-line
@@ -58,10 +59,22 @@ class RunMetrics:
         terrain: the true terrain.
         weight_n: the robot's true weight, N.
         p_base0_in_world: the trunk's starting position, m.
+        z_base_des_in_world: the trunk's desired z axis (unit, world), from which the tilt is
+            measured (default: vertical).
     """
 
-    def __init__(self, terrain: TerrainGeometry, weight_n: float, p_base0_in_world: np.ndarray):
+    def __init__(
+        self,
+        terrain: TerrainGeometry,
+        weight_n: float,
+        p_base0_in_world: np.ndarray,
+        z_base_des_in_world: np.ndarray = (0.0, 0.0, 1.0),
+    ):
         self.terrain = terrain
+        z = np.asarray(z_base_des_in_world, dtype=float)
+        if z.shape != (3,) or not np.isclose(np.linalg.norm(z), 1.0, atol=1e-9):
+            raise ValueError(f"z_base_des_in_world must be a unit (3,) vector, got {z}")
+        self.z_base_des_in_world = z
         self.weight_n = float(weight_n)
         self.x0_m = float(p_base0_in_world[0])
         self.h0_m = self._height_above_terrain(p_base0_in_world)
@@ -107,7 +120,8 @@ class RunMetrics:
         contact (m/s); without it the slip is the foot centre's displacement.
         """
         self.distance_m = float(p_base_in_world[0]) - self.x0_m
-        tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R_base_to_world[2, 2])))))
+        cos_tilt = float(R_base_to_world[:, 2] @ self.z_base_des_in_world)
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt))))
         self.max_base_tilt_deg = max(self.max_base_tilt_deg, tilt)
         drop = self.h0_m - self._height_above_terrain(p_base_in_world)
         self.max_height_drop_m = max(self.max_height_drop_m, drop)

@@ -154,6 +154,7 @@ def build_stack(scenario: Scenario) -> Stack:
         world,
         foot_x_offset_m=scenario.gait.foot_x_offset_m,
         stance_width_m=scenario.gait.stance_width_m,
+        trunk_pitch_rad=np.deg2rad(scenario.gait.trunk_pitch_deg),
         height_m=scenario.gait.height_m,
         foot_penetration_m=scenario.sim.foot_penetration_m,
         com_in_base=true_model.com_in_base,
@@ -173,7 +174,12 @@ def build_stack(scenario: Scenario) -> Stack:
     )
     planner = make_planner(scenario, believed, LegKinematics(model.model), model, start)
     controller = make_controller(scenario, model, start.q_joints_rad)
-    metrics = RunMetrics(world, true_model.mass_kg * 9.81, start.p_base_in_world)
+    metrics = RunMetrics(
+        world,
+        true_model.mass_kg * 9.81,
+        start.p_base_in_world,
+        z_base_des_in_world=start.R_base_to_world[:, 2],
+    )
     return Stack(scenario, backend, estimator, planner, controller, metrics, true_model, start)
 
 

@@ -13,7 +13,8 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   (:func:`steepwalk.planning.support.com_target`) in the support triangle of the three feet that
   stay, with height ``height_m`` above the mean height of the four planned footholds (all four are
   down in move-CoM; using the three support feet would make the trunk bob on uneven footholds).
-  The trunk is kept level at the heading it had at :meth:`reset` (``omega_des = 0``).
+  The trunk is kept level (or at ``GaitConfig.trunk_pitch_deg``) at the heading it had at
+  :meth:`reset` (``omega_des = 0``).
 * Stance-leg references (sec. 3.1, eq. 13): each stance foot is fixed in world at its touchdown
   point; the exact integral of eq. (13) is ``p_foot_in_base = R_des^T (p_foot - p_base_des)``
   and its velocity ``R_des^T (-v_base_des - omega_des x (p_foot - p_base_des))``; joint angles and
@@ -54,7 +55,12 @@ from steepwalk.planning.swing import (
     workspace_limit_reached,
     workspace_limit_reached_xyz,
 )
-from steepwalk.robot.leg_kinematics import LegKinematics, damped_inverse_3x3, damped_rates_3x3
+from steepwalk.robot.leg_kinematics import (
+    LegKinematics,
+    damped_inverse_3x3,
+    damped_rates_3x3,
+    pitch_rotation,
+)
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.terrain import TerrainGeometry
 
@@ -234,7 +240,9 @@ class StaticWalkPlanner:
         self.machine = GaitStateMachine(self.gait)
         self.machine.phase_start_s = t_s
         self._phase_start = t_s
-        self._R_des = _level(R_base_to_world)
+        self._R_des = _level(R_base_to_world) @ pitch_rotation(
+            np.deg2rad(self.gait.trunk_pitch_deg)
+        )
         self._R_f = tuple(self._R_des.reshape(-1).tolist())
         self._feet_stance[:] = p_feet_in_world
         r = self.ref

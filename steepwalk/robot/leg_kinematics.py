@@ -623,6 +623,12 @@ class NominalStance:
     com_in_world: np.ndarray
 
 
+def pitch_rotation(pitch_rad: float) -> np.ndarray:
+    """Rotation base to world of a trunk pitched nose up by ``pitch_rad`` (about world -y)."""
+    c, s = np.cos(pitch_rad), np.sin(pitch_rad)
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+
+
 def nominal_stance(
     kinematics: LegKinematics,
     terrain: TerrainGeometry,
@@ -635,8 +641,9 @@ def nominal_stance(
     base_x_m: float = 0.0,
     foot_radius_m: float = FOOT_RADIUS_M,
     iterations: int = 50,
+    trunk_pitch_rad: float = 0.0,
 ) -> NominalStance:
-    """Standing configuration: level trunk, four feet resting on the terrain.
+    """Standing configuration: trunk level (or pitched), four feet resting on the terrain.
 
     Foot centres at ``x = base_x +- (hip_x + foot_x_offset_m)`` (front +, hind -; ``hip_x`` is
     the HAA origin's x, 0.3735 m), ``y = +- stance_width_m`` (left +), and along the local terrain
@@ -658,6 +665,8 @@ def nominal_stance(
         base_x_m: base x in world, m.
         foot_radius_m: foot sphere radius, m.
         iterations: most fixed-point iterations on the base height (stops at 1e-12 m).
+        trunk_pitch_rad: trunk pitch, rad, nose up positive (a rotation of -pitch about the
+            world y axis); the feet keep their world x, the hips move with the trunk.
 
     Raises:
         UnreachableFootTargetError: if the stance cannot be reached.
@@ -675,11 +684,12 @@ def nominal_stance(
         target = face.offset_m + foot_radius_m - foot_penetration_m
         z = (target - n[0] * x - n[1] * y) / n[2]
         p_feet[i] = (x, y, z)
-    R = np.eye(3)
+    R = pitch_rotation(trunk_pitch_rad)
     com_b = np.zeros(3)
     for _ in range(max(1, iterations)):
-        p_base = np.array([base_x_m, 0.0, p_feet[:, 2].mean() + height_m - com_b[2]])
-        q = kinematics.inverse(p_feet - p_base, strict=True).q_joints_rad
+        com_w = R @ com_b
+        p_base = np.array([base_x_m, 0.0, p_feet[:, 2].mean() + height_m - com_w[2]])
+        q = kinematics.inverse((p_feet - p_base) @ R, strict=True).q_joints_rad
         if com_in_base is None:
             break
         com_new = np.asarray(com_in_base(q), dtype=float)

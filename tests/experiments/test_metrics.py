@@ -88,3 +88,27 @@ def test_rolling_is_not_slip():
         v,
     )
     assert abs(m.slip_per_foot_m[1] - 0.002) < 1e-12
+
+
+def test_tilt_is_measured_from_the_desired_trunk_axis():
+    """A trunk held at its planned pitch has no tilt; 10 deg off it, 10 deg."""
+    from steepwalk.robot.leg_kinematics import pitch_rotation
+
+    R_des = pitch_rotation(np.deg2rad(20.0))
+    m = RunMetrics(
+        TerrainGeometry.from_degrees("slope", 20), 850.0, np.array([0, 0, 1.0]), R_des[:, 2]
+    )
+    f = np.zeros((4, 3))
+    ones = np.ones(4, dtype=bool)
+    m.update(0.0, np.array([0, 0, 1.0]), R_des, FEET, f, ones, ones)
+    assert m.max_base_tilt_deg < 1e-6
+    m.update(0.001, np.array([0, 0, 1.0]), pitch_rotation(np.deg2rad(30.0)), FEET, f, ones, ones)
+    assert abs(m.max_base_tilt_deg - 10.0) < 1e-9
+
+
+def test_rejects_a_non_unit_desired_axis():
+    """The desired trunk axis must be a unit vector."""
+    import pytest
+
+    with pytest.raises(ValueError, match="z_base_des_in_world"):
+        RunMetrics(TerrainGeometry.from_degrees("flat", 0), 850.0, np.zeros(3), (0, 0, 2.0))

@@ -9,7 +9,7 @@ from steepwalk.experiments.config import GaitConfig
 from steepwalk.planning.gait import Event, State
 from steepwalk.planning.static_walk import StaticWalkPlanner, run_open_loop
 from steepwalk.planning.support import margin, project_xy, support_triangle
-from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_rotation
 from steepwalk.robot.legs import LEG_INDEX, LEGS
 from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import Face, TerrainGeometry
@@ -40,6 +40,7 @@ def _planner(setup, gait: GaitConfig, terrain=GROOVE):
         height_m=gait.height_m,
         foot_penetration_m=0.002,
         com_in_base=cib,
+        trunk_pitch_rad=np.deg2rad(gait.trunk_pitch_deg),
     )
     pl = StaticWalkPlanner(
         gait,
@@ -66,6 +67,18 @@ def test_walk_completes_all_steps(walk):
     swings = [h for h in pl.machine.history if h.target is State.SWING]
     assert len(swings) == 8
     assert all(r.ik_ok.all() for r in refs)
+
+
+def test_pitched_trunk_on_an_incline(setup):
+    """trunk_pitch_deg: the planner holds that attitude through a whole cycle."""
+    slope = TerrainGeometry.from_degrees("slope", 20.0)
+    pl, st = _planner(setup, GaitConfig(n_cycles=1, trunk_pitch_deg=20.0), terrain=slope)
+    refs = run_open_loop(pl, 60.0, DT)
+    np.testing.assert_allclose(
+        refs[0].R_base_to_world_des, pitch_rotation(np.deg2rad(20.0)), atol=1e-12
+    )
+    np.testing.assert_allclose(refs[-1].R_base_to_world_des, refs[0].R_base_to_world_des)
+    assert refs[-1].state is State.DONE
 
 
 def test_com_target_inside_support_triangle_with_margin(walk):

@@ -10,6 +10,7 @@ from steepwalk.robot.leg_kinematics import (
     LegKinematics,
     UnreachableFootTargetError,
     nominal_stance,
+    pitch_rotation,
 )
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.robot.model import HyqModel
@@ -124,6 +125,40 @@ def test_nominal_stance_on_the_walls(hyq, kin):
     # 0.60 m above the feet; here the CoM, 4.6 cm below the base origin, is 0.60 m above).
     assert np.all(np.abs(st.q_joints_rad[0::3] + 0.2) < 0.1)
     assert np.all(np.abs(np.abs(st.q_joints_rad[2::3]) - 1.4) < 0.3)
+
+
+def test_nominal_stance_with_a_pitched_trunk(hyq, kin):
+    """A trunk pitched 20 deg nose up on a 20 deg slope: feet on the slope, CoM at height_m."""
+    terrain = TerrainGeometry.from_degrees("slope", 20.0)
+
+    def com_in_base(qj):
+        hyq.update(hyq.configuration(np.zeros(3), np.eye(3), qj), with_jacobians=False)
+        return hyq.com_in_world()
+
+    pitch = np.deg2rad(20.0)
+    st = nominal_stance(
+        kin,
+        terrain,
+        foot_x_offset_m=0.0,
+        stance_width_m=0.33,
+        height_m=0.6,
+        foot_penetration_m=0.002,
+        com_in_base=com_in_base,
+        trunk_pitch_rad=pitch,
+    )
+    R = st.R_base_to_world
+    np.testing.assert_allclose(R, pitch_rotation(pitch), atol=1e-15)
+    np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+    # Nose up: the trunk's forward axis rises.
+    assert R[2, 0] == pytest.approx(np.sin(pitch), abs=1e-12)
+    for i in range(4):
+        d = terrain.signed_distance(st.p_feet_in_world[i])
+        assert d == pytest.approx(FOOT_RADIUS_M - 0.002, abs=1e-12)
+    feet = kin.forward(st.q_joints_rad) @ R.T + st.p_base_in_world
+    np.testing.assert_allclose(feet, st.p_feet_in_world, atol=1e-9)
+    hyq.update(hyq.configuration(st.p_base_in_world, R, st.q_joints_rad), False)
+    np.testing.assert_allclose(hyq.com_in_world(), st.com_in_world, atol=1e-9)
+    assert st.com_in_world[2] - st.p_feet_in_world[:, 2].mean() == pytest.approx(0.6, abs=1e-9)
 
 
 def test_rejects_non_hyq_geometry():
