@@ -13,13 +13,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
+from numba import njit
 
 from steepwalk.estimation.contact import ContactDetector
-from steepwalk.estimation.foot_force import estimate_foot_forces
 from steepwalk.estimation.leg_odometry import LegOdometry
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
 from steepwalk.robot.model import NQ, HyqModel
-from steepwalk.smallmath import cross
 
 
 def _zeros(*shape: int) -> np.ndarray:
@@ -71,6 +70,143 @@ class EstimatedState:
     stance: np.ndarray = field(default_factory=lambda: np.zeros(N_LEGS, dtype=bool))
 
 
+@njit(cache=True, error_model="numpy")
+def _estimate_kernel(
+    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, mass,
+    p_feet_b, J_v_b, J_w_b, com_b_model, J_com,
+    anchors, p_base_odo, v_base_odo, normal_force, contact_det,
+    q_s, qd_s, tau_s, R_s, omega_w, com_b, com_w, com_vel_w, p_feet_w, p_contacts_w,
+    J_legs_w, g_joints, f_feet, contact, stance, p_base, v_base, v_feet_b,
+):  # fmt: skip
+    """Everything :meth:`StateEstimator.update` does after the Pinocchio pass, in one call.
+
+    The same formulas as the NumPy modules (and in this order): contact-point Jacobians
+    ``R (J_v - [d]x J_w)`` with ``d = -r R^T n``; gravity torques ``g = -m J_com^T (R^T g0)``
+    (the potential energy's gradient, exact for the joint coordinates); foot forces
+    ``f = -J^{-T} (tau - g)`` (foot_force.py, by Gaussian elimination with partial pivoting);
+    the contact threshold on ``f . n`` (contact.py); the stance; leg odometry
+    (leg_odometry.py, which also owns ``anchors``); the feet and the CoM in the world.
+    """
+    n_legs = p_feet_b.shape[0]
+    for k in range(q.shape[0]):
+        q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
+    for r in range(3):
+        for c in range(3):
+            R_s[r, c] = R[r, c]
+        omega_w[r] = R[r, 0] * omega_b[0] + R[r, 1] * omega_b[1] + R[r, 2] * omega_b[2]
+        com_b[r] = com_b_model[r]
+    # Gravity in base axes is R^T g0 with g0 = (0, 0, -g0_z): g_joints = -m J_com^T R^T g0.
+    gx, gy, gz = -g0_z * R[2, 0], -g0_z * R[2, 1], -g0_z * R[2, 2]
+    for j in range(g_joints.shape[0]):
+        c = 6 + j
+        g_joints[j] = -mass * (J_com[0, c] * gx + J_com[1, c] * gy + J_com[2, c] * gz)
+    Jc = np.empty((3, 3))
+    M = np.empty((3, 3))
+    rhs = np.empty(3)
+    n_stance = 0
+    for i in range(n_legs):
+        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+        # d = -r R^T n, the contact point below the foot centre, base axes.
+        dx = -radius * (nx * R[0, 0] + ny * R[1, 0] + nz * R[2, 0])
+        dy = -radius * (nx * R[0, 1] + ny * R[1, 1] + nz * R[2, 1])
+        dz = -radius * (nx * R[0, 2] + ny * R[1, 2] + nz * R[2, 2])
+        for c in range(3):
+            wx, wy, wz = J_w_b[i, 0, c], J_w_b[i, 1, c], J_w_b[i, 2, c]
+            Jc[0, c] = J_v_b[i, 0, c] - (dy * wz - dz * wy)
+            Jc[1, c] = J_v_b[i, 1, c] - (dz * wx - dx * wz)
+            Jc[2, c] = J_v_b[i, 2, c] - (dx * wy - dy * wx)
+        for r in range(3):
+            v_feet_b[i, r] = (
+                Jc[r, 0] * qd[3 * i] + Jc[r, 1] * qd[3 * i + 1] + Jc[r, 2] * qd[3 * i + 2]
+            )
+            for c in range(3):
+                J_legs_w[i, r, c] = R[r, 0] * Jc[0, c] + R[r, 1] * Jc[1, c] + R[r, 2] * Jc[2, c]
+        # J^T f = -(tau - g): M = J^T, Gaussian elimination with partial pivoting.
+        for r in range(3):
+            rhs[r] = -(tau[3 * i + r] - g_joints[3 * i + r])
+            for c in range(3):
+                M[r, c] = J_legs_w[i, c, r]
+        for col in range(3):
+            piv = col
+            for r in range(col + 1, 3):
+                if abs(M[r, col]) > abs(M[piv, col]):
+                    piv = r
+            if piv != col:
+                for c in range(3):
+                    M[col, c], M[piv, c] = M[piv, c], M[col, c]
+                rhs[col], rhs[piv] = rhs[piv], rhs[col]
+            for r in range(col + 1, 3):
+                factor = M[r, col] / M[col, col]
+                for c in range(col, 3):
+                    M[r, c] -= factor * M[col, c]
+                rhs[r] -= factor * rhs[col]
+        f2 = rhs[2] / M[2, 2]
+        f1 = (rhs[1] - M[1, 2] * f2) / M[1, 1]
+        f0 = (rhs[0] - M[0, 1] * f1 - M[0, 2] * f2) / M[0, 0]
+        f_feet[i, 0], f_feet[i, 1], f_feet[i, 2] = f0, f1, f2
+        normal_force[i] = f0 * nx + f1 * ny + f2 * nz
+        contact_det[i] = normal_force[i] > threshold
+        contact[i] = contact_det[i]
+        stance[i] = planned[i] and contact[i]
+        n_stance += stance[i]
+    if n_stance == 0:
+        for i in range(n_legs):
+            stance[i] = planned[i]
+            n_stance += stance[i]
+    # Leg odometry (leg_odometry.py): p_base = mean(a_i - R p_i), v_base = -mean(R pdot_i +
+    # omega x R p_i) over the stance feet; anchors of the other feet follow them.
+    pw = np.empty((n_legs, 3))
+    for i in range(n_legs):
+        for r in range(3):
+            pw[i, r] = (
+                R[r, 0] * p_feet_b[i, 0] + R[r, 1] * p_feet_b[i, 1] + R[r, 2] * p_feet_b[i, 2]
+            )
+    if n_stance:
+        wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
+        for r in range(3):
+            p_base_odo[r] = 0.0
+            v_base_odo[r] = 0.0
+        for i in range(n_legs):
+            w = stance[i] / n_stance
+            vx = R[0, 0] * v_feet_b[i, 0] + R[0, 1] * v_feet_b[i, 1] + R[0, 2] * v_feet_b[i, 2]
+            vy = R[1, 0] * v_feet_b[i, 0] + R[1, 1] * v_feet_b[i, 1] + R[1, 2] * v_feet_b[i, 2]
+            vz = R[2, 0] * v_feet_b[i, 0] + R[2, 1] * v_feet_b[i, 1] + R[2, 2] * v_feet_b[i, 2]
+            vx += wy * pw[i, 2] - wz * pw[i, 1]
+            vy += wz * pw[i, 0] - wx * pw[i, 2]
+            vz += wx * pw[i, 1] - wy * pw[i, 0]
+            for r in range(3):
+                p_base_odo[r] += w * (anchors[i, r] - pw[i, r])
+            v_base_odo[0] += -w * vx
+            v_base_odo[1] += -w * vy
+            v_base_odo[2] += -w * vz
+    for i in range(n_legs):
+        if not stance[i]:
+            for r in range(3):
+                anchors[i, r] = p_base_odo[r] + pw[i, r]
+    for r in range(3):
+        p_base[r], v_base[r] = p_base_odo[r], v_base_odo[r]
+    for i in range(n_legs):
+        for r in range(3):
+            p_feet_w[i, r] = pw[i, r] + p_base[r]
+            p_contacts_w[i, r] = -radius * normals[i, r] + p_feet_w[i, r]
+    # CoM: p_base + R c, velocity v_base + omega x (R c) + R (J_com qd).
+    cr = np.empty(3)
+    for r in range(3):
+        cr[r] = R[r, 0] * com_b[0] + R[r, 1] * com_b[1] + R[r, 2] * com_b[2]
+        com_w[r] = p_base[r] + cr[r]
+    jq = np.zeros(3)
+    for r in range(3):
+        for j in range(qd.shape[0]):
+            jq[r] += J_com[r, 6 + j] * qd[j]
+    wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
+    rx = R[0, 0] * jq[0] + R[0, 1] * jq[1] + R[0, 2] * jq[2]
+    ry = R[1, 0] * jq[0] + R[1, 1] * jq[1] + R[1, 2] * jq[2]
+    rz = R[2, 0] * jq[0] + R[2, 1] * jq[1] + R[2, 2] * jq[2]
+    com_vel_w[0] = v_base[0] + (wy * cr[2] - wz * cr[1]) + rx
+    com_vel_w[1] = v_base[1] + (wz * cr[0] - wx * cr[2]) + ry
+    com_vel_w[2] = v_base[2] + (wx * cr[1] - wy * cr[0]) + rz
+
+
 class StateEstimator:
     """IMU orientation + leg odometry + foot forces from torques + contact detection.
 
@@ -97,37 +233,31 @@ class StateEstimator:
         self._q[6] = 1.0  # identity quaternion (x, y, z, w)
         self._J_base = np.zeros((N_LEGS, 3, 3))
         self._Jw_base = np.zeros((N_LEGS, 3, 3))
-        self._Jc_base = np.zeros((N_LEGS, 3, 3))
-        self._d_base = np.zeros((N_LEGS, 3))
-        self._dxJw = np.zeros((N_LEGS, 3, 3))
-        self._skew = np.zeros((N_LEGS, 3, 3))
         self._v_feet_b = np.zeros((N_LEGS, 3))
-        self._Jcom = np.zeros((3, 12))
-        self._g0 = np.array([0.0, 0.0, -9.81])
-        self._gravity = model.model.gravity.copy()
+        # Views of Pinocchio's data, rewritten in place by every jacobianCenterOfMass pass.
+        self._com_model = model.data.com[0]
+        self._J_com = model.data.Jcom
+        self._g0_z = -float(model.model.gravity.linear[2])  # 9.81: gravity is (0, 0, -g0_z)
         self._kinematics(np.asarray(q_joints0_rad, dtype=float))
+        self.state.com_in_base[:] = self._com_model
+        self.state.g_joints_nm[:] = self.model.mass_kg * self._g0_z * self._J_com[2, 6:]
         self.odometry = LegOdometry(p_base0_in_world, R0_base_to_world, self.state.p_feet_in_base)
         self.contacts = ContactDetector(contact_threshold_n)
         self.state.R_base_to_world[:] = R0_base_to_world
         self.state.p_base_in_world[:] = p_base0_in_world
 
     def _kinematics(self, q_joints: np.ndarray) -> None:
-        """Feet, leg Jacobians, CoM and gravity torques in the base frame (base at identity)."""
-        m, d, s = self.model.model, self.model.data, self.state
+        """Feet, their Jacobians, CoM and its Jacobian in the base frame (base at identity).
+
+        One Pinocchio pass (``jacobianCenterOfMass``: the model's CoM and its Jacobian, which
+        carry the model's mass errors) and the compiled leg chain of :class:`HyqModel` (the same
+        kinematics as Pinocchio's frame placements and frame Jacobians).
+        """
         self._q[7:] = q_joints
-        pin.computeJointJacobians(m, d, self._q)
-        pin.updateFramePlacements(m, d)
-        pin.centerOfMass(m, d, self._q, False)
-        s.com_in_base[:] = d.com[0]
-        for i, fid in enumerate(self.model.foot_frame_ids):
-            s.p_feet_in_base[i] = d.oMf[fid].translation
-            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            self._J_base[i] = J[:3, 6 + 3 * i : 9 + 3 * i]
-            self._Jw_base[i] = J[3:, 6 + 3 * i : 9 + 3 * i]
-        self._Jcom[:] = pin.jacobianCenterOfMass(m, d, self._q, False)[:, 6:]
-        # Gravity torques do not depend on the base position, only on its orientation,
-        # which is handled by rotating gravity: g_joints(q, R) = g computed with gravity R^T g0.
-        s.g_joints_nm[:] = pin.computeGeneralizedGravity(m, d, self._q)[6:]
+        pin.jacobianCenterOfMass(self.model.model, self.model.data, self._q, False)
+        self.model.leg_kinematics_in_base(
+            q_joints, self.state.p_feet_in_base, self._J_base, self._Jw_base
+        )
 
     def update(
         self,
@@ -142,6 +272,11 @@ class StateEstimator:
     ) -> EstimatedState:
         """Estimate the state from one observation.
 
+        The ground pushes at the contact point ``d = -r n`` below the foot centre, not at the
+        centre: ``J_contact = J_v - [d]x J_w`` (the shank's angular Jacobian ``J_w``). With the
+        centre's Jacobian a tangential force of 150 N would be mapped with a 3 Nm error per foot.
+        Gravity torques depend on the trunk's orientation only: ``g_joints = -m J_com^T R^T g0``.
+
         Args:
             time_s: observation time, s.
             q_joints_rad: measured joint angles (12,), rad.
@@ -155,51 +290,22 @@ class StateEstimator:
         Returns:
             The (in-place updated) :class:`EstimatedState`.
         """
-        s = self.state
+        s, odo, det = self.state, self.odometry, self.contacts
         s.time_s = time_s
-        s.q_joints_rad[:] = q_joints_rad
-        s.qd_joints_rad_s[:] = qd_joints_rad_s
-        s.tau_joints_nm[:] = tau_joints_nm
-        s.R_base_to_world[:] = R_base_to_world
-        R = s.R_base_to_world
-        np.matmul(R, omega_base_in_base, out=s.omega_base_in_world)
-        # Gravity in the base frame tilts with the trunk: set it before the dynamics pass.
-        self._gravity.linear = R.T @ self._g0
-        self.model.model.gravity = self._gravity
-        self._kinematics(s.q_joints_rad)
-        # The ground pushes at the contact point d = -r n below the foot centre, not at the
-        # centre: J_contact = J_v - [d]x J_w (the shank's angular Jacobian J_w). With the centre's
-        # Jacobian a tangential force of 150 N would be mapped with a 3 Nm error per foot.
-        np.matmul(normals_in_world, R, out=self._d_base)  # R^T n, per row
-        self._d_base *= -FOOT_RADIUS_M
-        d, K = self._d_base, self._skew  # K = [d]x per foot (zero diagonal kept from init)
-        K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -d[:, 2], d[:, 1], -d[:, 0]
-        K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = d[:, 2], -d[:, 1], d[:, 0]
-        np.matmul(K, self._Jw_base, out=self._dxJw)
-        np.subtract(self._J_base, self._dxJw, out=self._Jc_base)
-        np.matmul(R, self._Jc_base, out=s.J_legs_in_world)
-        qd_legs = s.qd_joints_rad_s.reshape(N_LEGS, 3)
-        np.einsum("lij,lj->li", self._Jc_base, qd_legs, out=self._v_feet_b)
-        f = estimate_foot_forces(
-            s.J_legs_in_world, s.tau_joints_nm.reshape(N_LEGS, 3), s.g_joints_nm.reshape(N_LEGS, 3)
-        )
-        s.f_feet_in_world[:] = f
-        s.contact[:] = self.contacts.update(f, normals_in_world)
-        np.logical_and(planned_stance, s.contact, out=s.stance)
-        if not s.stance.any():
-            s.stance[:] = planned_stance
-        self.odometry.update(R, s.omega_base_in_world, s.p_feet_in_base, self._v_feet_b, s.stance)
-        s.p_base_in_world[:] = self.odometry.p_base_in_world
-        s.v_base_in_world[:] = self.odometry.v_base_in_world
-        np.matmul(s.p_feet_in_base, R.T, out=s.p_feet_in_world)
-        s.p_feet_in_world += s.p_base_in_world
-        np.multiply(normals_in_world, -FOOT_RADIUS_M, out=s.p_contacts_in_world)
-        s.p_contacts_in_world += s.p_feet_in_world
-        com_rel = R @ s.com_in_base
-        s.com_in_world[:] = s.p_base_in_world + com_rel
-        s.com_vel_in_world[:] = (
-            s.v_base_in_world
-            + cross(s.omega_base_in_world, com_rel)
-            + R @ (self._Jcom @ s.qd_joints_rad_s)
-        )
+        q = np.asarray(q_joints_rad, dtype=float)
+        self._kinematics(q)
+        _estimate_kernel(
+            q, np.asarray(qd_joints_rad_s, dtype=float), np.asarray(tau_joints_nm, dtype=float),
+            np.asarray(R_base_to_world, dtype=float), np.asarray(omega_base_in_base, dtype=float),
+            np.asarray(planned_stance, dtype=bool), np.asarray(normals_in_world, dtype=float),
+            FOOT_RADIUS_M, det.threshold_n, self._g0_z, self.model.mass_kg,
+            s.p_feet_in_base, self._J_base, self._Jw_base, self._com_model, self._J_com,
+            odo.anchors_in_world, odo.p_base_in_world, odo.v_base_in_world,
+            det.normal_force_n, det.contact,
+            s.q_joints_rad, s.qd_joints_rad_s, s.tau_joints_nm, s.R_base_to_world,
+            s.omega_base_in_world, s.com_in_base, s.com_in_world, s.com_vel_in_world,
+            s.p_feet_in_world, s.p_contacts_in_world, s.J_legs_in_world, s.g_joints_nm,
+            s.f_feet_in_world, s.contact, s.stance, s.p_base_in_world, s.v_base_in_world,
+            self._v_feet_b,
+        )  # fmt: skip
         return s

@@ -1,8 +1,11 @@
-"""The state estimator: contact-point Jacobians, leg odometry at rest, CoM placement."""
+"""The state estimator: contact Jacobians, odometry at rest, CoM, compiled update vs NumPy."""
 
 import numpy as np
 import pinocchio as pin
 
+from steepwalk.estimation.contact import ContactDetector
+from steepwalk.estimation.foot_force import estimate_foot_forces
+from steepwalk.estimation.leg_odometry import LegOdometry
 from steepwalk.estimation.state_estimator import StateEstimator
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
@@ -55,3 +58,103 @@ def test_com_is_placed_by_the_base_pose():
     s, _ = _estimate(Q0, R)
     np.testing.assert_allclose(s.com_in_world, s.p_base_in_world + R @ s.com_in_base)
     np.testing.assert_allclose(s.p_base_in_world, [0, 0, 1.0], atol=1e-12)
+
+
+class _ReferenceEstimator:
+    """The estimator as plain NumPy and Pinocchio calls (frame Jacobians, RNEA gravity)."""
+
+    def __init__(self, model, p_base0, q0, R0, threshold):
+        self.model = model
+        self.q = model.neutral()
+        self.q[:3] = 0.0
+        p_feet = self._kinematics(q0, np.array(model.model.gravity.linear))[0]
+        self.odometry = LegOdometry(p_base0, R0, p_feet)
+        self.contacts = ContactDetector(threshold)
+
+    def _kinematics(self, q_joints, gravity_in_base):
+        m, d = self.model.model, self.model.data
+        self.q[7:] = q_joints
+        m.gravity.linear = gravity_in_base
+        pin.computeJointJacobians(m, d, self.q)
+        pin.updateFramePlacements(m, d)
+        com = pin.centerOfMass(m, d, self.q, False).copy()
+        p, Jv, Jw = np.empty((4, 3)), np.empty((4, 3, 3)), np.empty((4, 3, 3))
+        for i, fid in enumerate(self.model.foot_frame_ids):
+            p[i] = d.oMf[fid].translation
+            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            Jv[i], Jw[i] = J[:3, 6 + 3 * i : 9 + 3 * i], J[3:, 6 + 3 * i : 9 + 3 * i]
+        J_com = pin.jacobianCenterOfMass(m, d, self.q, False)[:, 6:].copy()
+        g = pin.computeGeneralizedGravity(m, d, self.q)[6:].copy()
+        m.gravity.linear = np.array([0.0, 0.0, -9.81])
+        return p, Jv, Jw, com, J_com, g
+
+    def update(self, q, qd, tau, R, omega_b, planned, normals):
+        omega_w = R @ omega_b
+        p_b, Jv, Jw, com_b, J_com, g = self._kinematics(q, R.T @ np.array([0.0, 0.0, -9.81]))
+        d = -FOOT_RADIUS_M * normals @ R
+        Jc = Jv - np.cross(d[:, :, None], Jw, axis=1)  # [d]x J_w, column by column
+        J_world = R @ Jc
+        v_feet_b = np.einsum("lij,lj->li", Jc, qd.reshape(4, 3))
+        f = estimate_foot_forces(J_world, tau.reshape(4, 3), g.reshape(4, 3))
+        contact = self.contacts.update(f, normals).copy()
+        stance = planned & contact
+        if not stance.any():
+            stance = planned.copy()
+        self.odometry.update(R, omega_w, p_b, v_feet_b, stance)
+        p_base = self.odometry.p_base_in_world.copy()
+        v_base = self.odometry.v_base_in_world.copy()
+        p_feet_w = p_b @ R.T + p_base
+        com_rel = R @ com_b
+        return {
+            "omega_base_in_world": omega_w,
+            "p_feet_in_base": p_b,
+            "J_legs_in_world": J_world,
+            "g_joints_nm": g,
+            "f_feet_in_world": f,
+            "contact": contact,
+            "stance": stance,
+            "p_base_in_world": p_base,
+            "v_base_in_world": v_base,
+            "p_feet_in_world": p_feet_w,
+            "p_contacts_in_world": p_feet_w - FOOT_RADIUS_M * normals,
+            "com_in_base": com_b,
+            "com_in_world": p_base + com_rel,
+            "com_vel_in_world": v_base + np.cross(omega_w, com_rel) + R @ (J_com @ qd),
+        }
+
+
+def test_compiled_update_matches_the_numpy_reference():
+    """Every estimated field equals the NumPy/Pinocchio formulas over a random sequence (1e-9)."""
+    rng = np.random.default_rng(3)
+    model = HyqModel(extra_trunk_mass_kg=4.0, com_offset_in_base_m=(0.03, -0.01, 0.0))
+    R0 = pin.exp3(rng.normal(0, 0.2, 3))
+    est = StateEstimator(model, np.array([0.1, 0.0, 0.6]), Q0, R0, 30.0)
+    ref = _ReferenceEstimator(
+        HyqModel(4.0, (0.03, -0.01, 0.0)), np.array([0.1, 0.0, 0.6]), Q0, R0, 30.0
+    )
+    n_contact_changes = 0
+    for k in range(200):
+        q = Q0 + rng.normal(0, 0.2, 12)
+        qd = rng.normal(0, 1.0, 12)
+        # Torques around the standing load, some feet unloaded: contacts come and go.
+        tau = rng.normal(0, 40, 12)
+        R = pin.exp3(rng.normal(0, 0.3, 3))
+        omega = rng.normal(0, 0.5, 3)
+        planned = rng.random(4) < 0.8
+        normals = NORMALS + rng.normal(0, 0.2, (4, 3))
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        s = est.update(1e-3 * k, q, qd, tau, R, omega, planned, normals)
+        expect = ref.update(q, qd, tau, R, omega, planned, normals)
+        for name, value in expect.items():
+            got = getattr(s, name)
+            if value.dtype == bool:
+                np.testing.assert_array_equal(got, value, err_msg=name)
+            else:
+                scale = max(1.0, float(np.abs(value).max()))
+                np.testing.assert_allclose(got, value, rtol=0, atol=1e-9 * scale, err_msg=name)
+        np.testing.assert_allclose(est.odometry.anchors_in_world, ref.odometry.anchors_in_world,
+                                   rtol=0, atol=1e-9)  # fmt: skip
+        np.testing.assert_array_equal(s.q_joints_rad, q)
+        np.testing.assert_array_equal(s.R_base_to_world, R)
+        n_contact_changes += int(np.any(s.contact != planned))
+    assert n_contact_changes > 20  # the threshold and the stance fallback were exercised
