@@ -18,31 +18,67 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 GRAVITY_M_S2 = 9.81
+
+
+@njit(cache=True, error_model="numpy")
+def _so3_log_kernel(R: np.ndarray, out: np.ndarray) -> None:
+    """:func:`so3_log` into ``out`` (compiled; called inside :func:`_wrench_kernel` too)."""
+    cos_t = min(1.0, max(-1.0, (R[0, 0] + R[1, 1] + R[2, 2] - 1.0) * 0.5))
+    theta = math.acos(cos_t)
+    wx, wy, wz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
+    if theta < 1e-6:
+        out[0], out[1], out[2] = 0.5 * wx, 0.5 * wy, 0.5 * wz
+    elif math.pi - theta < 1e-4:
+        # R ~ 2 a a^T - I: take the axis from the largest diagonal entry (the first on ties).
+        k = 0
+        for i in range(1, 3):
+            if R[i, i] > R[k, k]:
+                k = i
+        scale = math.sqrt(2.0 * (1.0 + R[k, k]))
+        for i in range(3):
+            out[i] = (R[i, k] + (1.0 if i == k else 0.0)) / scale
+        sign = 1.0 if out[0] * wx + out[1] * wy + out[2] * wz >= 0 else -1.0
+        for i in range(3):
+            out[i] = theta * out[i] * sign
+    else:
+        k = theta / (2.0 * math.sin(theta))
+        out[0], out[1], out[2] = k * wx, k * wy, k * wz
 
 
 def so3_log(R: np.ndarray) -> np.ndarray:
     """Rotation vector ``theta * axis`` (3,) of a rotation matrix (the ``e(.)`` of eq. 6).
 
     Accurate for all angles in [0, pi): near zero it uses the first-order expansion, near pi
-    the symmetric part of ``R``. Scalar arithmetic: it runs every control cycle.
+    the symmetric part of ``R``.
     """
-    r = R.tolist()
-    cos_t = min(1.0, max(-1.0, (r[0][0] + r[1][1] + r[2][2] - 1.0) * 0.5))
-    theta = math.acos(cos_t)
-    wx, wy, wz = r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]
-    if theta < 1e-6:
-        return np.array([0.5 * wx, 0.5 * wy, 0.5 * wz])
-    if math.pi - theta < 1e-4:
-        # R ~ 2 a a^T - I: take the axis from the largest diagonal entry.
-        k = max(range(3), key=lambda i: r[i][i])
-        a = np.array([r[0][k], r[1][k], r[2][k]])
-        a[k] += 1.0
-        a /= math.sqrt(2.0 * (1.0 + r[k][k]))
-        return theta * a * (1.0 if a[0] * wx + a[1] * wy + a[2] * wz >= 0 else -1.0)
-    k = theta / (2.0 * math.sin(theta))
-    return np.array([k * wx, k * wy, k * wz])
+    out = np.empty(3)
+    _so3_log_kernel(np.asarray(R, dtype=float), out)
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _wrench_kernel(
+    com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des,
+    mass, kp_com, kd_com, kp_base, kd_base, wrench, com_error, orientation_error,
+):  # fmt: skip
+    """The wrench ``b`` of the module docstring, written into ``wrench`` (and the errors)."""
+    E = np.empty((3, 3))  # R_des R^T
+    for r in range(3):
+        for c in range(3):
+            E[r, c] = R_des[r, 0] * R[c, 0] + R_des[r, 1] * R[c, 1] + R_des[r, 2] * R[c, 2]
+    _so3_log_kernel(E, orientation_error)
+    for r in range(3):
+        com_error[r] = com_des[r] - com[r]
+        wrench[r] = (
+            mass * com_acc_des[r]
+            + kp_com[r] * com_error[r]
+            + kd_com[r] * (com_vel_des[r] - com_vel[r])
+        )
+        wrench[3 + r] = kp_base[r] * orientation_error[r] + kd_base[r] * (omega_des[r] - omega[r])
+    wrench[2] += mass * GRAVITY_M_S2
 
 
 class CentroidalPD:
@@ -91,16 +127,10 @@ class CentroidalPD:
         Returns:
             A view of the internal wrench buffer, valid until the next call.
         """
-        np.subtract(com_des_in_world, com_in_world, out=self.com_error_m)
-        self.orientation_error_rad[:] = so3_log(R_des_base_to_world @ R_base_to_world.T)
-        w = self.wrench
-        w[:3] = (
-            self.mass_kg * com_acc_des_in_world
-            + self.kp_com * self.com_error_m
-            + self.kd_com * (com_vel_des_in_world - com_vel_in_world)
-        )
-        w[2] += self.mass_kg * GRAVITY_M_S2
-        w[3:] = self.kp_base * self.orientation_error_rad + self.kd_base * (
-            omega_des_in_world - omega_base_in_world
-        )
-        return w
+        _wrench_kernel(
+            com_in_world, com_vel_in_world, R_base_to_world, omega_base_in_world,
+            com_des_in_world, com_vel_des_in_world, com_acc_des_in_world, R_des_base_to_world,
+            omega_des_in_world, self.mass_kg, self.kp_com, self.kd_com, self.kp_base,
+            self.kd_base, self.wrench, self.com_error_m, self.orientation_error_rad,
+        )  # fmt: skip
+        return self.wrench

@@ -11,9 +11,29 @@ from __future__ import annotations
 import abc
 
 import numpy as np
+from numba import njit
 
 from steepwalk.control.torque_map import TorqueSaturation
 from steepwalk.robot.legs import N_JOINTS, N_LEGS
+
+
+@njit(cache=True)
+def _add_kernel(tau_ff: np.ndarray, tau_pd: np.ndarray, tau_cmd: np.ndarray) -> float:
+    """``tau_cmd = tau_ff + tau_pd``; returns ``sum |tau_pd|``."""
+    total = 0.0
+    for k in range(tau_cmd.shape[0]):
+        tau_cmd[k] = tau_ff[k] + tau_pd[k]
+        total += abs(tau_pd[k])
+    return total
+
+
+@njit(cache=True)
+def _abs_sum_kernel(x: np.ndarray) -> float:
+    """``sum |x|``."""
+    total = 0.0
+    for k in range(x.shape[0]):
+        total += abs(x[k])
+    return total
 
 
 class Controller(abc.ABC):
@@ -43,10 +63,9 @@ class Controller(abc.ABC):
     def update(self, est, ref) -> np.ndarray:
         """Torques (12,), Nm, to apply for the next control period (after saturation)."""
         self.compute(est, ref)
-        np.add(self.tau_ff_nm, self.tau_pd_nm, out=self.tau_cmd_nm)
-        self._sum_abs_pd += float(np.abs(self.tau_pd_nm).sum())
+        self._sum_abs_pd += _add_kernel(self.tau_ff_nm, self.tau_pd_nm, self.tau_cmd_nm)
         self.saturation.apply(self.tau_cmd_nm)
-        self._sum_abs_tau += float(np.abs(self.tau_cmd_nm).sum())
+        self._sum_abs_tau += _abs_sum_kernel(self.tau_cmd_nm)
         return self.tau_cmd_nm
 
     @property

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from steepwalk.control.friction import (
     DEFAULT_FACETS,
@@ -105,6 +106,71 @@ class GrfResult:
     message: str
 
 
+# -- compiled kernels of the per-cycle build and diagnostics ----------------------------------
+@njit(cache=True)
+def _build_kernel(p, NS, Rw, B, W, alpha, H, rebuild_H, b, g) -> None:
+    """The fast build's arithmetic (see :class:`_Workspace`) in one compiled call.
+
+    With ``rebuild_H``: ``A`` of eq. (7) from the foot positions ``p`` (c, 3) (identity blocks,
+    then ``[p_i x]``), ``-S A = NS @ A`` and ``R A = Rw @ A`` (zero entries of ``NS``, ``Rw``
+    skipped), all into the top 18 rows of ``B``; then ``H = B[12:]^T B[12:]`` (``A^T S A + alpha
+    I``) or, with a ``W``, ``H = (R A)^T (R A) + alpha W``. Always ``g = b @ (-S A)``.
+    """
+    n = H.shape[0]
+    if rebuild_H:
+        for i in range(p.shape[0]):
+            px, py, pz = p[i, 0], p[i, 1], p[i, 2]
+            o = 3 * i
+            for r in range(3):
+                for k in range(3):
+                    B[r, o + k] = 1.0 if r == k else 0.0
+            B[3, o], B[3, o + 1], B[3, o + 2] = 0.0, -pz, py
+            B[4, o], B[4, o + 1], B[4, o + 2] = pz, 0.0, -px
+            B[5, o], B[5, o + 1], B[5, o + 2] = -py, px, 0.0
+        for r in range(6):
+            for j in range(n):
+                B[6 + r, j] = 0.0
+                B[12 + r, j] = 0.0
+            for k in range(6):
+                ns, rw = NS[r, k], Rw[r, k]
+                if ns != 0.0:
+                    for j in range(n):
+                        B[6 + r, j] += ns * B[k, j]
+                if rw != 0.0:
+                    for j in range(n):
+                        B[12 + r, j] += rw * B[k, j]
+        for i in range(n):
+            for j in range(n):
+                acc = 0.0
+                for r in range(12, 18):
+                    acc += B[r, i] * B[r, j]
+                if W is None:
+                    if i == j:
+                        acc += B[18 + i, i] * B[18 + i, i]
+                else:
+                    acc += W[i, j] * alpha
+                H[i, j] = acc
+    for j in range(n):
+        acc = 0.0
+        for r in range(6):
+            acc += b[r] * B[6 + r, j]
+        g[j] = acc
+
+
+@njit(cache=True)
+def _residual_kernel(A, x, b, s_diag, wrench, residual) -> float:
+    """``wrench = A x``, ``residual = wrench - b``; returns ``|residual|_S^2`` (diagonal S)."""
+    r2 = 0.0
+    for r in range(6):
+        acc = 0.0
+        for j in range(x.shape[0]):
+            acc += A[r, j] * x[j]
+        wrench[r] = acc
+        residual[r] = acc - b[r]
+        r2 += residual[r] * s_diag[r] * residual[r]
+    return r2
+
+
 # -- workspace: preallocated buffers for one contact count ------------------------------------
 def _bound_key(value: Any) -> Any:
     """A cheap equality key of a scalar or per-contact bound (the value, or dtype and bytes)."""
@@ -117,11 +183,10 @@ def _bound_key(value: Any) -> Any:
 class _Workspace:
     """Buffers and index arrays of the QP for ``c`` contacts, built once, rewritten per cycle.
 
-    Fast build (:meth:`build`): with ``S = R^T R`` (R = diag(sqrt(s)) for a diagonal S), the
-    matrices ``A``, ``-S A`` and ``R A`` are all linear in the stacked foot positions, so one
-    matmul ``Lw @ (p_1, ..., p_c, 1)`` writes all three into the top 18 rows of ``B``; below them
-    sit the constant rows ``sqrt(alpha) I``, so ``H = A^T S A + alpha I = B[12:]^T B[12:]`` is a
-    second matmul and ``g = -A^T S b = b @ (-S A)`` a third. ``H`` is rebuilt (and uploaded to
+    Fast build (:meth:`build`, one compiled kernel): with ``S = R^T R`` (R = diag(sqrt(s)) for a
+    diagonal S), ``A``, ``-S A`` and ``R A`` are written into the top 18 rows of ``B``; below
+    them sit the constant rows ``sqrt(alpha) I``, so ``H = A^T S A + alpha I = B[12:]^T B[12:]``
+    and ``g = -A^T S b = b @ (-S A)``. ``H`` is rebuilt (and uploaded to
     the solver, which refactors it) only when the foot positions or ``W`` changed; the pyramid
     rows, normal bounds and torque rows only when their inputs changed. :meth:`build_reference`
     is the straightforward build, kept for the tests.
@@ -166,7 +231,8 @@ class _Workspace:
         self.RA_T = self.RA.T
         self.Aug = self.B[12:]
         self.Aug_T = self.Aug.T
-        self.Lw = np.empty((18 * n, n + 1))
+        self.NS = np.empty((6, 6))  # -S
+        self.Rw = np.empty((6, 6))  # R, S = R^T R
         self.key_weights: tuple | None = None
         self.key_p: bytes | None = None
         self.key_W: bytes | None = None
@@ -197,7 +263,7 @@ class _Workspace:
         self.last_solution: QpSolution | None = None
 
     def _set_weights(self, s_diag: np.ndarray | None, S: np.ndarray | None, alpha: float) -> None:
-        """Rebuild ``Lw`` and the ``sqrt(alpha) I`` rows of ``B`` for new weights (rare)."""
+        """Set ``-S``, ``R`` and the ``sqrt(alpha) I`` rows of ``B`` for new weights (rare)."""
         n = self.n
         if s_diag is not None:
             S_mat = np.diag(s_diag)
@@ -206,9 +272,8 @@ class _Workspace:
             S_mat = S
             R = np.linalg.cholesky(S).T  # S = R^T R
         eye = np.eye(n)
-        self.Lw[: 6 * n] = self.L
-        self.Lw[6 * n : 12 * n] = np.kron(-S_mat, eye) @ self.L
-        self.Lw[12 * n :] = np.kron(R, eye) @ self.L
+        np.negative(S_mat, out=self.NS)
+        self.Rw[...] = R
         self.B[18:] = math.sqrt(alpha) * eye
         self.key_p = None  # H must be rebuilt
 
@@ -237,18 +302,12 @@ class _Workspace:
             self.key_weights = key_w
         key_p = p.tobytes()
         key_W = W.tobytes() if W is not None else None
-        if key_p != self.key_p or key_W != self.key_W:
-            np.copyto(self.pe_p, p)
-            np.dot(self.Lw, self.pe, out=self.B_top)  # A, -S A, R A
-            if W is None:
-                np.dot(self.Aug_T, self.Aug, out=self.H)  # A^T S A + alpha I
-            else:
-                np.dot(self.RA_T, self.RA, out=self.H)
-                np.multiply(W, alpha, out=self.Wa)
-                self.H += self.Wa
+        rebuild = key_p != self.key_p or key_W != self.key_W
+        # A, -S A, R A, H (when the feet or W changed) and g = -A^T S b.
+        _build_kernel(p, self.NS, self.Rw, self.B, W, alpha, self.H, rebuild, b, self.g)
+        if rebuild:
             self.key_p, self.key_W = key_p, key_W
             self.problem.H_revision += 1
-        np.dot(b, self.NSA, out=self.g)  # g = -A^T S b
         self._build_constraints(normals, mu, f_min, f_max, J_legs, tau_max)
 
     def _build_rows(self, normals: np.ndarray, mu: Any) -> None:
@@ -645,11 +704,12 @@ class GrfQp:
             self.n_fallback += 1
             self.last_message = message
         forces = x.reshape(ws.c, 3)
-        wrench = ws.A.dot(x)
-        residual = wrench - b
         if s_diag is not None:
-            r2 = np.dot(residual * s_diag, residual)
+            wrench, residual = np.empty(6), np.empty(6)
+            r2 = _residual_kernel(ws.A, x, b, s_diag, wrench, residual)
         else:
+            wrench = ws.A.dot(x)
+            residual = wrench - b
             r2 = residual @ S @ residual
         r_norm = r2**0.5
         if status is GrfStatus.OPTIMAL:

@@ -16,6 +16,7 @@ to its foot velocity in world axes (m/s).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from steepwalk.control.friction import contact_tangents
 
@@ -36,6 +37,33 @@ def _block_diag(blocks: np.ndarray, eps: float = 0.0) -> np.ndarray:
     if eps:
         W.reshape(-1)[:: 3 * c + 1] += eps
     return W
+
+
+@njit(cache=True)
+def _torque_weight_kernel(J: np.ndarray, w: np.ndarray, eps: float, W: np.ndarray) -> bool:
+    """``W = blockdiag(J_i diag(w_i) J_i^T) + eps I`` into a zeroed ``W``; False if a w <= 0.
+
+    ``w`` is (1, 3) (the same diagonal for every leg) or (c, 3).
+    """
+    for i in range(w.shape[0]):
+        for k in range(3):
+            if not w[i, k] > 0:
+                return False
+    per_leg = w.shape[0] > 1
+    for i in range(J.shape[0]):
+        wi = w[i] if per_leg else w[0]
+        o = 3 * i
+        for r in range(3):
+            for c in range(3):
+                W[o + r, o + c] = (
+                    J[i, r, 0] * wi[0] * J[i, c, 0]
+                    + J[i, r, 1] * wi[1] * J[i, c, 1]
+                    + J[i, r, 2] * wi[2] * J[i, c, 2]
+                )
+    if eps:
+        for k in range(W.shape[0]):
+            W[k, k] += eps
+    return True
 
 
 def force_norm_weight(c: int) -> np.ndarray:
@@ -69,10 +97,11 @@ def joint_torque_weight(
     w = np.asarray(w_tau, dtype=float)
     if w.shape != (3,) and w.shape != (J.shape[0], 3):
         raise ValueError(f"w_tau must have shape (3,) or ({J.shape[0]}, 3), got {w.shape}")
-    if not (w > 0).all():  # the method: np.all() costs several us of dispatch here
+    c = J.shape[0]
+    W = np.zeros((3 * c, 3 * c))
+    if not _torque_weight_kernel(J, w.reshape(-1, 3), float(eps), W):
         raise ValueError(f"w_tau must be > 0 for every joint, got {w_tau}")
-    blocks = np.matmul(J * w.reshape(-1, 1, 3), J.transpose(0, 2, 1))  # J_i diag(w_i) J_i^T
-    return _block_diag(blocks, eps)
+    return W
 
 
 def tangential_weight(normals: np.ndarray, kt1: float = 10.0, kt2: float = 10.0) -> np.ndarray:

@@ -10,8 +10,43 @@ the URDF model). Eq. (12) adds a joint PD: low gains on stance legs, K_sw / D_sw
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from steepwalk.robot.legs import N_LEGS
+
+
+@njit(cache=True)
+def _feedforward_kernel(J: np.ndarray, f: np.ndarray, g, out: np.ndarray) -> None:
+    """``out[l] = -J_l^T f_l (+ g_l)``, legs of 3 joints; ``g`` is None or (12,)."""
+    for leg in range(J.shape[0]):
+        for i in range(3):
+            k = 3 * leg + i
+            out[k] = -(
+                J[leg, 0, i] * f[leg, 0] + J[leg, 1, i] * f[leg, 1] + J[leg, 2, i] * f[leg, 2]
+            )
+            if g is not None:
+                out[k] += g[k]
+
+
+@njit(cache=True)
+def _joint_pd_kernel(q, qd, q_des, qd_des, kp, kd, out) -> None:
+    """Eq. (12) element by element (gains as arrays)."""
+    for k in range(out.shape[0]):
+        out[k] = (q_des[k] - q[k]) * kp[k] + kd[k] * (qd_des[k] - qd[k])
+
+
+@njit(cache=True)
+def _saturate_kernel(tau, limit, saturated, per_joint) -> bool:
+    """Flag ``|tau| > limit`` per joint, count the flags, clip if any; True if any."""
+    hit = False
+    for k in range(tau.shape[0]):
+        saturated[k] = abs(tau[k]) > limit[k]
+        hit = hit or saturated[k]
+    if hit:
+        for k in range(tau.shape[0]):
+            per_joint[k] += saturated[k]
+            tau[k] = min(max(tau[k], -limit[k]), limit[k])
+    return hit
 
 
 def feedforward_torques(
@@ -33,10 +68,7 @@ def feedforward_torques(
     """
     if out is None:
         out = np.empty(3 * N_LEGS)
-    np.einsum("lji,lj->li", J_legs_in_world, f_feet_in_world, out=out.reshape(N_LEGS, 3))
-    np.negative(out, out=out)
-    if g_joints_nm is not None:
-        out += g_joints_nm
+    _feedforward_kernel(J_legs_in_world, f_feet_in_world, g_joints_nm, out)
     return out
 
 
@@ -51,10 +83,14 @@ def joint_pd(
 ) -> np.ndarray:
     """Joint PD of eq. (12): ``Kp (q_d - q) + Kd (qd_d - qd)`` (12,), Nm."""
     if out is None:
-        out = np.empty_like(q_rad)
-    np.subtract(q_des_rad, q_rad, out=out)
-    out *= kp_nm_rad
-    out += kd_nms_rad * (qd_des_rad_s - qd_rad_s)
+        out = np.empty_like(q_rad, dtype=float)
+    n = out.shape[0]
+    kp, kd = kp_nm_rad, kd_nms_rad
+    if not (type(kp) is np.ndarray and kp.ndim == 1):  # scalar gains (the baselines)
+        kp = np.full(n, float(kp))
+    if not (type(kd) is np.ndarray and kd.ndim == 1):
+        kd = np.full(n, float(kd))
+    _joint_pd_kernel(q_rad, qd_rad_s, q_des_rad, qd_des_rad_s, kp, kd, out)
     return out
 
 
@@ -77,11 +113,8 @@ class TorqueSaturation:
         self.n_cycles += 1
         if self.limit_nm is None:
             return tau_nm
-        np.greater(np.abs(tau_nm), self.limit_nm, out=self.last_saturated)
-        if self.last_saturated.any():
+        if _saturate_kernel(tau_nm, self.limit_nm, self.last_saturated, self.saturated_per_joint):
             self.n_saturated_cycles += 1
-            self.saturated_per_joint += self.last_saturated
-            np.clip(tau_nm, -self.limit_nm, self.limit_nm, out=tau_nm)
         return tau_nm
 
     @property
