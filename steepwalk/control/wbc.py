@@ -17,6 +17,7 @@ torque loop under a slower whole-body controller would.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from steepwalk.control.centroidal_pd import CentroidalPD
 from steepwalk.control.controller import Controller
@@ -25,9 +26,27 @@ from steepwalk.control.regularisers import joint_torque_weight, tangential_weigh
 from steepwalk.control.torque_map import feedforward_torques, joint_pd
 from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.legs import N_LEGS
+from steepwalk.smallmath import congruence
 
 _STATUS_CODE = {GrfStatus.OPTIMAL: 0, GrfStatus.BEST_EFFORT: 1, GrfStatus.FALLBACK: 2}
 _VERTICAL = np.array([0.0, 0.0, 1.0])
+
+
+@njit(cache=True)
+def _joint_gains_kernel(stance, f_max, ramp, kp_stance, kd_stance, kp_swing, kd_swing, kp, kd):
+    """Eq. (12)'s gains per joint: stance legs' scaled by ``min(1, f_max / ramp)`` (ramp > 0)."""
+    for leg in range(stance.shape[0]):
+        scale = 1.0
+        if ramp > 0:
+            scale = f_max[leg] / ramp
+            if scale >= 1.0:  # min(1, .), NaN kept as np.minimum does
+                scale = 1.0
+        for j in range(3):
+            k = 3 * leg + j
+            if stance[leg]:
+                kp[k], kd[k] = kp_stance * scale, kd_stance * scale
+            else:
+                kp[k], kd[k] = kp_swing, kd_swing
 
 
 class WholeBodyController(Controller):
@@ -73,20 +92,22 @@ class WholeBodyController(Controller):
             limit = np.asarray(torque_limit_nm, dtype=float) - cfg.torque_limit_margin_nm
             self.tau_max = np.maximum(limit, 0.0).reshape(N_LEGS, 3)
         self._k = 0
-        self._stance_cache: dict[int, tuple[np.ndarray, int, bool]] = {}
+        self._stance_cache: dict[bytes, tuple[np.ndarray, int, bool]] = {}
         self._vertical = np.tile(_VERTICAL, (N_LEGS, 1))
         self._w_tau = np.asarray(cfg.w_tau, dtype=float)
         self._kp = np.empty(3 * N_LEGS)
         self._kd = np.empty(3 * N_LEGS)
+        self._I_world = np.empty((3, 3))
         self.last_result = None
 
     def _stance_index(self, stance: np.ndarray) -> tuple[np.ndarray, int, bool]:
         """Indices of the stance feet, a small key for the QP's fallback memory, all-four flag."""
-        key = int(np.packbits(stance, bitorder="little")[0])
-        hit = self._stance_cache.get(key)
+        raw = stance.tobytes()  # the cheapest hashable view of the flags
+        hit = self._stance_cache.get(raw)
         if hit is None:
+            key = int(np.packbits(stance, bitorder="little")[0])
             idx = np.flatnonzero(stance)
-            hit = self._stance_cache[key] = (idx, key, idx.size == N_LEGS)
+            hit = self._stance_cache[raw] = (idx, key, idx.size == N_LEGS)
         return hit
 
     def _regulariser(
@@ -115,7 +136,7 @@ class WholeBodyController(Controller):
 
     def _solve_forces(self, est, ref) -> None:
         R = est.R_base_to_world
-        I_world = R @ self.I_com_in_base @ R.T
+        I_world = congruence(R, self.I_com_in_base, self._I_world)
         wrench = self.pd.update(
             est.com_in_world,
             est.com_vel_in_world,
@@ -171,21 +192,14 @@ class WholeBodyController(Controller):
         if self._k % self.decimation == 0:
             self._solve_forces(est, ref)
         self._k += 1
-        stance3 = np.repeat(ref.stance, 3)
         # A stance leg's stiffness follows its load: a foot that is being loaded or unloaded
         # can take little tangential force before it slides, and the PD's response to the
         # trunk's tracking error is mostly tangential at the foot.
-        ramp = self.cfg.pd_load_ramp_n
-        scale = np.minimum(1.0, ref.f_max_n / ramp) if ramp > 0 else np.ones(N_LEGS)
-        scale3 = np.repeat(scale, 3)
-        np.copyto(
-            self._kp,
-            np.where(stance3, self.cfg.kp_stance_nm_rad * scale3, self.cfg.kp_swing_nm_rad),
-        )
-        np.copyto(
-            self._kd,
-            np.where(stance3, self.cfg.kd_stance_nms_rad * scale3, self.cfg.kd_swing_nms_rad),
-        )
+        cfg = self.cfg
+        _joint_gains_kernel(
+            ref.stance, ref.f_max_n, cfg.pd_load_ramp_n, cfg.kp_stance_nm_rad,
+            cfg.kd_stance_nms_rad, cfg.kp_swing_nm_rad, cfg.kd_swing_nms_rad, self._kp, self._kd,
+        )  # fmt: skip
         joint_pd(
             est.q_joints_rad,
             est.qd_joints_rad_s,

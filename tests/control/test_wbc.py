@@ -140,3 +140,20 @@ def test_a_loading_foot_is_kept_near_its_normal():
         r, _ = _ratios(wbc.f_des_in_world, ref.normals_in_world)
         ratios.append(r[2])
     assert ratios[1] < 0.5 * ratios[0]
+
+
+def test_compiled_joint_gains_match_the_numpy_formula():
+    """Per-joint gains: stance kp, kd times min(1, f_max / ramp), swing K_sw, D_sw (random)."""
+    from steepwalk.control.wbc import _joint_gains_kernel
+
+    rng = np.random.default_rng(4)
+    kp, kd = np.empty(12), np.empty(12)
+    for ramp in (0.0, 500.0):
+        for _ in range(50):
+            stance = rng.random(4) < 0.6
+            f_max = rng.uniform(0.0, 1000.0, 4)
+            _joint_gains_kernel(stance, f_max, ramp, 300.0, 6.0, 250.0, 5.0, kp, kd)
+            stance3 = np.repeat(stance, 3)
+            scale3 = np.repeat(np.minimum(1.0, f_max / ramp) if ramp > 0 else np.ones(4), 3)
+            np.testing.assert_array_equal(kp, np.where(stance3, 300.0 * scale3, 250.0))
+            np.testing.assert_array_equal(kd, np.where(stance3, 6.0 * scale3, 5.0))
