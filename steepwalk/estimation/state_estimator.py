@@ -25,6 +25,39 @@ def _zeros(*shape: int) -> np.ndarray:
     return np.zeros(shape)
 
 
+# Every float array the estimator's kernel writes, as views of one buffer (unboxing an array
+# argument costs ~0.15 us, more with cold caches): the EstimatedState fields and the estimator's
+# own leg Jacobians and foot velocities. Name, shape; the offsets follow.
+_PACKED = (
+    ("q_joints_rad", (12,)),
+    ("qd_joints_rad_s", (12,)),
+    ("tau_joints_nm", (12,)),
+    ("R_base_to_world", (3, 3)),
+    ("omega_base_in_world", (3,)),
+    ("com_in_base", (3,)),
+    ("com_in_world", (3,)),
+    ("com_vel_in_world", (3,)),
+    ("p_base_in_world", (3,)),
+    ("v_base_in_world", (3,)),
+    ("p_feet_in_base", (N_LEGS, 3)),
+    ("p_feet_in_world", (N_LEGS, 3)),
+    ("p_contacts_in_world", (N_LEGS, 3)),
+    ("J_legs_in_world", (N_LEGS, 3, 3)),
+    ("g_joints_nm", (12,)),
+    ("f_feet_in_world", (N_LEGS, 3)),
+    ("J_v_base", (N_LEGS, 3, 3)),
+    ("J_w_base", (N_LEGS, 3, 3)),
+    ("v_feet_base", (N_LEGS, 3)),
+)
+_SIZE = {name: int(np.prod(shape)) for name, shape in _PACKED}
+_OFFSET = {name: sum(_SIZE[n] for n, _ in _PACKED[:k]) for k, (name, _) in enumerate(_PACKED)}
+_N_PACKED = sum(_SIZE.values())
+(_O_Q, _O_QD, _O_TAU, _O_R, _O_OMEGA, _O_COM_B, _O_COM_W, _O_COM_V, _O_P_BASE, _O_V_BASE,
+ _O_FEET_B, _O_FEET_W, _O_CONTACTS_W, _O_J_LEGS, _O_G, _O_F, _O_JV, _O_JW, _O_V_FEET) = (
+    _OFFSET[n] for n, _ in _PACKED
+)  # fmt: skip
+
+
 @dataclass
 class EstimatedState:
     """Estimated state (arrays are updated in place every cycle).
@@ -72,11 +105,8 @@ class EstimatedState:
 
 @njit(cache=True, error_model="numpy")
 def _estimate_kernel(
-    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, mass,
-    p_feet_b, J_v_b, J_w_b, com_b_model, J_com,
-    anchors, p_base_odo, v_base_odo, normal_force, contact_det,
-    q_s, qd_s, tau_s, R_s, omega_w, com_b, com_w, com_vel_w, p_feet_w, p_contacts_w,
-    J_legs_w, g_joints, f_feet, contact, stance, p_base, v_base, v_feet_b,
+    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, mass, com_b_model, J_com,
+    anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
 ):  # fmt: skip
     """Everything :meth:`StateEstimator.update` does after the Pinocchio pass, in one call.
 
@@ -87,7 +117,20 @@ def _estimate_kernel(
     the contact threshold on ``f . n`` (contact.py); the stance; leg odometry
     (leg_odometry.py, which also owns ``anchors``); the feet and the CoM in the world.
     """
-    n_legs = p_feet_b.shape[0]
+    n_legs = normals.shape[0]  # N_LEGS: the offsets above are this file's constants
+    q_s, qd_s = packed[_O_Q : _O_Q + 12], packed[_O_QD : _O_QD + 12]
+    tau_s, R_s = packed[_O_TAU : _O_TAU + 12], packed[_O_R : _O_R + 9].reshape(3, 3)
+    omega_w, com_b = packed[_O_OMEGA : _O_OMEGA + 3], packed[_O_COM_B : _O_COM_B + 3]
+    com_w, com_vel_w = packed[_O_COM_W : _O_COM_W + 3], packed[_O_COM_V : _O_COM_V + 3]
+    p_base, v_base = packed[_O_P_BASE : _O_P_BASE + 3], packed[_O_V_BASE : _O_V_BASE + 3]
+    p_feet_b = packed[_O_FEET_B : _O_FEET_B + 3 * n_legs].reshape(n_legs, 3)
+    p_feet_w = packed[_O_FEET_W : _O_FEET_W + 3 * n_legs].reshape(n_legs, 3)
+    p_contacts_w = packed[_O_CONTACTS_W : _O_CONTACTS_W + 3 * n_legs].reshape(n_legs, 3)
+    J_legs_w = packed[_O_J_LEGS : _O_J_LEGS + 9 * n_legs].reshape(n_legs, 3, 3)
+    g_joints, f_feet = packed[_O_G : _O_G + 12], packed[_O_F : _O_F + 3 * n_legs].reshape(n_legs, 3)
+    J_v_b = packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3)
+    J_w_b = packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3)
+    v_feet_b = packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3)
     for k in range(q.shape[0]):
         q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
     for r in range(3):
@@ -228,12 +271,20 @@ class StateEstimator:
         contact_threshold_n: float,
     ) -> None:
         self.model = model
-        self.state = EstimatedState()
+        self._packed = np.zeros(_N_PACKED)
+        views = {
+            name: self._packed[_OFFSET[name] : _OFFSET[name] + _SIZE[name]].reshape(shape)
+            for name, shape in _PACKED
+        }
+        self._J_base, self._Jw_base = views.pop("J_v_base"), views.pop("J_w_base")
+        self._v_feet_b = views.pop("v_feet_base")
+        self._flags = np.zeros(2 * N_LEGS, dtype=bool)
+        self.state = EstimatedState(
+            **views, contact=self._flags[:N_LEGS], stance=self._flags[N_LEGS:]
+        )
+        self.state.R_base_to_world[:] = np.eye(3)
         self._q = np.zeros(NQ)
         self._q[6] = 1.0  # identity quaternion (x, y, z, w)
-        self._J_base = np.zeros((N_LEGS, 3, 3))
-        self._Jw_base = np.zeros((N_LEGS, 3, 3))
-        self._v_feet_b = np.zeros((N_LEGS, 3))
         # Views of Pinocchio's data, rewritten in place by every jacobianCenterOfMass pass.
         self._com_model = model.data.com[0]
         self._J_com = model.data.Jcom
@@ -298,14 +349,8 @@ class StateEstimator:
             q, np.asarray(qd_joints_rad_s, dtype=float), np.asarray(tau_joints_nm, dtype=float),
             np.asarray(R_base_to_world, dtype=float), np.asarray(omega_base_in_base, dtype=float),
             np.asarray(planned_stance, dtype=bool), np.asarray(normals_in_world, dtype=float),
-            FOOT_RADIUS_M, det.threshold_n, self._g0_z, self.model.mass_kg,
-            s.p_feet_in_base, self._J_base, self._Jw_base, self._com_model, self._J_com,
-            odo.anchors_in_world, odo.p_base_in_world, odo.v_base_in_world,
-            det.normal_force_n, det.contact,
-            s.q_joints_rad, s.qd_joints_rad_s, s.tau_joints_nm, s.R_base_to_world,
-            s.omega_base_in_world, s.com_in_base, s.com_in_world, s.com_vel_in_world,
-            s.p_feet_in_world, s.p_contacts_in_world, s.J_legs_in_world, s.g_joints_nm,
-            s.f_feet_in_world, s.contact, s.stance, s.p_base_in_world, s.v_base_in_world,
-            self._v_feet_b,
+            FOOT_RADIUS_M, det.threshold_n, self._g0_z, self.model.mass_kg, self._com_model,
+            self._J_com, odo.anchors_in_world, odo.p_base_in_world, odo.v_base_in_world,
+            det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
         )  # fmt: skip
         return s
