@@ -40,3 +40,26 @@ def test_saturation_clips_and_counts():
     free = TorqueSaturation(None)
     big = np.full(12, 1e4)
     assert free.apply(big)[0] == 1e4 and free.fraction == 0.0
+
+
+def test_compiled_maps_match_the_numpy_formulas():
+    """Feedforward, PD and saturation kernels equal their NumPy formulas on random inputs."""
+    rng = np.random.default_rng(7)
+    limit = np.full(12, 150.0)
+    sat = TorqueSaturation(limit)
+    per_joint = np.zeros(12, dtype=np.int64)
+    for _ in range(50):
+        J, f, g = rng.normal(size=(4, 3, 3)), rng.normal(0, 300, (4, 3)), rng.normal(0, 20, 12)
+        expect = -np.einsum("lji,lj->li", J, f).reshape(-1)
+        np.testing.assert_allclose(feedforward_torques(J, f), expect, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(feedforward_torques(J, f, g), expect + g, rtol=0, atol=1e-12)
+        q, qd, q_d, qd_d, kp, kd = rng.normal(size=(6, 12))
+        pd = (q_d - q) * kp + kd * (qd_d - qd)
+        np.testing.assert_allclose(joint_pd(q, qd, q_d, qd_d, kp, kd), pd, rtol=0, atol=1e-14)
+        tau = rng.normal(0, 120, 12)
+        hit = np.abs(tau) > limit
+        per_joint += hit
+        clipped = np.clip(tau, -limit, limit)
+        np.testing.assert_array_equal(sat.apply(tau), clipped)
+        np.testing.assert_array_equal(sat.last_saturated, hit)
+    np.testing.assert_array_equal(sat.saturated_per_joint, per_joint)
