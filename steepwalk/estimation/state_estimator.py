@@ -9,6 +9,7 @@ them in the world.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -104,13 +105,65 @@ class EstimatedState:
 
 
 @njit(cache=True, error_model="numpy")
+def _leg_chain(
+    chain: np.ndarray, q_joints: np.ndarray, p_feet: np.ndarray, J_v: np.ndarray, J_w: np.ndarray
+) -> None:
+    """Pinocchio's forward kinematics of the legs with the base at the identity, compiled.
+
+    ``chain`` is :attr:`HyqModel.leg_chain`. As Pinocchio: ``oMi = oMparent * placement *
+    Rz(q)``; the columns of the foot Jacobians are ``z_k x (p_foot - o_k)`` (linear, at the
+    foot centre) and ``z_k`` (angular), with ``o_k``, ``z_k`` the joint's origin and axis, base
+    axes.
+    """
+    R = np.empty((3, 3))
+    L = np.empty((3, 3))
+    z = np.empty((3, 3))  # column k: joint k's axis
+    o = np.empty((3, 3))  # column k: joint k's origin
+    for i in range(chain.shape[0]):
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = 1.0 if r == c else 0.0
+        px, py, pz = 0.0, 0.0, 0.0
+        for k in range(3):
+            P = chain[i, k]
+            px += R[0, 0] * P[0, 3] + R[0, 1] * P[1, 3] + R[0, 2] * P[2, 3]
+            py += R[1, 0] * P[0, 3] + R[1, 1] * P[1, 3] + R[1, 2] * P[2, 3]
+            pz += R[2, 0] * P[0, 3] + R[2, 1] * P[1, 3] + R[2, 2] * P[2, 3]
+            cq, sq = math.cos(q_joints[3 * i + k]), math.sin(q_joints[3 * i + k])
+            for r in range(3):  # L = placement rotation @ Rz(q)
+                L[r, 0] = cq * P[r, 0] + sq * P[r, 1]
+                L[r, 1] = cq * P[r, 1] - sq * P[r, 0]
+                L[r, 2] = P[r, 2]
+            for r in range(3):  # R = R @ L, row by row
+                a0, a1, a2 = R[r, 0], R[r, 1], R[r, 2]
+                for c in range(3):
+                    R[r, c] = a0 * L[0, c] + a1 * L[1, c] + a2 * L[2, c]
+            o[0, k], o[1, k], o[2, k] = px, py, pz
+            z[0, k], z[1, k], z[2, k] = R[0, 2], R[1, 2], R[2, 2]
+        F = chain[i, 3]
+        fx = px + R[0, 0] * F[0, 3] + R[0, 1] * F[1, 3] + R[0, 2] * F[2, 3]
+        fy = py + R[1, 0] * F[0, 3] + R[1, 1] * F[1, 3] + R[1, 2] * F[2, 3]
+        fz = pz + R[2, 0] * F[0, 3] + R[2, 1] * F[1, 3] + R[2, 2] * F[2, 3]
+        p_feet[i, 0], p_feet[i, 1], p_feet[i, 2] = fx, fy, fz
+        for k in range(3):
+            zx, zy, zz = z[0, k], z[1, k], z[2, k]
+            dx, dy, dz = fx - o[0, k], fy - o[1, k], fz - o[2, k]
+            J_v[i, 0, k] = zy * dz - zz * dy
+            J_v[i, 1, k] = zz * dx - zx * dz
+            J_v[i, 2, k] = zx * dy - zy * dx
+            J_w[i, 0, k], J_w[i, 1, k], J_w[i, 2, k] = zx, zy, zz
+
+
+@njit(cache=True, error_model="numpy")
 def _estimate_kernel(
-    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, mass, com_b_model, J_com,
-    anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
+    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, mass, chain, com_b_model,
+    J_com, anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
 ):  # fmt: skip
     """Everything :meth:`StateEstimator.update` does after the Pinocchio pass, in one call.
 
-    The same formulas as the NumPy modules (and in this order): contact-point Jacobians
+    The same formulas as the NumPy modules (and in this order): the feet and the leg
+    Jacobians (:func:`_leg_chain`, equal to Pinocchio's frame placements and frame Jacobians);
+    contact-point Jacobians
     ``R (J_v - [d]x J_w)`` with ``d = -r R^T n``; gravity torques ``g = -m J_com^T (R^T g0)``
     (the potential energy's gradient, exact for the joint coordinates); foot forces
     ``f = -J^{-T} (tau - g)`` (foot_force.py, by Gaussian elimination with partial pivoting);
@@ -131,6 +184,7 @@ def _estimate_kernel(
     J_v_b = packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3)
     J_w_b = packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3)
     v_feet_b = packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3)
+    _leg_chain(chain, q, p_feet_b, J_v_b, J_w_b)
     for k in range(q.shape[0]):
         q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
     for r in range(3):
@@ -289,7 +343,9 @@ class StateEstimator:
         self._com_model = model.data.com[0]
         self._J_com = model.data.Jcom
         self._g0_z = -float(model.model.gravity.linear[2])  # 9.81: gravity is (0, 0, -g0_z)
-        self._kinematics(np.asarray(q_joints0_rad, dtype=float))
+        q0 = np.asarray(q_joints0_rad, dtype=float)
+        self._kinematics(q0)
+        _leg_chain(model.leg_chain, q0, self.state.p_feet_in_base, self._J_base, self._Jw_base)
         self.state.com_in_base[:] = self._com_model
         self.state.g_joints_nm[:] = self.model.mass_kg * self._g0_z * self._J_com[2, 6:]
         self.odometry = LegOdometry(p_base0_in_world, R0_base_to_world, self.state.p_feet_in_base)
@@ -298,17 +354,13 @@ class StateEstimator:
         self.state.p_base_in_world[:] = p_base0_in_world
 
     def _kinematics(self, q_joints: np.ndarray) -> None:
-        """Feet, their Jacobians, CoM and its Jacobian in the base frame (base at identity).
+        """The CoM and its Jacobian in the base frame (base at identity), by one Pinocchio pass.
 
-        One Pinocchio pass (``jacobianCenterOfMass``: the model's CoM and its Jacobian, which
-        carry the model's mass errors) and the compiled leg chain of :class:`HyqModel` (the same
-        kinematics as Pinocchio's frame placements and frame Jacobians).
+        ``jacobianCenterOfMass`` gives the model's CoM and its Jacobian, which carry the model's
+        mass errors; the feet and leg Jacobians come from :func:`_leg_chain` in the kernel.
         """
         self._q[7:] = q_joints
         pin.jacobianCenterOfMass(self.model.model, self.model.data, self._q, False)
-        self.model.leg_kinematics_in_base(
-            q_joints, self.state.p_feet_in_base, self._J_base, self._Jw_base
-        )
 
     def update(
         self,
@@ -349,8 +401,8 @@ class StateEstimator:
             q, np.asarray(qd_joints_rad_s, dtype=float), np.asarray(tau_joints_nm, dtype=float),
             np.asarray(R_base_to_world, dtype=float), np.asarray(omega_base_in_base, dtype=float),
             np.asarray(planned_stance, dtype=bool), np.asarray(normals_in_world, dtype=float),
-            FOOT_RADIUS_M, det.threshold_n, self._g0_z, self.model.mass_kg, self._com_model,
-            self._J_com, odo.anchors_in_world, odo.p_base_in_world, odo.v_base_in_world,
-            det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
+            FOOT_RADIUS_M, det.threshold_n, self._g0_z, self.model.mass_kg, self.model.leg_chain,
+            self._com_model, self._J_com, odo.anchors_in_world, odo.p_base_in_world,
+            odo.v_base_in_world, det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
         )  # fmt: skip
         return s

@@ -13,68 +13,14 @@ Conventions (Pinocchio's, stated once here):
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
-from numba import njit
 
 from steepwalk.robot.legs import FOOT_LINKS, LEGS, N_JOINTS, URDF_JOINT_NAMES
 from steepwalk.robot.urdf import hyq_urdf_path
 
 NQ = 7 + N_JOINTS
 NV = 6 + N_JOINTS
-
-
-@njit(cache=True, error_model="numpy")
-def _leg_chain_kernel(
-    chain: np.ndarray, q_joints: np.ndarray, p_feet: np.ndarray, J_v: np.ndarray, J_w: np.ndarray
-) -> None:
-    """Pinocchio's forward kinematics of the legs with the base at the identity, compiled.
-
-    ``chain[i, k]`` (3, 4) is ``[R | t]`` of leg i's k-th revolute-z joint placement in its
-    parent (k = 0, 1, 2: HAA, HFE, KFE; the HAA's parent is the base) and ``chain[i, 3]`` the
-    foot frame in the KFE frame. As Pinocchio: ``oMi = oMparent * placement * Rz(q)``; the
-    columns of the foot Jacobians are ``z_k x (p_foot - o_k)`` (linear, at the foot centre) and
-    ``z_k`` (angular), with ``o_k``, ``z_k`` the joint's origin and axis, base axes.
-    """
-    R = np.empty((3, 3))
-    L = np.empty((3, 3))
-    z = np.empty((3, 3))  # column k: joint k's axis
-    o = np.empty((3, 3))  # column k: joint k's origin
-    for i in range(chain.shape[0]):
-        for r in range(3):
-            for c in range(3):
-                R[r, c] = 1.0 if r == c else 0.0
-        px, py, pz = 0.0, 0.0, 0.0
-        for k in range(3):
-            P = chain[i, k]
-            px += R[0, 0] * P[0, 3] + R[0, 1] * P[1, 3] + R[0, 2] * P[2, 3]
-            py += R[1, 0] * P[0, 3] + R[1, 1] * P[1, 3] + R[1, 2] * P[2, 3]
-            pz += R[2, 0] * P[0, 3] + R[2, 1] * P[1, 3] + R[2, 2] * P[2, 3]
-            cq, sq = math.cos(q_joints[3 * i + k]), math.sin(q_joints[3 * i + k])
-            for r in range(3):  # L = placement rotation @ Rz(q)
-                L[r, 0] = cq * P[r, 0] + sq * P[r, 1]
-                L[r, 1] = cq * P[r, 1] - sq * P[r, 0]
-                L[r, 2] = P[r, 2]
-            for r in range(3):  # R = R @ L, row by row
-                a0, a1, a2 = R[r, 0], R[r, 1], R[r, 2]
-                for c in range(3):
-                    R[r, c] = a0 * L[0, c] + a1 * L[1, c] + a2 * L[2, c]
-            o[0, k], o[1, k], o[2, k] = px, py, pz
-            z[0, k], z[1, k], z[2, k] = R[0, 2], R[1, 2], R[2, 2]
-        F = chain[i, 3]
-        fx = px + R[0, 0] * F[0, 3] + R[0, 1] * F[1, 3] + R[0, 2] * F[2, 3]
-        fy = py + R[1, 0] * F[0, 3] + R[1, 1] * F[1, 3] + R[1, 2] * F[2, 3]
-        fz = pz + R[2, 0] * F[0, 3] + R[2, 1] * F[1, 3] + R[2, 2] * F[2, 3]
-        p_feet[i, 0], p_feet[i, 1], p_feet[i, 2] = fx, fy, fz
-        for k in range(3):
-            zx, zy, zz = z[0, k], z[1, k], z[2, k]
-            dx, dy, dz = fx - o[0, k], fy - o[1, k], fz - o[2, k]
-            J_v[i, 0, k] = zy * dz - zz * dy
-            J_v[i, 1, k] = zz * dx - zx * dz
-            J_v[i, 2, k] = zx * dy - zy * dx
-            J_w[i, 0, k], J_w[i, 1, k], J_w[i, 2, k] = zx, zy, zz
 
 
 def quat_xyzw_from_matrix(R: np.ndarray) -> np.ndarray:
@@ -96,6 +42,8 @@ class HyqModel:
         data: its ``pinocchio.Data``, updated by :meth:`update`.
         mass_kg: total mass.
         foot_frame_ids: Pinocchio frame id of each foot, in :data:`LEGS` order.
+        leg_chain: (4, 4, 3, 4) joint placements and foot frame of each leg (see
+            :meth:`_leg_chain_placements`).
         effort_limit_nm: joint torque limits (12,), Nm (150 Nm on every joint).
         q_lower_rad, q_upper_rad: joint position limits (12,), rad.
     """
@@ -133,10 +81,14 @@ class HyqModel:
         self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)
         self._com_data = None
         self._com_q = None
-        self._leg_chain = self._leg_chain_placements()
+        self.leg_chain = self._leg_chain_placements()
 
     def _leg_chain_placements(self) -> np.ndarray:
         """(4, 4, 3, 4) ``[R | t]`` of each leg's HAA, HFE, KFE placements and foot frame.
+
+        ``chain[i, k]`` (3, 4) is leg i's k-th revolute-z joint placement in its parent (k = 0,
+        1, 2: HAA, HFE, KFE; the HAA's parent is the base) and ``chain[i, 3]`` the foot frame in
+        the KFE frame: the kinematic tree the estimator's compiled forward kinematics walks.
 
         Raises:
             RuntimeError: if a leg is not a chain of three revolute-z joints on the base whose
@@ -161,24 +113,6 @@ class HyqModel:
                 frame.placement.translation,
             )
         return chain
-
-    def leg_kinematics_in_base(
-        self, q_joints: np.ndarray, p_feet: np.ndarray, J_v: np.ndarray, J_w: np.ndarray
-    ) -> None:
-        """Feet and leg Jacobians with the base at the identity, without a Pinocchio pass.
-
-        The same forward kinematics as Pinocchio's (same placements, same order of products),
-        compiled: about 2 us for the four legs instead of a ``computeJointJacobians`` pass plus
-        eight Python-level frame look-ups.
-
-        Args:
-            q_joints: the 12 joint angles, rad (a float64 array).
-            p_feet: (4, 3) output: foot-sphere centres, m, base frame.
-            J_v: (4, 3, 3) output: each foot centre's linear Jacobian w.r.t. its leg's three
-                joints (the leg's block of the LOCAL_WORLD_ALIGNED frame Jacobian), m/rad.
-            J_w: (4, 3, 3) output: the angular Jacobian of the same frame, base axes.
-        """
-        _leg_chain_kernel(self._leg_chain, q_joints, p_feet, J_v, J_w)
 
     # -- configuration helpers -------------------------------------------------------------
     @staticmethod

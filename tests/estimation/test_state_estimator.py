@@ -6,7 +6,7 @@ import pinocchio as pin
 from steepwalk.estimation.contact import ContactDetector
 from steepwalk.estimation.foot_force import estimate_foot_forces
 from steepwalk.estimation.leg_odometry import LegOdometry
-from steepwalk.estimation.state_estimator import StateEstimator
+from steepwalk.estimation.state_estimator import StateEstimator, _leg_chain
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
 
@@ -158,3 +158,20 @@ def test_compiled_update_matches_the_numpy_reference():
         np.testing.assert_array_equal(s.R_base_to_world, R)
         n_contact_changes += int(np.any(s.contact != planned))
     assert n_contact_changes > 20  # the threshold and the stance fallback were exercised
+
+
+def test_compiled_leg_chain_equals_pinocchio_frames():
+    """_leg_chain gives Pinocchio's foot placements and frame Jacobians (1e-14), any angles."""
+    rng = np.random.default_rng(5)
+    m = HyqModel(extra_trunk_mass_kg=3.0, com_offset_in_base_m=(0.02, 0.01, 0.0))
+    p, Jv, Jw = np.empty((4, 3)), np.empty((4, 3, 3)), np.empty((4, 3, 3))
+    for _ in range(20):
+        q = m.neutral()
+        q[7:] = rng.uniform(-np.pi, np.pi, 12)
+        m.update(q)
+        _leg_chain(m.leg_chain, q[7:].copy(), p, Jv, Jw)
+        for i, fid in enumerate(m.foot_frame_ids):
+            J = pin.getFrameJacobian(m.model, m.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            np.testing.assert_allclose(p[i], m.data.oMf[fid].translation, rtol=0, atol=1e-14)
+            np.testing.assert_allclose(Jv[i], J[:3, 6 + 3 * i : 9 + 3 * i], rtol=0, atol=1e-14)
+            np.testing.assert_allclose(Jw[i], J[3:, 6 + 3 * i : 9 + 3 * i], rtol=0, atol=1e-14)

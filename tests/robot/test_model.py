@@ -58,20 +58,3 @@ def test_com_in_base_matches_the_whole_body_com_with_the_base_at_the_origin():
     before = m.data.com[0].copy()
     np.testing.assert_allclose(m.com_in_base(q[7:]), expected, atol=1e-12)
     np.testing.assert_array_equal(m.data.com[0], before)
-
-
-def test_compiled_leg_kinematics_equal_pinocchio_frames():
-    """leg_kinematics_in_base gives Pinocchio's foot placements and frame Jacobians (1e-14)."""
-    rng = np.random.default_rng(5)
-    m = HyqModel(extra_trunk_mass_kg=3.0, com_offset_in_base_m=(0.02, 0.01, 0.0))
-    p, Jv, Jw = np.empty((4, 3)), np.empty((4, 3, 3)), np.empty((4, 3, 3))
-    for _ in range(20):
-        q = m.neutral()
-        q[7:] = rng.uniform(-np.pi, np.pi, 12)
-        m.update(q)
-        m.leg_kinematics_in_base(q[7:].copy(), p, Jv, Jw)
-        for i, fid in enumerate(m.foot_frame_ids):
-            J = pin.getFrameJacobian(m.model, m.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            np.testing.assert_allclose(p[i], m.data.oMf[fid].translation, rtol=0, atol=1e-14)
-            np.testing.assert_allclose(Jv[i], J[:3, 6 + 3 * i : 9 + 3 * i], rtol=0, atol=1e-14)
-            np.testing.assert_allclose(Jw[i], J[3:, 6 + 3 * i : 9 + 3 * i], rtol=0, atol=1e-14)
