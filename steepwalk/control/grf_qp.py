@@ -207,8 +207,8 @@ class _Workspace:
         self.m = m = m_pyr + (3 * c if torque_rows else 0)
         self.torque_rows = torque_rows
         # vec(A) = L @ (p_1, ..., p_c, 1): the identity blocks and the skew blocks [p_i x] of
-        # eq. (7) as one linear map of the stacked foot positions, so that A is rebuilt by one
-        # small matmul per cycle (A[3 + r, 3 i + k] = sign * p_i[j]).
+        # eq. (7) as one linear map of the stacked foot positions (A[3 + r, 3 i + k] = sign *
+        # p_i[j]); the reference build uses it, the fast build writes the same A in closed form.
         self.pe = np.zeros(n + 1)
         self.pe[n] = 1.0
         self.pe_p = self.pe[:n].reshape(c, 3)
@@ -223,14 +223,10 @@ class _Workspace:
         self.L = L
         # B = [A; -S A; R A; sqrt(alpha) I], (18 + n, n); see the class docstring.
         self.B = np.zeros((18 + n, n))
-        self.B_top = self.B[:18].reshape(-1)
         self.A = self.B[:6]
         self.A_flat = self.A.reshape(-1)
-        self.NSA = self.B[6:12]
-        self.RA = self.B[12:18]
-        self.RA_T = self.RA.T
-        self.Aug = self.B[12:]
-        self.Aug_T = self.Aug.T
+        self.NSA = self.B[6:12]  # -S A
+        self.RA = self.B[12:18]  # R A
         self.NS = np.empty((6, 6))  # -S
         self.Rw = np.empty((6, 6))  # R, S = R^T R
         self.key_weights: tuple | None = None
