@@ -2,9 +2,10 @@
 
 Inputs are an :class:`~steepwalk.sim.backend.Observation` (joint angles, rates and torques, IMU
 orientation and angular velocity) and the planner's stance intent; nothing comes from the
-simulator's ground truth. One Pinocchio pass per cycle with the base at the identity gives the
-feet, their Jacobians and the CoM in the base frame; the IMU orientation and leg odometry place
-them in the world.
+simulator's ground truth. The controller's model (its Pinocchio kinematic tree and inertias,
+with their mass and CoM errors) evaluated with the base at the identity gives the feet, their
+Jacobians and the CoM in the base frame; the IMU orientation and leg odometry place them in the
+world. All of it is one compiled kernel per cycle (Pinocchio's own formulas, tested against it).
 """
 
 from __future__ import annotations
@@ -13,13 +14,12 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 from numba import njit
 
 from steepwalk.estimation.contact import ContactDetector
 from steepwalk.estimation.leg_odometry import LegOdometry
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
-from steepwalk.robot.model import NQ, HyqModel
+from steepwalk.robot.model import HyqModel
 
 
 def _zeros(*shape: int) -> np.ndarray:
@@ -106,19 +106,35 @@ class EstimatedState:
 
 @njit(cache=True, error_model="numpy")
 def _leg_chain(
-    chain: np.ndarray, q_joints: np.ndarray, p_feet: np.ndarray, J_v: np.ndarray, J_w: np.ndarray
-) -> None:
-    """Pinocchio's forward kinematics of the legs with the base at the identity, compiled.
+    chain: np.ndarray,
+    inertias: np.ndarray,
+    q_joints: np.ndarray,
+    p_feet: np.ndarray,
+    J_v: np.ndarray,
+    J_w: np.ndarray,
+    com: np.ndarray,
+    mJ_com: np.ndarray,
+) -> float:
+    """Pinocchio's forward kinematics and CoM with the base at the identity, compiled.
 
-    ``chain`` is :attr:`HyqModel.leg_chain`. As Pinocchio: ``oMi = oMparent * placement *
-    Rz(q)``; the columns of the foot Jacobians are ``z_k x (p_foot - o_k)`` (linear, at the
-    foot centre) and ``z_k`` (angular), with ``o_k``, ``z_k`` the joint's origin and axis, base
-    axes.
+    ``chain`` and ``inertias`` are :attr:`HyqModel.leg_chain` and :attr:`HyqModel.body_inertias`.
+    As Pinocchio: ``oMi = oMparent * placement * Rz(q)``; the columns of the foot Jacobians are
+    ``z_k x (p_foot - o_k)`` (linear, at the foot centre) and ``z_k`` (angular), with ``o_k``,
+    ``z_k`` the joint's origin and axis, base axes. The CoM is ``sum_b m_b c_b / m`` over the
+    trunk and the 12 leg bodies (``c_b`` = body frame applied to its lever) and ``mJ_com`` (3, 12)
+    is ``m`` times its Jacobian: column k is ``z_k x sum_{b after k} m_b (c_b - o_k)``.
+
+    Returns:
+        The total mass ``m``, kg.
     """
     R = np.empty((3, 3))
     L = np.empty((3, 3))
     z = np.empty((3, 3))  # column k: joint k's axis
     o = np.empty((3, 3))  # column k: joint k's origin
+    mc = np.empty((3, 3))  # column k: m_k c_k of body k
+    m_total = inertias[0, 0]
+    for r in range(3):
+        com[r] = inertias[0, 0] * inertias[0, 1 + r]  # the trunk: lever in the base frame
     for i in range(chain.shape[0]):
         for r in range(3):
             for c in range(3):
@@ -140,6 +156,22 @@ def _leg_chain(
                     R[r, c] = a0 * L[0, c] + a1 * L[1, c] + a2 * L[2, c]
             o[0, k], o[1, k], o[2, k] = px, py, pz
             z[0, k], z[1, k], z[2, k] = R[0, 2], R[1, 2], R[2, 2]
+            body = inertias[1 + 3 * i + k]
+            m_total += body[0]
+            for r in range(3):
+                c_r = (px, py, pz)[r] + R[r, 0] * body[1] + R[r, 1] * body[2] + R[r, 2] * body[3]
+                mc[r, k] = body[0] * c_r
+                com[r] += mc[r, k]
+        # m J_com, joint k: z_k x sum over the bodies from k down the leg of m_b (c_b - o_k).
+        sx, sy, sz, s_m = 0.0, 0.0, 0.0, 0.0
+        for k in range(2, -1, -1):
+            s_m += inertias[1 + 3 * i + k, 0]
+            sx, sy, sz = sx + mc[0, k], sy + mc[1, k], sz + mc[2, k]
+            dx, dy, dz = sx - s_m * o[0, k], sy - s_m * o[1, k], sz - s_m * o[2, k]
+            zx, zy, zz = z[0, k], z[1, k], z[2, k]
+            mJ_com[0, 3 * i + k] = zy * dz - zz * dy
+            mJ_com[1, 3 * i + k] = zz * dx - zx * dz
+            mJ_com[2, 3 * i + k] = zx * dy - zy * dx
         F = chain[i, 3]
         fx = px + R[0, 0] * F[0, 3] + R[0, 1] * F[1, 3] + R[0, 2] * F[2, 3]
         fy = py + R[1, 0] * F[0, 3] + R[1, 1] * F[1, 3] + R[1, 2] * F[2, 3]
@@ -152,12 +184,15 @@ def _leg_chain(
             J_v[i, 1, k] = zz * dx - zx * dz
             J_v[i, 2, k] = zx * dy - zy * dx
             J_w[i, 0, k], J_w[i, 1, k], J_w[i, 2, k] = zx, zy, zz
+    for r in range(3):
+        com[r] /= m_total
+    return m_total
 
 
 @njit(cache=True, error_model="numpy")
 def _estimate_kernel(
-    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, mass, chain, com_b_model,
-    J_com, anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
+    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, chain, inertias,
+    anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
 ):  # fmt: skip
     """Everything :meth:`StateEstimator.update` does after the Pinocchio pass, in one call.
 
@@ -184,19 +219,18 @@ def _estimate_kernel(
     J_v_b = packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3)
     J_w_b = packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3)
     v_feet_b = packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3)
-    _leg_chain(chain, q, p_feet_b, J_v_b, J_w_b)
+    mJ_com = np.empty((3, q.shape[0]))  # m times the CoM Jacobian (joint columns)
+    mass = _leg_chain(chain, inertias, q, p_feet_b, J_v_b, J_w_b, com_b, mJ_com)
     for k in range(q.shape[0]):
         q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
     for r in range(3):
         for c in range(3):
             R_s[r, c] = R[r, c]
         omega_w[r] = R[r, 0] * omega_b[0] + R[r, 1] * omega_b[1] + R[r, 2] * omega_b[2]
-        com_b[r] = com_b_model[r]
     # Gravity in base axes is R^T g0 with g0 = (0, 0, -g0_z): g_joints = -m J_com^T R^T g0.
     gx, gy, gz = -g0_z * R[2, 0], -g0_z * R[2, 1], -g0_z * R[2, 2]
     for j in range(g_joints.shape[0]):
-        c = 6 + j
-        g_joints[j] = -mass * (J_com[0, c] * gx + J_com[1, c] * gy + J_com[2, c] * gz)
+        g_joints[j] = -(mJ_com[0, j] * gx + mJ_com[1, j] * gy + mJ_com[2, j] * gz)
     Jc = np.empty((3, 3))
     M = np.empty((3, 3))
     rhs = np.empty(3)
@@ -294,7 +328,8 @@ def _estimate_kernel(
     jq = np.zeros(3)
     for r in range(3):
         for j in range(qd.shape[0]):
-            jq[r] += J_com[r, 6 + j] * qd[j]
+            jq[r] += mJ_com[r, j] * qd[j]
+        jq[r] /= mass
     wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
     rx = R[0, 0] * jq[0] + R[0, 1] * jq[1] + R[0, 2] * jq[2]
     ry = R[1, 0] * jq[0] + R[1, 1] * jq[1] + R[1, 2] * jq[2]
@@ -337,30 +372,17 @@ class StateEstimator:
             **views, contact=self._flags[:N_LEGS], stance=self._flags[N_LEGS:]
         )
         self.state.R_base_to_world[:] = np.eye(3)
-        self._q = np.zeros(NQ)
-        self._q[6] = 1.0  # identity quaternion (x, y, z, w)
-        # Views of Pinocchio's data, rewritten in place by every jacobianCenterOfMass pass.
-        self._com_model = model.data.com[0]
-        self._J_com = model.data.Jcom
         self._g0_z = -float(model.model.gravity.linear[2])  # 9.81: gravity is (0, 0, -g0_z)
-        q0 = np.asarray(q_joints0_rad, dtype=float)
-        self._kinematics(q0)
-        _leg_chain(model.leg_chain, q0, self.state.p_feet_in_base, self._J_base, self._Jw_base)
-        self.state.com_in_base[:] = self._com_model
-        self.state.g_joints_nm[:] = self.model.mass_kg * self._g0_z * self._J_com[2, 6:]
+        mJ_com = np.empty((3, 12))
+        _leg_chain(
+            model.leg_chain, model.body_inertias, np.asarray(q_joints0_rad, dtype=float),
+            self.state.p_feet_in_base, self._J_base, self._Jw_base, self.state.com_in_base, mJ_com,
+        )  # fmt: skip
+        self.state.g_joints_nm[:] = self._g0_z * mJ_com[2]  # upright: g0 = (0, 0, -g0_z)
         self.odometry = LegOdometry(p_base0_in_world, R0_base_to_world, self.state.p_feet_in_base)
         self.contacts = ContactDetector(contact_threshold_n)
         self.state.R_base_to_world[:] = R0_base_to_world
         self.state.p_base_in_world[:] = p_base0_in_world
-
-    def _kinematics(self, q_joints: np.ndarray) -> None:
-        """The CoM and its Jacobian in the base frame (base at identity), by one Pinocchio pass.
-
-        ``jacobianCenterOfMass`` gives the model's CoM and its Jacobian, which carry the model's
-        mass errors; the feet and leg Jacobians come from :func:`_leg_chain` in the kernel.
-        """
-        self._q[7:] = q_joints
-        pin.jacobianCenterOfMass(self.model.model, self.model.data, self._q, False)
 
     def update(
         self,
@@ -395,14 +417,13 @@ class StateEstimator:
         """
         s, odo, det = self.state, self.odometry, self.contacts
         s.time_s = time_s
-        q = np.asarray(q_joints_rad, dtype=float)
-        self._kinematics(q)
+        m = self.model
         _estimate_kernel(
-            q, np.asarray(qd_joints_rad_s, dtype=float), np.asarray(tau_joints_nm, dtype=float),
-            np.asarray(R_base_to_world, dtype=float), np.asarray(omega_base_in_base, dtype=float),
-            np.asarray(planned_stance, dtype=bool), np.asarray(normals_in_world, dtype=float),
-            FOOT_RADIUS_M, det.threshold_n, self._g0_z, self.model.mass_kg, self.model.leg_chain,
-            self._com_model, self._J_com, odo.anchors_in_world, odo.p_base_in_world,
+            np.asarray(q_joints_rad, dtype=float), np.asarray(qd_joints_rad_s, dtype=float),
+            np.asarray(tau_joints_nm, dtype=float), np.asarray(R_base_to_world, dtype=float),
+            np.asarray(omega_base_in_base, dtype=float), np.asarray(planned_stance, dtype=bool),
+            np.asarray(normals_in_world, dtype=float), FOOT_RADIUS_M, det.threshold_n, self._g0_z,
+            m.leg_chain, m.body_inertias, odo.anchors_in_world, odo.p_base_in_world,
             odo.v_base_in_world, det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
         )  # fmt: skip
         return s

@@ -42,8 +42,9 @@ class HyqModel:
         data: its ``pinocchio.Data``, updated by :meth:`update`.
         mass_kg: total mass.
         foot_frame_ids: Pinocchio frame id of each foot, in :data:`LEGS` order.
-        leg_chain: (4, 4, 3, 4) joint placements and foot frame of each leg (see
-            :meth:`_leg_chain_placements`).
+        leg_chain: (4, 4, 3, 4) joint placements and foot frame of each leg, and
+        body_inertias: (13, 4) mass and CoM lever of the trunk and of every leg body (see
+            :meth:`_leg_chain_tables`); the trunk and the 12 leg joints are the whole model.
         effort_limit_nm: joint torque limits (12,), Nm (150 Nm on every joint).
         q_lower_rad, q_upper_rad: joint position limits (12,), rad.
     """
@@ -81,14 +82,18 @@ class HyqModel:
         self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)
         self._com_data = None
         self._com_q = None
-        self.leg_chain = self._leg_chain_placements()
+        self.leg_chain, self.body_inertias = self._leg_chain_tables()
 
-    def _leg_chain_placements(self) -> np.ndarray:
-        """(4, 4, 3, 4) ``[R | t]`` of each leg's HAA, HFE, KFE placements and foot frame.
+    def _leg_chain_tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """The kinematic tree and the inertias the estimator's compiled kinematics walks.
 
-        ``chain[i, k]`` (3, 4) is leg i's k-th revolute-z joint placement in its parent (k = 0,
-        1, 2: HAA, HFE, KFE; the HAA's parent is the base) and ``chain[i, 3]`` the foot frame in
-        the KFE frame: the kinematic tree the estimator's compiled forward kinematics walks.
+        Returns:
+            ``chain`` (4, 4, 3, 4): ``chain[i, k]`` (3, 4) is ``[R | t]`` of leg i's k-th
+            revolute-z joint placement in its parent (k = 0, 1, 2: HAA, HFE, KFE; the HAA's
+            parent is the base), ``chain[i, 3]`` the foot frame in the KFE frame; and
+            ``inertias`` (13, 4): ``[mass kg, lever x, y, z m]`` (CoM in the body's joint frame)
+            of the trunk (row 0) and of leg i's k-th body (row 1 + 3 i + k), this model's own
+            (with its mass and CoM errors).
 
         Raises:
             RuntimeError: if a leg is not a chain of three revolute-z joints on the base whose
@@ -96,6 +101,8 @@ class HyqModel:
         """
         model = self.model
         chain = np.zeros((len(LEGS), 4, 3, 4))
+        inertias = np.zeros((1 + 3 * len(LEGS), 4))
+        inertias[0] = [model.inertias[1].mass, *model.inertias[1].lever]
         for i, fid in enumerate(self.foot_frame_ids):
             frame = model.frames[fid]
             kfe = frame.parentJoint
@@ -106,13 +113,14 @@ class HyqModel:
                 ok = ok and model.joints[j].idx_v == 6 + 3 * i + k
                 M = model.jointPlacements[j]
                 chain[i, k, :, :3], chain[i, k, :, 3] = M.rotation, M.translation
+                inertias[1 + 3 * i + k] = [model.inertias[j].mass, *model.inertias[j].lever]
             if not ok:  # pragma: no cover - guards a URDF change
                 raise RuntimeError(f"leg {LEGS[i]}: not three RZ joints in JOINT_NAMES order")
             chain[i, 3, :, :3], chain[i, 3, :, 3] = (
                 frame.placement.rotation,
                 frame.placement.translation,
             )
-        return chain
+        return chain, inertias
 
     # -- configuration helpers -------------------------------------------------------------
     @staticmethod
