@@ -298,12 +298,13 @@ class _Workspace:
             self.key_weights = key_w
         key_p = p.tobytes()
         key_W = W.tobytes() if W is not None else None
-        rebuild = key_p != self.key_p or key_W != self.key_W
-        # A, -S A, R A, H (when the feet or W changed) and g = -A^T S b.
-        _build_kernel(p, self.NS, self.Rw, self.B, W, alpha, self.H, rebuild, b, self.g)
-        if rebuild:
+        if key_p != self.key_p or key_W != self.key_W:
+            # A, -S A, R A, H and g = -A^T S b, compiled.
+            _build_kernel(p, self.NS, self.Rw, self.B, W, alpha, self.H, True, b, self.g)
             self.key_p, self.key_W = key_p, key_W
             self.problem.H_revision += 1
+        else:
+            np.dot(b, self.NSA, out=self.g)  # g = -A^T S b (one call beats the kernel's unboxing)
         self._build_constraints(normals, mu, f_min, f_max, J_legs, tau_max)
 
     def _build_rows(self, normals: np.ndarray, mu: Any) -> None:
@@ -661,7 +662,7 @@ class GrfQp:
         if W is not None and W.shape != (3 * c, 3 * c):
             raise ValueError(f"W must be ({3 * c}, {3 * c}), got {W.shape}")
         self.n_solves += 1
-        ws = self.workspace(c, torque)
+        ws = self._workspaces.get((c, torque)) or self.workspace(c, torque)
         key = c if stance is None else stance
         return self._run(
             ws, p_feet_rel_com, normals, wrench_des, mu, f_min, f_max, self._s_diag, self._S, W,
