@@ -2,28 +2,61 @@
 
 Inputs are an :class:`~steepwalk.sim.backend.Observation` (joint angles, rates and torques, IMU
 orientation and angular velocity) and the planner's stance intent; nothing comes from the
-simulator's ground truth. One Pinocchio pass per cycle with the base at the identity gives the
-feet, their Jacobians and the CoM in the base frame; the IMU orientation and leg odometry place
-them in the world.
+simulator's ground truth. The controller's model (its Pinocchio kinematic tree and inertias,
+with their mass and CoM errors) evaluated with the base at the identity gives the feet, their
+Jacobians and the CoM in the base frame; the IMU orientation and leg odometry place them in the
+world. All of it is one compiled kernel per cycle (Pinocchio's own formulas, tested against it).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
+from numba import njit
 
 from steepwalk.estimation.contact import ContactDetector
-from steepwalk.estimation.foot_force import estimate_foot_forces
 from steepwalk.estimation.leg_odometry import LegOdometry
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
-from steepwalk.robot.model import NQ, HyqModel
-from steepwalk.smallmath import cross
+from steepwalk.robot.model import HyqModel
 
 
 def _zeros(*shape: int) -> np.ndarray:
     return np.zeros(shape)
+
+
+# Every float array the estimator's kernel writes, as views of one buffer (unboxing an array
+# argument costs ~0.15 us, more with cold caches): the EstimatedState fields and the estimator's
+# own leg Jacobians and foot velocities. Name, shape; the offsets follow.
+_PACKED = (
+    ("q_joints_rad", (12,)),
+    ("qd_joints_rad_s", (12,)),
+    ("tau_joints_nm", (12,)),
+    ("R_base_to_world", (3, 3)),
+    ("omega_base_in_world", (3,)),
+    ("com_in_base", (3,)),
+    ("com_in_world", (3,)),
+    ("com_vel_in_world", (3,)),
+    ("p_base_in_world", (3,)),
+    ("v_base_in_world", (3,)),
+    ("p_feet_in_base", (N_LEGS, 3)),
+    ("p_feet_in_world", (N_LEGS, 3)),
+    ("p_contacts_in_world", (N_LEGS, 3)),
+    ("J_legs_in_world", (N_LEGS, 3, 3)),
+    ("g_joints_nm", (12,)),
+    ("f_feet_in_world", (N_LEGS, 3)),
+    ("J_v_base", (N_LEGS, 3, 3)),
+    ("J_w_base", (N_LEGS, 3, 3)),
+    ("v_feet_base", (N_LEGS, 3)),
+)
+_SIZE = {name: int(np.prod(shape)) for name, shape in _PACKED}
+_OFFSET = {name: sum(_SIZE[n] for n, _ in _PACKED[:k]) for k, (name, _) in enumerate(_PACKED)}
+_N_PACKED = sum(_SIZE.values())
+(_O_Q, _O_QD, _O_TAU, _O_R, _O_OMEGA, _O_COM_B, _O_COM_W, _O_COM_V, _O_P_BASE, _O_V_BASE,
+ _O_FEET_B, _O_FEET_W, _O_CONTACTS_W, _O_J_LEGS, _O_G, _O_F, _O_JV, _O_JW, _O_V_FEET) = (
+    _OFFSET[n] for n, _ in _PACKED
+)  # fmt: skip
 
 
 @dataclass
@@ -71,6 +104,241 @@ class EstimatedState:
     stance: np.ndarray = field(default_factory=lambda: np.zeros(N_LEGS, dtype=bool))
 
 
+@njit(cache=True, error_model="numpy")
+def _leg_chain(
+    chain: np.ndarray,
+    inertias: np.ndarray,
+    q_joints: np.ndarray,
+    p_feet: np.ndarray,
+    J_v: np.ndarray,
+    J_w: np.ndarray,
+    com: np.ndarray,
+    mJ_com: np.ndarray,
+) -> float:
+    """Pinocchio's forward kinematics and CoM with the base at the identity, compiled.
+
+    ``chain`` and ``inertias`` are :attr:`HyqModel.leg_chain` and :attr:`HyqModel.body_inertias`.
+    As Pinocchio: ``oMi = oMparent * placement * Rz(q)``; the columns of the foot Jacobians are
+    ``z_k x (p_foot - o_k)`` (linear, at the foot centre) and ``z_k`` (angular), with ``o_k``,
+    ``z_k`` the joint's origin and axis, base axes. The CoM is ``sum_b m_b c_b / m`` over the
+    trunk and the 12 leg bodies (``c_b`` = body frame applied to its lever) and ``mJ_com`` (3, 12)
+    is ``m`` times its Jacobian: column k is ``z_k x sum_{b after k} m_b (c_b - o_k)``.
+
+    Returns:
+        The total mass ``m``, kg.
+    """
+    R = np.empty((3, 3))
+    L = np.empty((3, 3))
+    z = np.empty((3, 3))  # column k: joint k's axis
+    o = np.empty((3, 3))  # column k: joint k's origin
+    mc = np.empty((3, 3))  # column k: m_k c_k of body k
+    m_total = inertias[0, 0]
+    for r in range(3):
+        com[r] = inertias[0, 0] * inertias[0, 1 + r]  # the trunk: lever in the base frame
+    for i in range(chain.shape[0]):
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = 1.0 if r == c else 0.0
+        px, py, pz = 0.0, 0.0, 0.0
+        for k in range(3):
+            P = chain[i, k]
+            px += R[0, 0] * P[0, 3] + R[0, 1] * P[1, 3] + R[0, 2] * P[2, 3]
+            py += R[1, 0] * P[0, 3] + R[1, 1] * P[1, 3] + R[1, 2] * P[2, 3]
+            pz += R[2, 0] * P[0, 3] + R[2, 1] * P[1, 3] + R[2, 2] * P[2, 3]
+            cq, sq = math.cos(q_joints[3 * i + k]), math.sin(q_joints[3 * i + k])
+            for r in range(3):  # L = placement rotation @ Rz(q)
+                L[r, 0] = cq * P[r, 0] + sq * P[r, 1]
+                L[r, 1] = cq * P[r, 1] - sq * P[r, 0]
+                L[r, 2] = P[r, 2]
+            for r in range(3):  # R = R @ L, row by row
+                a0, a1, a2 = R[r, 0], R[r, 1], R[r, 2]
+                for c in range(3):
+                    R[r, c] = a0 * L[0, c] + a1 * L[1, c] + a2 * L[2, c]
+            o[0, k], o[1, k], o[2, k] = px, py, pz
+            z[0, k], z[1, k], z[2, k] = R[0, 2], R[1, 2], R[2, 2]
+            body = inertias[1 + 3 * i + k]
+            m_total += body[0]
+            for r in range(3):
+                c_r = (px, py, pz)[r] + R[r, 0] * body[1] + R[r, 1] * body[2] + R[r, 2] * body[3]
+                mc[r, k] = body[0] * c_r
+                com[r] += mc[r, k]
+        # m J_com, joint k: z_k x sum over the bodies from k down the leg of m_b (c_b - o_k).
+        sx, sy, sz, s_m = 0.0, 0.0, 0.0, 0.0
+        for k in range(2, -1, -1):
+            s_m += inertias[1 + 3 * i + k, 0]
+            sx, sy, sz = sx + mc[0, k], sy + mc[1, k], sz + mc[2, k]
+            dx, dy, dz = sx - s_m * o[0, k], sy - s_m * o[1, k], sz - s_m * o[2, k]
+            zx, zy, zz = z[0, k], z[1, k], z[2, k]
+            mJ_com[0, 3 * i + k] = zy * dz - zz * dy
+            mJ_com[1, 3 * i + k] = zz * dx - zx * dz
+            mJ_com[2, 3 * i + k] = zx * dy - zy * dx
+        F = chain[i, 3]
+        fx = px + R[0, 0] * F[0, 3] + R[0, 1] * F[1, 3] + R[0, 2] * F[2, 3]
+        fy = py + R[1, 0] * F[0, 3] + R[1, 1] * F[1, 3] + R[1, 2] * F[2, 3]
+        fz = pz + R[2, 0] * F[0, 3] + R[2, 1] * F[1, 3] + R[2, 2] * F[2, 3]
+        p_feet[i, 0], p_feet[i, 1], p_feet[i, 2] = fx, fy, fz
+        for k in range(3):
+            zx, zy, zz = z[0, k], z[1, k], z[2, k]
+            dx, dy, dz = fx - o[0, k], fy - o[1, k], fz - o[2, k]
+            J_v[i, 0, k] = zy * dz - zz * dy
+            J_v[i, 1, k] = zz * dx - zx * dz
+            J_v[i, 2, k] = zx * dy - zy * dx
+            J_w[i, 0, k], J_w[i, 1, k], J_w[i, 2, k] = zx, zy, zz
+    for r in range(3):
+        com[r] /= m_total
+    return m_total
+
+
+@njit(cache=True, error_model="numpy")
+def _estimate_kernel(
+    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, chain, inertias,
+    anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
+):  # fmt: skip
+    """Everything :meth:`StateEstimator.update` does after the Pinocchio pass, in one call.
+
+    The same formulas as the NumPy modules (and in this order): the feet and the leg
+    Jacobians (:func:`_leg_chain`, equal to Pinocchio's frame placements and frame Jacobians);
+    contact-point Jacobians
+    ``R (J_v - [d]x J_w)`` with ``d = -r R^T n``; gravity torques ``g = -m J_com^T (R^T g0)``
+    (the potential energy's gradient, exact for the joint coordinates); foot forces
+    ``f = -J^{-T} (tau - g)`` (foot_force.py, by Gaussian elimination with partial pivoting);
+    the contact threshold on ``f . n`` (contact.py); the stance; leg odometry
+    (leg_odometry.py, which also owns ``anchors``); the feet and the CoM in the world.
+    """
+    n_legs = normals.shape[0]  # N_LEGS: the offsets above are this file's constants
+    q_s, qd_s = packed[_O_Q : _O_Q + 12], packed[_O_QD : _O_QD + 12]
+    tau_s, R_s = packed[_O_TAU : _O_TAU + 12], packed[_O_R : _O_R + 9].reshape(3, 3)
+    omega_w, com_b = packed[_O_OMEGA : _O_OMEGA + 3], packed[_O_COM_B : _O_COM_B + 3]
+    com_w, com_vel_w = packed[_O_COM_W : _O_COM_W + 3], packed[_O_COM_V : _O_COM_V + 3]
+    p_base, v_base = packed[_O_P_BASE : _O_P_BASE + 3], packed[_O_V_BASE : _O_V_BASE + 3]
+    p_feet_b = packed[_O_FEET_B : _O_FEET_B + 3 * n_legs].reshape(n_legs, 3)
+    p_feet_w = packed[_O_FEET_W : _O_FEET_W + 3 * n_legs].reshape(n_legs, 3)
+    p_contacts_w = packed[_O_CONTACTS_W : _O_CONTACTS_W + 3 * n_legs].reshape(n_legs, 3)
+    J_legs_w = packed[_O_J_LEGS : _O_J_LEGS + 9 * n_legs].reshape(n_legs, 3, 3)
+    g_joints, f_feet = packed[_O_G : _O_G + 12], packed[_O_F : _O_F + 3 * n_legs].reshape(n_legs, 3)
+    J_v_b = packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3)
+    J_w_b = packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3)
+    v_feet_b = packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3)
+    mJ_com = np.empty((3, q.shape[0]))  # m times the CoM Jacobian (joint columns)
+    mass = _leg_chain(chain, inertias, q, p_feet_b, J_v_b, J_w_b, com_b, mJ_com)
+    for k in range(q.shape[0]):
+        q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
+    for r in range(3):
+        for c in range(3):
+            R_s[r, c] = R[r, c]
+        omega_w[r] = R[r, 0] * omega_b[0] + R[r, 1] * omega_b[1] + R[r, 2] * omega_b[2]
+    # Gravity in base axes is R^T g0 with g0 = (0, 0, -g0_z): g_joints = -m J_com^T R^T g0.
+    gx, gy, gz = -g0_z * R[2, 0], -g0_z * R[2, 1], -g0_z * R[2, 2]
+    for j in range(g_joints.shape[0]):
+        g_joints[j] = -(mJ_com[0, j] * gx + mJ_com[1, j] * gy + mJ_com[2, j] * gz)
+    Jc = np.empty((3, 3))
+    M = np.empty((3, 3))
+    rhs = np.empty(3)
+    n_stance = 0
+    for i in range(n_legs):
+        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+        # d = -r R^T n, the contact point below the foot centre, base axes.
+        dx = -radius * (nx * R[0, 0] + ny * R[1, 0] + nz * R[2, 0])
+        dy = -radius * (nx * R[0, 1] + ny * R[1, 1] + nz * R[2, 1])
+        dz = -radius * (nx * R[0, 2] + ny * R[1, 2] + nz * R[2, 2])
+        for c in range(3):
+            wx, wy, wz = J_w_b[i, 0, c], J_w_b[i, 1, c], J_w_b[i, 2, c]
+            Jc[0, c] = J_v_b[i, 0, c] - (dy * wz - dz * wy)
+            Jc[1, c] = J_v_b[i, 1, c] - (dz * wx - dx * wz)
+            Jc[2, c] = J_v_b[i, 2, c] - (dx * wy - dy * wx)
+        for r in range(3):
+            v_feet_b[i, r] = (
+                Jc[r, 0] * qd[3 * i] + Jc[r, 1] * qd[3 * i + 1] + Jc[r, 2] * qd[3 * i + 2]
+            )
+            for c in range(3):
+                J_legs_w[i, r, c] = R[r, 0] * Jc[0, c] + R[r, 1] * Jc[1, c] + R[r, 2] * Jc[2, c]
+        # J^T f = -(tau - g): M = J^T, Gaussian elimination with partial pivoting.
+        for r in range(3):
+            rhs[r] = -(tau[3 * i + r] - g_joints[3 * i + r])
+            for c in range(3):
+                M[r, c] = J_legs_w[i, c, r]
+        for col in range(3):
+            piv = col
+            for r in range(col + 1, 3):
+                if abs(M[r, col]) > abs(M[piv, col]):
+                    piv = r
+            if piv != col:
+                for c in range(3):
+                    M[col, c], M[piv, c] = M[piv, c], M[col, c]
+                rhs[col], rhs[piv] = rhs[piv], rhs[col]
+            for r in range(col + 1, 3):
+                factor = M[r, col] / M[col, col]
+                for c in range(col, 3):
+                    M[r, c] -= factor * M[col, c]
+                rhs[r] -= factor * rhs[col]
+        f2 = rhs[2] / M[2, 2]
+        f1 = (rhs[1] - M[1, 2] * f2) / M[1, 1]
+        f0 = (rhs[0] - M[0, 1] * f1 - M[0, 2] * f2) / M[0, 0]
+        f_feet[i, 0], f_feet[i, 1], f_feet[i, 2] = f0, f1, f2
+        normal_force[i] = f0 * nx + f1 * ny + f2 * nz
+        contact_det[i] = normal_force[i] > threshold
+        contact[i] = contact_det[i]
+        stance[i] = planned[i] and contact[i]
+        n_stance += stance[i]
+    if n_stance == 0:
+        for i in range(n_legs):
+            stance[i] = planned[i]
+            n_stance += stance[i]
+    # Leg odometry (leg_odometry.py): p_base = mean(a_i - R p_i), v_base = -mean(R pdot_i +
+    # omega x R p_i) over the stance feet; anchors of the other feet follow them.
+    pw = np.empty((n_legs, 3))
+    for i in range(n_legs):
+        for r in range(3):
+            pw[i, r] = (
+                R[r, 0] * p_feet_b[i, 0] + R[r, 1] * p_feet_b[i, 1] + R[r, 2] * p_feet_b[i, 2]
+            )
+    if n_stance:
+        wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
+        for r in range(3):
+            p_base_odo[r] = 0.0
+            v_base_odo[r] = 0.0
+        for i in range(n_legs):
+            w = stance[i] / n_stance
+            vx = R[0, 0] * v_feet_b[i, 0] + R[0, 1] * v_feet_b[i, 1] + R[0, 2] * v_feet_b[i, 2]
+            vy = R[1, 0] * v_feet_b[i, 0] + R[1, 1] * v_feet_b[i, 1] + R[1, 2] * v_feet_b[i, 2]
+            vz = R[2, 0] * v_feet_b[i, 0] + R[2, 1] * v_feet_b[i, 1] + R[2, 2] * v_feet_b[i, 2]
+            vx += wy * pw[i, 2] - wz * pw[i, 1]
+            vy += wz * pw[i, 0] - wx * pw[i, 2]
+            vz += wx * pw[i, 1] - wy * pw[i, 0]
+            for r in range(3):
+                p_base_odo[r] += w * (anchors[i, r] - pw[i, r])
+            v_base_odo[0] += -w * vx
+            v_base_odo[1] += -w * vy
+            v_base_odo[2] += -w * vz
+    for i in range(n_legs):
+        if not stance[i]:
+            for r in range(3):
+                anchors[i, r] = p_base_odo[r] + pw[i, r]
+    for r in range(3):
+        p_base[r], v_base[r] = p_base_odo[r], v_base_odo[r]
+    for i in range(n_legs):
+        for r in range(3):
+            p_feet_w[i, r] = pw[i, r] + p_base[r]
+            p_contacts_w[i, r] = -radius * normals[i, r] + p_feet_w[i, r]
+    # CoM: p_base + R c, velocity v_base + omega x (R c) + R (J_com qd).
+    cr = np.empty(3)
+    for r in range(3):
+        cr[r] = R[r, 0] * com_b[0] + R[r, 1] * com_b[1] + R[r, 2] * com_b[2]
+        com_w[r] = p_base[r] + cr[r]
+    jq = np.zeros(3)
+    for r in range(3):
+        for j in range(qd.shape[0]):
+            jq[r] += mJ_com[r, j] * qd[j]
+        jq[r] /= mass
+    wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
+    rx = R[0, 0] * jq[0] + R[0, 1] * jq[1] + R[0, 2] * jq[2]
+    ry = R[1, 0] * jq[0] + R[1, 1] * jq[1] + R[1, 2] * jq[2]
+    rz = R[2, 0] * jq[0] + R[2, 1] * jq[1] + R[2, 2] * jq[2]
+    com_vel_w[0] = v_base[0] + (wy * cr[2] - wz * cr[1]) + rx
+    com_vel_w[1] = v_base[1] + (wz * cr[0] - wx * cr[2]) + ry
+    com_vel_w[2] = v_base[2] + (wx * cr[1] - wy * cr[0]) + rz
+
+
 class StateEstimator:
     """IMU orientation + leg odometry + foot forces from torques + contact detection.
 
@@ -92,42 +360,29 @@ class StateEstimator:
         contact_threshold_n: float,
     ) -> None:
         self.model = model
-        self.state = EstimatedState()
-        self._q = np.zeros(NQ)
-        self._q[6] = 1.0  # identity quaternion (x, y, z, w)
-        self._J_base = np.zeros((N_LEGS, 3, 3))
-        self._Jw_base = np.zeros((N_LEGS, 3, 3))
-        self._Jc_base = np.zeros((N_LEGS, 3, 3))
-        self._d_base = np.zeros((N_LEGS, 3))
-        self._dxJw = np.zeros((N_LEGS, 3, 3))
-        self._skew = np.zeros((N_LEGS, 3, 3))
-        self._v_feet_b = np.zeros((N_LEGS, 3))
-        self._Jcom = np.zeros((3, 12))
-        self._g0 = np.array([0.0, 0.0, -9.81])
-        self._gravity = model.model.gravity.copy()
-        self._kinematics(np.asarray(q_joints0_rad, dtype=float))
+        self._packed = np.zeros(_N_PACKED)
+        views = {
+            name: self._packed[_OFFSET[name] : _OFFSET[name] + _SIZE[name]].reshape(shape)
+            for name, shape in _PACKED
+        }
+        self._J_base, self._Jw_base = views.pop("J_v_base"), views.pop("J_w_base")
+        self._v_feet_b = views.pop("v_feet_base")
+        self._flags = np.zeros(2 * N_LEGS, dtype=bool)
+        self.state = EstimatedState(
+            **views, contact=self._flags[:N_LEGS], stance=self._flags[N_LEGS:]
+        )
+        self.state.R_base_to_world[:] = np.eye(3)
+        self._g0_z = -float(model.model.gravity.linear[2])  # 9.81: gravity is (0, 0, -g0_z)
+        mJ_com = np.empty((3, 12))
+        _leg_chain(
+            model.leg_chain, model.body_inertias, np.asarray(q_joints0_rad, dtype=float),
+            self.state.p_feet_in_base, self._J_base, self._Jw_base, self.state.com_in_base, mJ_com,
+        )  # fmt: skip
+        self.state.g_joints_nm[:] = self._g0_z * mJ_com[2]  # upright: g0 = (0, 0, -g0_z)
         self.odometry = LegOdometry(p_base0_in_world, R0_base_to_world, self.state.p_feet_in_base)
         self.contacts = ContactDetector(contact_threshold_n)
         self.state.R_base_to_world[:] = R0_base_to_world
         self.state.p_base_in_world[:] = p_base0_in_world
-
-    def _kinematics(self, q_joints: np.ndarray) -> None:
-        """Feet, leg Jacobians, CoM and gravity torques in the base frame (base at identity)."""
-        m, d, s = self.model.model, self.model.data, self.state
-        self._q[7:] = q_joints
-        pin.computeJointJacobians(m, d, self._q)
-        pin.updateFramePlacements(m, d)
-        pin.centerOfMass(m, d, self._q, False)
-        s.com_in_base[:] = d.com[0]
-        for i, fid in enumerate(self.model.foot_frame_ids):
-            s.p_feet_in_base[i] = d.oMf[fid].translation
-            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            self._J_base[i] = J[:3, 6 + 3 * i : 9 + 3 * i]
-            self._Jw_base[i] = J[3:, 6 + 3 * i : 9 + 3 * i]
-        self._Jcom[:] = pin.jacobianCenterOfMass(m, d, self._q, False)[:, 6:]
-        # Gravity torques do not depend on the base position, only on its orientation,
-        # which is handled by rotating gravity: g_joints(q, R) = g computed with gravity R^T g0.
-        s.g_joints_nm[:] = pin.computeGeneralizedGravity(m, d, self._q)[6:]
 
     def update(
         self,
@@ -142,6 +397,11 @@ class StateEstimator:
     ) -> EstimatedState:
         """Estimate the state from one observation.
 
+        The ground pushes at the contact point ``d = -r n`` below the foot centre, not at the
+        centre: ``J_contact = J_v - [d]x J_w`` (the shank's angular Jacobian ``J_w``). With the
+        centre's Jacobian a tangential force of 150 N would be mapped with a 3 Nm error per foot.
+        Gravity torques depend on the trunk's orientation only: ``g_joints = -m J_com^T R^T g0``.
+
         Args:
             time_s: observation time, s.
             q_joints_rad: measured joint angles (12,), rad.
@@ -155,51 +415,15 @@ class StateEstimator:
         Returns:
             The (in-place updated) :class:`EstimatedState`.
         """
-        s = self.state
+        s, odo, det = self.state, self.odometry, self.contacts
         s.time_s = time_s
-        s.q_joints_rad[:] = q_joints_rad
-        s.qd_joints_rad_s[:] = qd_joints_rad_s
-        s.tau_joints_nm[:] = tau_joints_nm
-        s.R_base_to_world[:] = R_base_to_world
-        R = s.R_base_to_world
-        np.matmul(R, omega_base_in_base, out=s.omega_base_in_world)
-        # Gravity in the base frame tilts with the trunk: set it before the dynamics pass.
-        self._gravity.linear = R.T @ self._g0
-        self.model.model.gravity = self._gravity
-        self._kinematics(s.q_joints_rad)
-        # The ground pushes at the contact point d = -r n below the foot centre, not at the
-        # centre: J_contact = J_v - [d]x J_w (the shank's angular Jacobian J_w). With the centre's
-        # Jacobian a tangential force of 150 N would be mapped with a 3 Nm error per foot.
-        np.matmul(normals_in_world, R, out=self._d_base)  # R^T n, per row
-        self._d_base *= -FOOT_RADIUS_M
-        d, K = self._d_base, self._skew  # K = [d]x per foot (zero diagonal kept from init)
-        K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -d[:, 2], d[:, 1], -d[:, 0]
-        K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = d[:, 2], -d[:, 1], d[:, 0]
-        np.matmul(K, self._Jw_base, out=self._dxJw)
-        np.subtract(self._J_base, self._dxJw, out=self._Jc_base)
-        np.matmul(R, self._Jc_base, out=s.J_legs_in_world)
-        qd_legs = s.qd_joints_rad_s.reshape(N_LEGS, 3)
-        np.einsum("lij,lj->li", self._Jc_base, qd_legs, out=self._v_feet_b)
-        f = estimate_foot_forces(
-            s.J_legs_in_world, s.tau_joints_nm.reshape(N_LEGS, 3), s.g_joints_nm.reshape(N_LEGS, 3)
-        )
-        s.f_feet_in_world[:] = f
-        s.contact[:] = self.contacts.update(f, normals_in_world)
-        np.logical_and(planned_stance, s.contact, out=s.stance)
-        if not s.stance.any():
-            s.stance[:] = planned_stance
-        self.odometry.update(R, s.omega_base_in_world, s.p_feet_in_base, self._v_feet_b, s.stance)
-        s.p_base_in_world[:] = self.odometry.p_base_in_world
-        s.v_base_in_world[:] = self.odometry.v_base_in_world
-        np.matmul(s.p_feet_in_base, R.T, out=s.p_feet_in_world)
-        s.p_feet_in_world += s.p_base_in_world
-        np.multiply(normals_in_world, -FOOT_RADIUS_M, out=s.p_contacts_in_world)
-        s.p_contacts_in_world += s.p_feet_in_world
-        com_rel = R @ s.com_in_base
-        s.com_in_world[:] = s.p_base_in_world + com_rel
-        s.com_vel_in_world[:] = (
-            s.v_base_in_world
-            + cross(s.omega_base_in_world, com_rel)
-            + R @ (self._Jcom @ s.qd_joints_rad_s)
-        )
+        m = self.model
+        _estimate_kernel(
+            np.asarray(q_joints_rad, dtype=float), np.asarray(qd_joints_rad_s, dtype=float),
+            np.asarray(tau_joints_nm, dtype=float), np.asarray(R_base_to_world, dtype=float),
+            np.asarray(omega_base_in_base, dtype=float), np.asarray(planned_stance, dtype=bool),
+            np.asarray(normals_in_world, dtype=float), FOOT_RADIUS_M, det.threshold_n, self._g0_z,
+            m.leg_chain, m.body_inertias, odo.anchors_in_world, odo.p_base_in_world,
+            odo.v_base_in_world, det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
+        )  # fmt: skip
         return s
