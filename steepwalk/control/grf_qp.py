@@ -258,6 +258,19 @@ class _Workspace:
         self.problem = QpProblem(self.H, self.g, self.C, self.lower, self.upper, 0, 0, 0)
         self.last_solution: QpSolution | None = None
 
+    def forget_keys(self) -> None:
+        """Make the next :meth:`build` rewrite everything (after another writer changed it)."""
+        self.key_p = self.key_W = self.key_J = None
+        self.key_tau = self.key_bounds = None
+        self.key_rows = ()
+
+    def use_weights(self, s_diag: np.ndarray | None, S: np.ndarray | None, alpha: float) -> None:
+        """Set the weights' rows of ``B`` if they differ from the last ones."""
+        key_w = (s_diag.tobytes() if s_diag is not None else S.tobytes(), s_diag is None, alpha)
+        if key_w != self.key_weights:
+            self._set_weights(s_diag, S, alpha)
+            self.key_weights = key_w
+
     def _set_weights(self, s_diag: np.ndarray | None, S: np.ndarray | None, alpha: float) -> None:
         """Set ``-S``, ``R`` and the ``sqrt(alpha) I`` rows of ``B`` for new weights (rare)."""
         n = self.n
@@ -292,10 +305,7 @@ class _Workspace:
 
         Only what changed is rewritten, and the problem's revision counters say what was.
         """
-        key_w = (s_diag.tobytes() if s_diag is not None else S.tobytes(), s_diag is None, alpha)
-        if key_w != self.key_weights:
-            self._set_weights(s_diag, S, alpha)
-            self.key_weights = key_w
+        self.use_weights(s_diag, S, alpha)
         key_p = p.tobytes()
         key_W = W.tobytes() if W is not None else None
         if key_p != self.key_p or key_W != self.key_W:
@@ -385,9 +395,8 @@ class _Workspace:
             self.tau_up[...] = tau_max
             np.negative(self.tau_up, out=self.tau_lo)
         # Everything may have changed: forget the fast build's keys, upload everything.
-        self.key_weights = self.key_p = self.key_W = self.key_J = None
-        self.key_tau = self.key_bounds = None
-        self.key_rows = ()
+        self.key_weights = None
+        self.forget_keys()
         self.problem.C_revision += 1
         self.problem.H_revision += 1
         self.problem.bounds_revision += 1
@@ -681,6 +690,35 @@ class GrfQp:
             sol = self.solver.solve(ws.problem, ws.last_solution if warm else None)
         except Exception as exc:  # noqa: BLE001 - the control loop must never see an exception
             message = f"{type(exc).__name__}: {exc}"
+        return self._finish(ws, sol, message, normals, b, s_diag, S, key, t0)
+
+    def solve_built(self, ws: _Workspace, normals: np.ndarray, b: np.ndarray, key: Hashable,
+                    t0: int) -> GrfResult:  # fmt: skip
+        """Solve a problem whose H, g, C and bounds the caller wrote into ``ws`` itself.
+
+        For a caller that builds this cycle's QP in its own compiled kernel (the whole-body
+        controller's fast path): it must have bumped the problem's revision counters for what it
+        rewrote and reset the workspace's keys (:meth:`_Workspace.forget_keys`). Failure handling
+        and the status are those of :meth:`solve`.
+
+        Args:
+            ws: the workspace, from :meth:`workspace`.
+            normals: (c, 3) the unit normals the pyramid rows were built from (for a fallback).
+            b: (6,) desired wrench, as in :meth:`solve`.
+            key: stance key of the fallback's last good solution.
+            t0: ``time.perf_counter_ns()`` at the start of the caller's build.
+        """
+        self.n_solves += 1
+        sol: QpSolution | None = None
+        message = ""
+        try:
+            sol = self.solver.solve(ws.problem, ws.last_solution if self.warm_start else None)
+        except Exception as exc:  # noqa: BLE001 - the control loop must never see an exception
+            message = f"{type(exc).__name__}: {exc}"
+        return self._finish(ws, sol, message, normals, b, self._s_diag, self._S, key, t0)
+
+    def _finish(self, ws, sol, message, normals, b, s_diag, S, key, t0) -> GrfResult:
+        """Status, fallback, residual and counters of a solve (see the module docstring)."""
         if sol is not None and sol.found:
             ws.last_solution = sol
             x = sol.x

@@ -16,14 +16,22 @@ torque loop under a slower whole-body controller would.
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 from numba import njit
 
-from steepwalk.control.centroidal_pd import CentroidalPD
+from steepwalk.control.centroidal_pd import CentroidalPD, _wrench_kernel
 from steepwalk.control.controller import Controller
-from steepwalk.control.grf_qp import GrfQp, GrfStatus
-from steepwalk.control.regularisers import joint_torque_weight, tangential_weight
-from steepwalk.control.torque_map import feedforward_torques, joint_pd
+from steepwalk.control.grf_qp import GrfQp, GrfStatus, _build_kernel
+from steepwalk.control.regularisers import (
+    TORQUE_WEIGHT_EPS,
+    _torque_weight_kernel,
+    joint_torque_weight,
+    tangential_weight,
+)
+from steepwalk.control.torque_map import _feedforward_kernel, _joint_pd_kernel, feedforward_torques
 from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.legs import N_LEGS
 from steepwalk.smallmath import congruence
@@ -47,6 +55,116 @@ def _joint_gains_kernel(stance, f_max, ramp, kp_stance, kd_stance, kp_swing, kd_
                 kp[k], kd[k] = kp_stance * scale, kd_stance * scale
             else:
                 kp[k], kd[k] = kp_swing, kd_swing
+
+
+@njit(cache=True)
+def _differs(a: float, b: float) -> bool:
+    """True unless ``a`` and ``b`` are the same float to the bit (NaN always differs)."""
+    return not (a == b and math.copysign(1.0, a) == math.copysign(1.0, b))
+
+
+_H_CHANGED, _BOUNDS_CHANGED, _NORMALS_CHANGED, _BAD_W_TAU = 1, 2, 4, 8
+
+
+@njit(cache=True)
+def _pre_qp_kernel(
+    com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, mass, kp_com,
+    kd_com, kp_base, kd_base, wrench, com_error, orientation_error, idx, p_contacts, normals_all,
+    J_all, f_max_all, f_min, w_tau, eps, p, normals, J, W, W_new, NS, Rw, B, alpha, H, g, upper_fn,
+    lower_fn, force,
+):  # fmt: skip
+    """Everything before the QP in one call: the wrench, the stance's data, W, H, g and bounds.
+
+    The wrench ``b`` of eqs. (5)-(6) (:func:`~steepwalk.control.centroidal_pd._wrench_kernel`);
+    the stance feet's ``p = p_contact - com``, normals, Jacobians and ``f_max`` gathered by
+    ``idx``; the torque regulariser ``W`` of section 5.3 (``_torque_weight_kernel``); ``H`` and
+    ``g`` (``_build_kernel``) when ``p`` or ``W`` changed to the bit (or ``force``), otherwise
+    neither (the caller then sets ``g``); the normal bounds ``upper = f_max``,
+    ``lower = min(f_min, f_max)`` rewritten only when they changed.
+
+    Returns:
+        Flags: ``_H_CHANGED``, ``_BOUNDS_CHANGED``, ``_NORMALS_CHANGED`` (the pyramid rows must be
+        rebuilt), ``_BAD_W_TAU`` (a W_tau entry <= 0, nothing past W written).
+    """
+    _wrench_kernel(
+        com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, mass,
+        kp_com, kd_com, kp_base, kd_base, wrench, com_error, orientation_error,
+    )  # fmt: skip
+    flags = 0
+    new_p = force
+    new_n = force
+    for i in range(idx.shape[0]):
+        leg = idx[i]
+        for k in range(3):
+            v = p_contacts[leg, k] - com[k]
+            new_p = new_p or _differs(v, p[i, k])
+            p[i, k] = v
+            v = normals_all[leg, k]
+            new_n = new_n or _differs(v, normals[i, k])
+            normals[i, k] = v
+            for j in range(3):
+                J[i, k, j] = J_all[leg, k, j]
+    W_new[...] = 0.0
+    if not _torque_weight_kernel(J, w_tau, eps, W_new):
+        return _BAD_W_TAU
+    new_W = False
+    for r in range(W.shape[0]):
+        for c in range(W.shape[1]):
+            v = W_new[r, c]
+            new_W = new_W or _differs(v, W[r, c])
+            W[r, c] = v
+    if new_p or new_W:
+        _build_kernel(p, NS, Rw, B, W, alpha, H, True, wrench, g)
+        flags |= _H_CHANGED
+    if new_n:
+        flags |= _NORMALS_CHANGED
+    new_b = force
+    for i in range(idx.shape[0]):
+        up = f_max_all[idx[i]]
+        lo = up if (up < f_min or up != up) else f_min  # np.minimum(f_min, up)
+        new_b = new_b or _differs(up, upper_fn[i]) or _differs(lo, lower_fn[i])
+    if new_b:
+        for i in range(idx.shape[0]):
+            up = f_max_all[idx[i]]
+            upper_fn[i] = up
+            lower_fn[i] = up if (up < f_min or up != up) else f_min
+        flags |= _BOUNDS_CHANGED
+    return flags
+
+
+@njit(cache=True)
+def _post_qp_kernel(idx, forces, J_all, g_joints, f_des, tau_ff) -> None:
+    """Scatter the stance feet's forces into ``f_des`` (zero elsewhere), then eq. (11)."""
+    f_des[...] = 0.0
+    for i in range(idx.shape[0]):
+        for k in range(3):
+            f_des[idx[i], k] = forces[i, k]
+    _feedforward_kernel(J_all, f_des, g_joints, tau_ff)
+
+
+@njit(cache=True)
+def _joint_torque_kernel(
+    stance, f_max, ramp, kp_stance, kd_stance, kp_swing, kd_swing, kp, kd, q, qd, q_des, qd_des,
+    tau_pd,
+):  # fmt: skip
+    """Eq. (12) with the load-scaled stance gains of :func:`_joint_gains_kernel`."""
+    _joint_gains_kernel(stance, f_max, ramp, kp_stance, kd_stance, kp_swing, kd_swing, kp, kd)
+    _joint_pd_kernel(q, qd, q_des, qd_des, kp, kd, tau_pd)
+
+
+class _FastBuffers:
+    """The fast path's per-contact-count buffers, around the QP's own workspace."""
+
+    def __init__(self, qp: GrfQp, c: int) -> None:
+        self.ws = ws = qp.workspace(c, False)
+        ws.use_weights(qp._s_diag, qp._S, qp.alpha)
+        n = 3 * c
+        self.p = np.zeros((c, 3))
+        self.normals = np.zeros((c, 3))
+        self.J = np.zeros((c, 3, 3))
+        self.W = np.zeros((n, n))
+        self.W_new = np.zeros((n, n))
+        self.fresh = True  # the first solve rewrites everything
 
 
 class WholeBodyController(Controller):
@@ -99,6 +217,15 @@ class WholeBodyController(Controller):
         self._kd = np.empty(3 * N_LEGS)
         self._I_world = np.empty((3, 3))
         self.last_result = None
+        # The common case (torque regulariser, no transition penalty, no torque rows) has a
+        # compiled fast path; anything else goes through the validated general one.
+        self.fast_path = (
+            cfg.regulariser == "torque"
+            and not cfg.transition_tangential_weight > 0
+            and self.tau_max is None
+        )
+        self._w_tau_rows = self._w_tau.reshape(-1, 3)
+        self._fast: dict[int, _FastBuffers] = {}
 
     def _stance_index(self, stance: np.ndarray) -> tuple[np.ndarray, int, bool]:
         """Indices of the stance feet, a small key for the QP's fallback memory, all-four flag."""
@@ -134,7 +261,65 @@ class WholeBodyController(Controller):
                 W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] += k * (np.eye(3) - np.outer(n, n))
         return W
 
+    def _solve_forces_fast(self, est, ref) -> None:
+        """:meth:`_solve_forces_general` for the common case, in two compiled calls."""
+        t0 = time.perf_counter_ns()
+        idx, key, _ = self._stance_index(ref.stance)
+        c = idx.size
+        if c:
+            buf = self._fast.get(c) or self._fast.setdefault(c, _FastBuffers(self.qp, c))
+            ws, pd, cfg = buf.ws, self.pd, self.cfg
+            normals_all = self._vertical if self.vertical_normals else ref.normals_in_world
+            flags = _pre_qp_kernel(
+                est.com_in_world, est.com_vel_in_world, est.R_base_to_world,
+                est.omega_base_in_world, ref.com_in_world, ref.com_vel_in_world,
+                ref.com_acc_in_world, ref.R_base_to_world_des, ref.omega_des_in_world, pd.mass_kg,
+                pd.kp_com, pd.kd_com, pd.kp_base, pd.kd_base, pd.wrench, pd.com_error_m,
+                pd.orientation_error_rad, idx, est.p_contacts_in_world, normals_all,
+                est.J_legs_in_world, ref.f_max_n, cfg.f_min_n, self._w_tau_rows,
+                TORQUE_WEIGHT_EPS, buf.p, buf.normals, buf.J, buf.W, buf.W_new, ws.NS, ws.Rw,
+                ws.B, self.qp.alpha, ws.H, ws.g, ws.upper_fn, ws.lower_fn, buf.fresh,
+            )  # fmt: skip
+            if flags & _BAD_W_TAU:
+                raise ValueError(f"w_tau must be > 0 for every joint, got {cfg.w_tau}")
+            buf.fresh = False
+            problem = ws.problem
+            if flags & _H_CHANGED:
+                problem.H_revision += 1
+            else:
+                np.dot(pd.wrench, ws.NSA, out=ws.g)  # g = -A^T S b, as GrfQp's build does
+            if flags & _BOUNDS_CHANGED:
+                problem.bounds_revision += 1
+            if flags & _NORMALS_CHANGED:
+                ws._build_rows(buf.normals, cfg.mu)
+                problem.C_revision += 1
+            ws.forget_keys()  # GrfQp.solve must not trust its keys after this build
+            res = self.qp.solve_built(ws, buf.normals, pd.wrench, key, t0)
+            self.last_result = res
+            self.last_qp_status_code = _STATUS_CODE.get(res.status, 2)
+            self.qp_solve_us.append(res.total_time_s * 1e6)
+            forces = res.forces
+        else:
+            pd = self.pd
+            pd.update(
+                est.com_in_world, est.com_vel_in_world, est.R_base_to_world,
+                est.omega_base_in_world, ref.com_in_world, ref.com_vel_in_world,
+                ref.com_acc_in_world, ref.R_base_to_world_des, ref.omega_des_in_world,
+                self._I_world,
+            )  # fmt: skip
+            forces = self.f_des_in_world  # unused: no stance foot
+        _post_qp_kernel(
+            idx, forces, est.J_legs_in_world, est.g_joints_nm if self.leg_gravity else None,
+            self.f_des_in_world, self.tau_ff_nm,
+        )  # fmt: skip
+
     def _solve_forces(self, est, ref) -> None:
+        if self.fast_path:
+            self._solve_forces_fast(est, ref)
+        else:
+            self._solve_forces_general(est, ref)
+
+    def _solve_forces_general(self, est, ref) -> None:
         R = est.R_base_to_world
         I_world = congruence(R, self.I_com_in_base, self._I_world)
         wrench = self.pd.update(
@@ -196,19 +381,12 @@ class WholeBodyController(Controller):
         # can take little tangential force before it slides, and the PD's response to the
         # trunk's tracking error is mostly tangential at the foot.
         cfg = self.cfg
-        _joint_gains_kernel(
+        _joint_torque_kernel(
             ref.stance, ref.f_max_n, cfg.pd_load_ramp_n, cfg.kp_stance_nm_rad,
             cfg.kd_stance_nms_rad, cfg.kp_swing_nm_rad, cfg.kd_swing_nms_rad, self._kp, self._kd,
+            est.q_joints_rad, est.qd_joints_rad_s, ref.q_joints_des, ref.qd_joints_des,
+            self.tau_pd_nm,
         )  # fmt: skip
-        joint_pd(
-            est.q_joints_rad,
-            est.qd_joints_rad_s,
-            ref.q_joints_des,
-            ref.qd_joints_des,
-            self._kp,
-            self._kd,
-            out=self.tau_pd_nm,
-        )
 
     def qp_counts(self) -> dict:
         """Solves, best efforts and fallbacks of the QP so far."""
