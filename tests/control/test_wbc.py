@@ -157,3 +157,131 @@ def test_compiled_joint_gains_match_the_numpy_formula():
             scale3 = np.repeat(np.minimum(1.0, f_max / ramp) if ramp > 0 else np.ones(4), 3)
             np.testing.assert_array_equal(kp, np.where(stance3, 300.0 * scale3, 250.0))
             np.testing.assert_array_equal(kd, np.where(stance3, 6.0 * scale3, 5.0))
+
+
+def _random_stance_data(rng, c_legs):
+    """Random contacts, normals, Jacobians, bounds and CoM state for the kernels' tests."""
+    n = rng.normal(size=(4, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    return SimpleNamespace(
+        com=rng.normal(size=3),
+        p=rng.normal(size=(4, 3)),
+        normals=n,
+        J=rng.normal(size=(4, 3, 3)) * 0.4,
+        f_max=rng.uniform(0.0, 900.0, 4),
+        idx=np.sort(rng.choice(4, c_legs, replace=False)),
+    )
+
+
+def test_pre_qp_kernel_matches_the_numpy_formulas():
+    """Gathered p, normals, J; W = blockdiag(J W_tau J^T) + eps I; H, g of eq. (8); bounds."""
+    from steepwalk.control.grf_qp import DEFAULT_S, GrfQp
+    from steepwalk.control.wbc import (
+        _BOUNDS_CHANGED,
+        _H_CHANGED,
+        _NORMALS_CHANGED,
+        _FastBuffers,
+        _pre_qp_kernel,
+    )
+
+    rng = np.random.default_rng(7)
+    w_tau = np.array([[5e-3, 50e-3, 2e-3]])
+    eps, alpha, f_min = 1e-9, 0.01, 10.0
+    for c in (1, 2, 3, 4):
+        qp = GrfQp(alpha=alpha)
+        buf = _FastBuffers(qp, c)
+        ws = buf.ws
+        for _ in range(10):
+            d = _random_stance_data(rng, c)
+            v = [rng.normal(size=3) for _ in range(6)]
+            R, R_des = np.eye(3), np.eye(3)
+            gains = [rng.uniform(1, 100, 3) for _ in range(4)]
+            wrench, e_com, e_rot = np.empty(6), np.empty(3), np.empty(3)
+
+            def run(force, d=d, v=v, R=R, R_des=R_des, gains=gains, wrench=wrench, e_com=e_com,
+                    e_rot=e_rot, buf=buf, ws=ws):  # fmt: skip
+                return _pre_qp_kernel(
+                    d.com, v[0], R, v[1], v[2], v[3], v[4], R_des, v[5], 80.0, *gains, wrench,
+                    e_com, e_rot, d.idx, d.p, d.normals, d.J, d.f_max, f_min, w_tau, eps, buf.p,
+                    buf.normals, buf.J, buf.W, buf.W_new, ws.NS, ws.Rw, ws.B, alpha, ws.H, ws.g,
+                    ws.upper_fn, ws.lower_fn, force,
+                )  # fmt: skip
+
+            flags = run(True)
+            assert flags == _H_CHANGED | _BOUNDS_CHANGED | _NORMALS_CHANGED
+            p = d.p[d.idx] - d.com
+            np.testing.assert_array_equal(buf.p, p)
+            np.testing.assert_array_equal(buf.normals, d.normals[d.idx])
+            np.testing.assert_array_equal(buf.J, d.J[d.idx])
+            W = np.zeros((3 * c, 3 * c))
+            for i, Ji in enumerate(d.J[d.idx]):
+                W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = Ji @ np.diag(w_tau[0]) @ Ji.T
+            W += eps * np.eye(3 * c)
+            np.testing.assert_allclose(buf.W, W, rtol=1e-12, atol=1e-15)
+            skews = [[[0, -pi[2], pi[1]], [pi[2], 0, -pi[0]], [-pi[1], pi[0], 0]] for pi in p]
+            A = np.vstack([np.tile(np.eye(3), c), np.hstack(skews)])  # eq. (7)
+            S = np.diag(DEFAULT_S)
+            np.testing.assert_allclose(ws.H, A.T @ S @ A + alpha * W, rtol=1e-10, atol=1e-10)
+            np.testing.assert_allclose(ws.g, -A.T @ S @ wrench, rtol=1e-10, atol=1e-9)
+            np.testing.assert_array_equal(ws.upper_fn, d.f_max[d.idx])
+            np.testing.assert_array_equal(ws.lower_fn, np.minimum(f_min, d.f_max[d.idx]))
+            assert run(False) == 0  # nothing changed to the bit: nothing to upload
+            d.f_max[d.idx[0]] += 1.0
+            assert run(False) == _BOUNDS_CHANGED
+
+
+def test_post_qp_kernel_matches_the_numpy_formula():
+    """f_des is the stance forces scattered (zero elsewhere); tau_ff = -J^T f + g (eq. 11)."""
+    from steepwalk.control.wbc import _post_qp_kernel
+
+    rng = np.random.default_rng(8)
+    for c in (0, 1, 2, 3, 4):
+        for g in (None, rng.normal(size=12)):
+            d = _random_stance_data(rng, c)
+            forces = rng.normal(size=(c, 3)) * 100.0
+            f_des, tau = rng.normal(size=(4, 3)), np.empty(12)
+            _post_qp_kernel(d.idx, forces, d.J, g, f_des, tau)
+            f_ref = np.zeros((4, 3))
+            f_ref[d.idx] = forces
+            np.testing.assert_array_equal(f_des, f_ref)
+            tau_ref = -np.einsum("lji,lj->li", d.J, f_ref).reshape(-1)
+            np.testing.assert_allclose(tau, tau_ref + (0.0 if g is None else g), atol=1e-12)
+
+
+def test_joint_torque_kernel_matches_the_numpy_formula():
+    """Eq. (12): tau = Kp (q_d - q) + Kd (qd_d - qd) with the load-scaled stance gains."""
+    from steepwalk.control.wbc import _joint_torque_kernel
+
+    rng = np.random.default_rng(9)
+    kp, kd, tau = np.empty(12), np.empty(12), np.empty(12)
+    for _ in range(50):
+        stance = rng.random(4) < 0.6
+        f_max = rng.uniform(0.0, 1000.0, 4)
+        q, qd, q_des, qd_des = (rng.normal(size=12) for _ in range(4))
+        _joint_torque_kernel(stance, f_max, 500.0, 300.0, 6.0, 250.0, 5.0, kp, kd, q, qd, q_des,
+                             qd_des, tau)  # fmt: skip
+        stance3 = np.repeat(stance, 3)
+        scale3 = np.repeat(np.minimum(1.0, f_max / 500.0), 3)
+        kp_ref = np.where(stance3, 300.0 * scale3, 250.0)
+        kd_ref = np.where(stance3, 6.0 * scale3, 5.0)
+        np.testing.assert_allclose(tau, kp_ref * (q_des - q) + kd_ref * (qd_des - qd), atol=1e-12)
+
+
+def test_fast_path_equals_the_general_path_to_the_bit():
+    """The compiled fast path gives the general path's forces and torques exactly."""
+    outs = []
+    for fast in (True, False):
+        wbc, est, ref, _ = _setup()
+        assert wbc.fast_path
+        wbc.fast_path = fast
+        rng = np.random.default_rng(3)
+        taus = []
+        for k in range(6):
+            ref.stance = np.array([True, True, True, k % 3 != 2])
+            ref.f_max_n = np.full(4, 8500.0) - 100.0 * k
+            ref.com_in_world = est.com_in_world + 0.01 * rng.normal(size=3)
+            taus.append((wbc.update(est, ref).copy(), wbc.f_des_in_world.copy()))
+        outs.append(taus)
+    for (tau_a, f_a), (tau_b, f_b) in zip(*outs, strict=True):
+        np.testing.assert_array_equal(tau_a, tau_b)
+        np.testing.assert_array_equal(f_a, f_b)
