@@ -11,33 +11,60 @@ generalised gravity vector. Hence
 the paper's ``f ~ -J^{-T} tau_leg`` (section 2.4, eq. 11 inverted) with the leg's own weight
 removed, which matters here: a HyQ leg of the URDF weighs 6.4 kg, and holding it in the air
 would otherwise read as tens of newtons of "contact force".
+
+The formula is compiled (numba) and called by the state estimator's kernel; see
+:mod:`steepwalk.estimation.state_estimator` for the cache caveat of compiled callees.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 
+@njit(cache=True, error_model="numpy")
 def estimate_foot_forces(
     J_legs_in_world: np.ndarray,
-    tau_legs_nm: np.ndarray,
-    g_legs_nm: np.ndarray | None = None,
-) -> np.ndarray:
-    """Ground reaction force on each foot from its leg's joint torques.
+    tau_joints_nm: np.ndarray,
+    g_joints_nm: np.ndarray,
+    f_feet_in_world: np.ndarray,
+) -> None:
+    """Ground reaction force on each foot from its leg's joint torques, written in place.
+
+    Solves ``J_leg^T f = -(tau_leg - g_leg)`` per leg by Gaussian elimination with partial
+    pivoting (a 3x3 system; no LAPACK call).
 
     Args:
         J_legs_in_world: (n, 3, 3) leg Jacobians, joint rates to foot velocity, world axes.
-        tau_legs_nm: (n, 3) measured joint torques of each leg, Nm.
-        g_legs_nm: (n, 3) gravity torques of each leg (joint part of g(q)), Nm, or None to
-            neglect the leg's weight as the paper does.
-
-    Returns:
-        (n, 3) estimated force of the ground on each foot, N, world frame. Near a kinematic
-        singularity the estimate is ill-conditioned; callers use it only for contact detection.
+        tau_joints_nm: (3 n,) measured joint torques, leg after leg, Nm.
+        g_joints_nm: (3 n,) gravity torques (joint part of g(q)), Nm; zeros neglect the legs'
+            weight as the paper does.
+        f_feet_in_world: (n, 3) output: the force of the ground on each foot, N, world frame.
+            Near a kinematic singularity the estimate is ill-conditioned; it serves contact
+            detection only.
     """
-    tau = np.asarray(tau_legs_nm, dtype=float)
-    if g_legs_nm is not None:
-        tau = tau - g_legs_nm
-    # J^T f = -tau  <=>  f = solve(J^T, -tau), batched over legs.
-    JT = np.swapaxes(J_legs_in_world, -1, -2)
-    return np.linalg.solve(JT, -tau[..., None])[..., 0]
+    M = np.empty((3, 3))
+    rhs = np.empty(3)
+    for i in range(J_legs_in_world.shape[0]):
+        for r in range(3):
+            rhs[r] = -(tau_joints_nm[3 * i + r] - g_joints_nm[3 * i + r])
+            for c in range(3):
+                M[r, c] = J_legs_in_world[i, c, r]
+        for col in range(3):
+            piv = col
+            for r in range(col + 1, 3):
+                if abs(M[r, col]) > abs(M[piv, col]):
+                    piv = r
+            if piv != col:
+                for c in range(3):
+                    M[col, c], M[piv, c] = M[piv, c], M[col, c]
+                rhs[col], rhs[piv] = rhs[piv], rhs[col]
+            for r in range(col + 1, 3):
+                factor = M[r, col] / M[col, col]
+                for c in range(col, 3):
+                    M[r, c] -= factor * M[col, c]
+                rhs[r] -= factor * rhs[col]
+        f2 = rhs[2] / M[2, 2]
+        f1 = (rhs[1] - M[1, 2] * f2) / M[1, 1]
+        f0 = (rhs[0] - M[0, 1] * f1 - M[0, 2] * f2) / M[0, 0]
+        f_feet_in_world[i, 0], f_feet_in_world[i, 1], f_feet_in_world[i, 2] = f0, f1, f2

@@ -5,7 +5,16 @@ orientation and angular velocity) and the planner's stance intent; nothing comes
 simulator's ground truth. The controller's model (its Pinocchio kinematic tree and inertias,
 with their mass and CoM errors) evaluated with the base at the identity gives the feet, their
 Jacobians and the CoM in the base frame; the IMU orientation and leg odometry place them in the
-world. All of it is one compiled kernel per cycle (Pinocchio's own formulas, tested against it).
+world. All of it is one compiled kernel per cycle (Pinocchio's own formulas, tested against it),
+which calls the compiled formulas of :mod:`~steepwalk.estimation.foot_force`,
+:mod:`~steepwalk.estimation.contact` and :mod:`~steepwalk.estimation.leg_odometry` (each formula
+exists once).
+
+Development note: numba's on-disk cache (``cache=True``) of a function is invalidated only by
+edits to the file that defines it, not by edits to the compiled functions it calls from other
+files. After editing a compiled function in ``foot_force.py``, ``contact.py`` or
+``leg_odometry.py``, run ``make clean-cache`` (``make test`` does it first), or the kernel here
+keeps running the old machine code.
 """
 
 from __future__ import annotations
@@ -16,8 +25,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from steepwalk.estimation.contact import ContactDetector
-from steepwalk.estimation.leg_odometry import LegOdometry
+from steepwalk.estimation.contact import ContactDetector, detect_contacts, odometry_stance
+from steepwalk.estimation.foot_force import estimate_foot_forces
+from steepwalk.estimation.leg_odometry import LegOdometry, update_leg_odometry
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
 from steepwalk.robot.model import HyqModel
 
@@ -194,16 +204,19 @@ def _estimate_kernel(
     q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, chain, inertias,
     anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
 ):  # fmt: skip
-    """Everything :meth:`StateEstimator.update` does after the Pinocchio pass, in one call.
+    """Everything :meth:`StateEstimator.update` does, in one call.
 
-    The same formulas as the NumPy modules (and in this order): the feet and the leg
-    Jacobians (:func:`_leg_chain`, equal to Pinocchio's frame placements and frame Jacobians);
-    contact-point Jacobians
-    ``R (J_v - [d]x J_w)`` with ``d = -r R^T n``; gravity torques ``g = -m J_com^T (R^T g0)``
-    (the potential energy's gradient, exact for the joint coordinates); foot forces
-    ``f = -J^{-T} (tau - g)`` (foot_force.py, by Gaussian elimination with partial pivoting);
-    the contact threshold on ``f . n`` (contact.py); the stance; leg odometry
-    (leg_odometry.py, which also owns ``anchors``); the feet and the CoM in the world.
+    In this order: the feet and the leg Jacobians (:func:`_leg_chain`, equal to Pinocchio's
+    frame placements and frame Jacobians); contact-point Jacobians ``R (J_v - [d]x J_w)`` with
+    ``d = -r R^T n``; gravity torques ``g = -m J_com^T (R^T g0)`` (the potential energy's
+    gradient, exact for the joint coordinates); then the formulas owned by their modules,
+    compiled there and called here: the foot forces ``f = -J^{-T} (tau - g)``
+    (:func:`~steepwalk.estimation.foot_force.estimate_foot_forces`), the contact threshold on
+    ``f . n`` and the stance (:func:`~steepwalk.estimation.contact.detect_contacts`,
+    :func:`~steepwalk.estimation.contact.odometry_stance`), leg odometry
+    (:func:`~steepwalk.estimation.leg_odometry.update_leg_odometry`, on the state ``anchors``,
+    ``p_base_odo``, ``v_base_odo`` of the :class:`LegOdometry`); last the feet and the CoM in
+    the world.
     """
     n_legs = normals.shape[0]  # N_LEGS: the offsets above are this file's constants
     q_s, qd_s = packed[_O_Q : _O_Q + 12], packed[_O_QD : _O_QD + 12]
@@ -232,9 +245,6 @@ def _estimate_kernel(
     for j in range(g_joints.shape[0]):
         g_joints[j] = -(mJ_com[0, j] * gx + mJ_com[1, j] * gy + mJ_com[2, j] * gz)
     Jc = np.empty((3, 3))
-    M = np.empty((3, 3))
-    rhs = np.empty(3)
-    n_stance = 0
     for i in range(n_legs):
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
         # d = -r R^T n, the contact point below the foot centre, base axes.
@@ -252,68 +262,13 @@ def _estimate_kernel(
             )
             for c in range(3):
                 J_legs_w[i, r, c] = R[r, 0] * Jc[0, c] + R[r, 1] * Jc[1, c] + R[r, 2] * Jc[2, c]
-        # J^T f = -(tau - g): M = J^T, Gaussian elimination with partial pivoting.
-        for r in range(3):
-            rhs[r] = -(tau[3 * i + r] - g_joints[3 * i + r])
-            for c in range(3):
-                M[r, c] = J_legs_w[i, c, r]
-        for col in range(3):
-            piv = col
-            for r in range(col + 1, 3):
-                if abs(M[r, col]) > abs(M[piv, col]):
-                    piv = r
-            if piv != col:
-                for c in range(3):
-                    M[col, c], M[piv, c] = M[piv, c], M[col, c]
-                rhs[col], rhs[piv] = rhs[piv], rhs[col]
-            for r in range(col + 1, 3):
-                factor = M[r, col] / M[col, col]
-                for c in range(col, 3):
-                    M[r, c] -= factor * M[col, c]
-                rhs[r] -= factor * rhs[col]
-        f2 = rhs[2] / M[2, 2]
-        f1 = (rhs[1] - M[1, 2] * f2) / M[1, 1]
-        f0 = (rhs[0] - M[0, 1] * f1 - M[0, 2] * f2) / M[0, 0]
-        f_feet[i, 0], f_feet[i, 1], f_feet[i, 2] = f0, f1, f2
-        normal_force[i] = f0 * nx + f1 * ny + f2 * nz
-        contact_det[i] = normal_force[i] > threshold
+    estimate_foot_forces(J_legs_w, tau, g_joints, f_feet)
+    detect_contacts(f_feet, normals, threshold, normal_force, contact_det)
+    for i in range(n_legs):
         contact[i] = contact_det[i]
-        stance[i] = planned[i] and contact[i]
-        n_stance += stance[i]
-    if n_stance == 0:
-        for i in range(n_legs):
-            stance[i] = planned[i]
-            n_stance += stance[i]
-    # Leg odometry (leg_odometry.py): p_base = mean(a_i - R p_i), v_base = -mean(R pdot_i +
-    # omega x R p_i) over the stance feet; anchors of the other feet follow them.
-    pw = np.empty((n_legs, 3))
-    for i in range(n_legs):
-        for r in range(3):
-            pw[i, r] = (
-                R[r, 0] * p_feet_b[i, 0] + R[r, 1] * p_feet_b[i, 1] + R[r, 2] * p_feet_b[i, 2]
-            )
-    if n_stance:
-        wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
-        for r in range(3):
-            p_base_odo[r] = 0.0
-            v_base_odo[r] = 0.0
-        for i in range(n_legs):
-            w = stance[i] / n_stance
-            vx = R[0, 0] * v_feet_b[i, 0] + R[0, 1] * v_feet_b[i, 1] + R[0, 2] * v_feet_b[i, 2]
-            vy = R[1, 0] * v_feet_b[i, 0] + R[1, 1] * v_feet_b[i, 1] + R[1, 2] * v_feet_b[i, 2]
-            vz = R[2, 0] * v_feet_b[i, 0] + R[2, 1] * v_feet_b[i, 1] + R[2, 2] * v_feet_b[i, 2]
-            vx += wy * pw[i, 2] - wz * pw[i, 1]
-            vy += wz * pw[i, 0] - wx * pw[i, 2]
-            vz += wx * pw[i, 1] - wy * pw[i, 0]
-            for r in range(3):
-                p_base_odo[r] += w * (anchors[i, r] - pw[i, r])
-            v_base_odo[0] += -w * vx
-            v_base_odo[1] += -w * vy
-            v_base_odo[2] += -w * vz
-    for i in range(n_legs):
-        if not stance[i]:
-            for r in range(3):
-                anchors[i, r] = p_base_odo[r] + pw[i, r]
+    odometry_stance(planned, contact, stance)
+    pw = np.empty((n_legs, 3))  # R p_i, the feet relative to the base, world axes
+    update_leg_odometry(R, omega_w, p_feet_b, v_feet_b, stance, anchors, p_base_odo, v_base_odo, pw)
     for r in range(3):
         p_base[r], v_base[r] = p_base_odo[r], v_base_odo[r]
     for i in range(n_legs):

@@ -4,9 +4,6 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from steepwalk.estimation.contact import ContactDetector
-from steepwalk.estimation.foot_force import estimate_foot_forces
-from steepwalk.estimation.leg_odometry import LegOdometry
 from steepwalk.estimation.state_estimator import StateEstimator, _leg_chain
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
@@ -62,15 +59,21 @@ def test_com_is_placed_by_the_base_pose():
 
 
 class _ReferenceEstimator:
-    """The estimator as plain NumPy and Pinocchio calls (frame Jacobians, RNEA gravity)."""
+    """The estimator as plain NumPy and Pinocchio calls (frame Jacobians, RNEA gravity).
+
+    Independent of the compiled formulas: foot forces by LAPACK, contacts and leg odometry as
+    NumPy expressions of their module docstrings.
+    """
 
     def __init__(self, model, p_base0, q0, R0, threshold):
         self.model = model
         self.q = model.neutral()
         self.q[:3] = 0.0
         p_feet = self._kinematics(q0, np.array(model.model.gravity.linear))[0]
-        self.odometry = LegOdometry(p_base0, R0, p_feet)
-        self.contacts = ContactDetector(threshold)
+        self.p_base = np.array(p_base0, dtype=float)
+        self.v_base = np.zeros(3)
+        self.anchors = self.p_base + p_feet @ R0.T
+        self.threshold = threshold
 
     def _kinematics(self, q_joints, gravity_in_base):
         m, d = self.model.model, self.model.data
@@ -96,15 +99,18 @@ class _ReferenceEstimator:
         Jc = Jv - np.cross(d[:, :, None], Jw, axis=1)  # [d]x J_w, column by column
         J_world = R @ Jc
         v_feet_b = np.einsum("lij,lj->li", Jc, qd.reshape(4, 3))
-        f = estimate_foot_forces(J_world, tau.reshape(4, 3), g.reshape(4, 3))
-        contact = self.contacts.update(f, normals).copy()
+        f = np.linalg.solve(np.swapaxes(J_world, 1, 2), -(tau - g).reshape(4, 3, 1))[..., 0]
+        contact = np.einsum("ij,ij->i", f, normals) > self.threshold
         stance = planned & contact
         if not stance.any():
             stance = planned.copy()
-        self.odometry.update(R, omega_w, p_b, v_feet_b, stance)
-        p_base = self.odometry.p_base_in_world.copy()
-        v_base = self.odometry.v_base_in_world.copy()
-        p_feet_w = p_b @ R.T + p_base
+        pw = p_b @ R.T
+        if stance.any():
+            self.p_base = (self.anchors[stance] - pw[stance]).mean(axis=0)
+            self.v_base = -(v_feet_b @ R.T + np.cross(omega_w, pw))[stance].mean(axis=0)
+        self.anchors[~stance] = self.p_base + pw[~stance]
+        p_base, v_base = self.p_base.copy(), self.v_base.copy()
+        p_feet_w = pw + p_base
         com_rel = R @ com_b
         return {
             "omega_base_in_world": omega_w,
@@ -153,7 +159,7 @@ def test_compiled_update_matches_the_numpy_reference():
             else:
                 scale = max(1.0, float(np.abs(value).max()))
                 np.testing.assert_allclose(got, value, rtol=0, atol=1e-9 * scale, err_msg=name)
-        np.testing.assert_allclose(est.odometry.anchors_in_world, ref.odometry.anchors_in_world,
+        np.testing.assert_allclose(est.odometry.anchors_in_world, ref.anchors,
                                    rtol=0, atol=1e-9)  # fmt: skip
         np.testing.assert_array_equal(s.q_joints_rad, q)
         np.testing.assert_array_equal(s.R_base_to_world, R)
