@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint format bench system-deps clean
+.PHONY: demo test lint format bench system-deps clean clean-cache
 
 $(STAMP): pyproject.toml
 	@test -d $(VENV) || $(PYTHON) -m venv $(VENV)
@@ -31,7 +31,8 @@ system-deps:
 demo: system-deps $(STAMP)
 	$(VENV)/bin/steepwalk run groove50 --video
 
-test: system-deps $(STAMP)
+# numba's cache misses edits to compiled callees in other files: tests start from a clean one.
+test: system-deps $(STAMP) clean-cache
 	$(VENV)/bin/ruff check steepwalk tests
 	$(VENV)/bin/ruff format --check steepwalk tests
 	$(PY) -m pytest -q
@@ -46,5 +47,9 @@ format: $(STAMP)
 bench: $(STAMP)
 	$(VENV)/bin/steepwalk bench
 
-clean:
+# numba's on-disk machine code (rebuilt on first use, about 12 s).
+clean-cache:
+	find steepwalk -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
+
+clean: clean-cache
 	rm -rf $(VENV) build *.egg-info

@@ -1,9 +1,13 @@
 """The state estimator: contact Jacobians, odometry at rest, CoM, compiled update vs NumPy."""
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from steepwalk.estimation import contact, foot_force, leg_odometry, state_estimator
 from steepwalk.estimation.state_estimator import StateEstimator, _leg_chain
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
@@ -187,3 +191,18 @@ def test_compiled_leg_chain_equals_pinocchio_frames_and_com():
         J_com = pin.jacobianCenterOfMass(m.model, m.data, q, False)[:, 6:]
         np.testing.assert_allclose(com, m.data.com[0], rtol=0, atol=1e-14)
         np.testing.assert_allclose(mJ / mass, J_com, rtol=0, atol=1e-14)
+
+
+def test_kernel_cache_is_not_older_than_its_compiled_callees():
+    """The kernel's numba cache postdates the callees' sources (else: `make clean-cache`)."""
+    _estimate(Q0)  # compiles the kernel, or loads it from the cache
+    tag = f"py{sys.version_info.major}{sys.version_info.minor}"
+    cache = Path(state_estimator.__file__).parent / "__pycache__"
+    index = list(cache.glob(f"state_estimator._estimate_kernel-*.{tag}.nbi"))
+    if not index:
+        pytest.skip("no numba cache next to the sources (NUMBA_CACHE_DIR?)")
+    callees = {Path(m.__file__): Path(m.__file__).stat().st_mtime
+               for m in (foot_force, contact, leg_odometry)}  # fmt: skip
+    cached = max(p.stat().st_mtime for p in index)
+    newer = [str(p) for p, t in callees.items() if t > cached]
+    assert not newer, f"{newer} changed after the estimator kernel was cached: make clean-cache"
