@@ -64,10 +64,10 @@ def update_leg_odometry(
             v_base_in_world[r] = 0.0
         for i in range(n_legs):
             w = stance[i] / n_stance  # the mean as a weighted sum over all feet
-            v = v_feet_in_base[i]
-            vx = R[0, 0] * v[0] + R[0, 1] * v[1] + R[0, 2] * v[2]
-            vy = R[1, 0] * v[0] + R[1, 1] * v[1] + R[1, 2] * v[2]
-            vz = R[2, 0] * v[0] + R[2, 1] * v[1] + R[2, 2] * v[2]
+            v0, v1, v2 = v_feet_in_base[i, 0], v_feet_in_base[i, 1], v_feet_in_base[i, 2]
+            vx = R[0, 0] * v0 + R[0, 1] * v1 + R[0, 2] * v2
+            vy = R[1, 0] * v0 + R[1, 1] * v1 + R[1, 2] * v2
+            vz = R[2, 0] * v0 + R[2, 1] * v1 + R[2, 2] * v2
             vx += wy * pw[i, 2] - wz * pw[i, 1]
             vy += wz * pw[i, 0] - wx * pw[i, 2]
             vz += wx * pw[i, 1] - wy * pw[i, 0]
