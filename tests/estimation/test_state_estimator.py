@@ -1,12 +1,13 @@
 """The state estimator: contact Jacobians, odometry at rest, CoM, compiled update vs NumPy."""
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from steepwalk.estimation.contact import ContactDetector
-from steepwalk.estimation.foot_force import estimate_foot_forces
-from steepwalk.estimation.leg_odometry import LegOdometry
+from steepwalk.estimation import contact, foot_force, leg_odometry, state_estimator
 from steepwalk.estimation.state_estimator import StateEstimator, _leg_chain
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
@@ -62,15 +63,21 @@ def test_com_is_placed_by_the_base_pose():
 
 
 class _ReferenceEstimator:
-    """The estimator as plain NumPy and Pinocchio calls (frame Jacobians, RNEA gravity)."""
+    """The estimator as plain NumPy and Pinocchio calls (frame Jacobians, RNEA gravity).
+
+    Independent of the compiled formulas: foot forces by LAPACK, contacts and leg odometry as
+    NumPy expressions of their module docstrings.
+    """
 
     def __init__(self, model, p_base0, q0, R0, threshold):
         self.model = model
         self.q = model.neutral()
         self.q[:3] = 0.0
         p_feet = self._kinematics(q0, np.array(model.model.gravity.linear))[0]
-        self.odometry = LegOdometry(p_base0, R0, p_feet)
-        self.contacts = ContactDetector(threshold)
+        self.p_base = np.array(p_base0, dtype=float)
+        self.v_base = np.zeros(3)
+        self.anchors = self.p_base + p_feet @ R0.T
+        self.threshold = threshold
 
     def _kinematics(self, q_joints, gravity_in_base):
         m, d = self.model.model, self.model.data
@@ -96,15 +103,18 @@ class _ReferenceEstimator:
         Jc = Jv - np.cross(d[:, :, None], Jw, axis=1)  # [d]x J_w, column by column
         J_world = R @ Jc
         v_feet_b = np.einsum("lij,lj->li", Jc, qd.reshape(4, 3))
-        f = estimate_foot_forces(J_world, tau.reshape(4, 3), g.reshape(4, 3))
-        contact = self.contacts.update(f, normals).copy()
+        f = np.linalg.solve(np.swapaxes(J_world, 1, 2), -(tau - g).reshape(4, 3, 1))[..., 0]
+        contact = np.einsum("ij,ij->i", f, normals) > self.threshold
         stance = planned & contact
         if not stance.any():
             stance = planned.copy()
-        self.odometry.update(R, omega_w, p_b, v_feet_b, stance)
-        p_base = self.odometry.p_base_in_world.copy()
-        v_base = self.odometry.v_base_in_world.copy()
-        p_feet_w = p_b @ R.T + p_base
+        pw = p_b @ R.T
+        if stance.any():
+            self.p_base = (self.anchors[stance] - pw[stance]).mean(axis=0)
+            self.v_base = -(v_feet_b @ R.T + np.cross(omega_w, pw))[stance].mean(axis=0)
+        self.anchors[~stance] = self.p_base + pw[~stance]
+        p_base, v_base = self.p_base.copy(), self.v_base.copy()
+        p_feet_w = pw + p_base
         com_rel = R @ com_b
         return {
             "omega_base_in_world": omega_w,
@@ -153,7 +163,7 @@ def test_compiled_update_matches_the_numpy_reference():
             else:
                 scale = max(1.0, float(np.abs(value).max()))
                 np.testing.assert_allclose(got, value, rtol=0, atol=1e-9 * scale, err_msg=name)
-        np.testing.assert_allclose(est.odometry.anchors_in_world, ref.odometry.anchors_in_world,
+        np.testing.assert_allclose(est.odometry.anchors_in_world, ref.anchors,
                                    rtol=0, atol=1e-9)  # fmt: skip
         np.testing.assert_array_equal(s.q_joints_rad, q)
         np.testing.assert_array_equal(s.R_base_to_world, R)
@@ -181,3 +191,18 @@ def test_compiled_leg_chain_equals_pinocchio_frames_and_com():
         J_com = pin.jacobianCenterOfMass(m.model, m.data, q, False)[:, 6:]
         np.testing.assert_allclose(com, m.data.com[0], rtol=0, atol=1e-14)
         np.testing.assert_allclose(mJ / mass, J_com, rtol=0, atol=1e-14)
+
+
+def test_kernel_cache_is_not_older_than_its_compiled_callees():
+    """The kernel's numba cache postdates the callees' sources (else: `make clean-cache`)."""
+    _estimate(Q0)  # compiles the kernel, or loads it from the cache
+    tag = f"py{sys.version_info.major}{sys.version_info.minor}"
+    cache = Path(state_estimator.__file__).parent / "__pycache__"
+    index = list(cache.glob(f"state_estimator._estimate_kernel-*.{tag}.nbi"))
+    if not index:
+        pytest.skip("no numba cache next to the sources (NUMBA_CACHE_DIR?)")
+    callees = {Path(m.__file__): Path(m.__file__).stat().st_mtime
+               for m in (foot_force, contact, leg_odometry)}  # fmt: skip
+    cached = max(p.stat().st_mtime for p in index)
+    newer = [str(p) for p, t in callees.items() if t > cached]
+    assert not newer, f"{newer} changed after the estimator kernel was cached: make clean-cache"
