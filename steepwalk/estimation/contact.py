@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def detect_contacts(
     f_feet_in_world: np.ndarray,
     normals_in_world: np.ndarray,
@@ -41,7 +41,7 @@ def detect_contacts(
         contact[i] = normal_force_n[i] > threshold_n
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def odometry_stance(planned: np.ndarray, contact: np.ndarray, stance: np.ndarray) -> int:
     """The feet leg odometry holds fixed: planned stance and detected contact, in place.
 

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def estimate_foot_forces(
     J_legs_in_world: np.ndarray,
     tau_joints_nm: np.ndarray,

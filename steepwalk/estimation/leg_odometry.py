@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def update_leg_odometry(
     R_base_to_world: np.ndarray,
     omega_base_in_world: np.ndarray,
