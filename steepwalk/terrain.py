@@ -106,6 +106,30 @@ class TerrainGeometry:
             return x_m * t
         return abs(y_m) * t
 
+    def footing_height_at(self, p_feet_in_world: np.ndarray, x_m: float, y_m: float) -> float:
+        """Height z, m, at (x, y) of the mean plane of a set of footholds.
+
+        The plane passes through the footholds' centroid ``p_bar`` and is normal to the mean
+        ``n_bar`` of the face normals under them: ``z = p_bar_z - (n_bar_x (x - p_bar_x) +
+        n_bar_y (y - p_bar_y)) / n_bar_z``. On one plane (flat, slope) it is that plane shifted
+        to the feet (their height above the surface included); on the groove, with as many feet
+        on either wall, ``n_bar`` is vertical and the height is the feet's mean height wherever
+        (x, y) is. The "height of the CoM above the feet" of a static walk is measured from it,
+        so that on a slope it does not change as the CoM moves along the slope relative to the
+        feet's centroid (Fig. 5's target is not the centroid).
+
+        Args:
+            p_feet_in_world: footholds (n, 3), m, world.
+            x_m, y_m: the horizontal point, m, world.
+        """
+        p = np.asarray(p_feet_in_world, dtype=float)
+        n = self.normals_at(p).mean(axis=0)
+        centroid_z = p[:, 2].mean()
+        if n[2] <= 0.0:
+            raise ValueError(f"mean normal {n} of the footholds is not upward: no footing height")
+        dx, dy = x_m - p[:, 0].mean(), y_m - p[:, 1].mean()
+        return float(centroid_z - (n[0] * dx + n[1] * dy) / n[2])
+
     def project_to_surface(self, p_in_world: np.ndarray) -> np.ndarray:
         """Closest point of the face under ``p`` (orthogonal projection onto that face)."""
         p = np.asarray(p_in_world, dtype=float)

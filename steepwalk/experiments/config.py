@@ -328,6 +328,7 @@ class GaitConfig:
     foot_x_offset_m: float = 0.0
     stance_width_m: float = 0.33
     trunk_pitch_deg: float = 0.0
+    foothold_hip_projection: str = "normal"
     search_speed_m_s: float = 0.05
     min_singular_value: float = 0.05
     swing_touchdown_fraction: float = 0.3
@@ -350,6 +351,9 @@ class GaitConfig:
         _check_range(p + "foot_x_offset_m", self.foot_x_offset_m, -0.2, 0.2)
         _check_range(p + "stance_width_m", self.stance_width_m, 0.15, 0.5)
         _check_range(p + "trunk_pitch_deg", self.trunk_pitch_deg, -30.0, 30.0)
+        _check_choice(
+            p + "foothold_hip_projection", self.foothold_hip_projection, ("normal", "vertical")
+        )
         _check_range(p + "search_speed_m_s", self.search_speed_m_s, 0.0, 1.0, lo_open=True)
         _check_range(p + "min_singular_value", self.min_singular_value, 0.0, 1.0)
         _check_range(p + "swing_touchdown_fraction", self.swing_touchdown_fraction, 0.05, 0.95)

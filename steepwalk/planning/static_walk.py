@@ -374,8 +374,9 @@ class StaticWalkPlanner:
         if s is State.MOVE_COM:
             tri = support_triangle(self._feet_stance, leg)
             target = com_target(project_xy(tri), g.stability_margin_m)
-            z = self._feet_stance[:, 2].mean() + g.height_m
-            goal = np.array([target.point_xy[0], target.point_xy[1], z])
+            x, y = target.point_xy
+            z = self.terrain.footing_height_at(self._feet_stance, x, y) + g.height_m
+            goal = np.array([x, y, z])
             self._com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
             r.com_target = target
             self._f_spline = None
@@ -396,6 +397,7 @@ class StaticWalkPlanner:
                 p_lift_in_world=self._feet_stance[i] if self.keep_stance_width else None,
                 foot_radius_m=self.foot_radius_m,
                 penetration_m=self.penetration_m,
+                hip_projection=g.foothold_hip_projection,
             )
             self._swing = SwingTrajectory(
                 self._feet_stance[i],
@@ -411,8 +413,8 @@ class StaticWalkPlanner:
         elif s is State.LOAD:
             self._swing = None
             self._f_spline = min_jerk(g.t_load_s, 0.0, self.f_max_nominal_n)
-            z_now = r.com_in_world[2]
-            z_goal = self._feet_stance[:, 2].mean() + g.height_m
+            x, y, z_now = r.com_in_world
+            z_goal = self.terrain.footing_height_at(self._feet_stance, x, y) + g.height_m
             r.height_correction_m = float(z_goal - z_now)
             goal = r.com_in_world.copy()
             goal[2] = z_goal

@@ -40,6 +40,8 @@ from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX
 from steepwalk.terrain import TerrainGeometry
 
+HIP_PROJECTIONS = ("normal", "vertical")  # how :func:`foothold` brings the hip onto the face
+
 
 def forward_on_face(heading_in_world: np.ndarray, normal: np.ndarray) -> np.ndarray:
     """Unit vector (3,) of ``heading_in_world`` projected on the plane normal to ``normal``."""
@@ -60,6 +62,7 @@ def foothold(
     p_lift_in_world: np.ndarray | None = None,
     foot_radius_m: float = FOOT_RADIUS_M,
     penetration_m: float = 0.0,
+    hip_projection: str = "normal",
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Foothold of a swing foot (see the module docstring).
 
@@ -73,22 +76,33 @@ def foothold(
             literal projection of the hip's anchor along the normal.
         foot_radius_m: foot sphere radius, m.
         penetration_m: planned penetration of the foot into the terrain, m.
+        hip_projection: how the hip is brought onto the face before the offset is added:
+            ``normal`` (along the face normal, the paper's reading) or ``vertical`` (along
+            gravity, the line the static balance is about; see the module docstring).
 
     Returns:
         ``(p_foot_target, p_surface, normal)``: foot-centre target, surface point and the unit
         face normal, each (3,), world.
     """
+    if hip_projection not in HIP_PROJECTIONS:
+        raise ValueError(f"hip_projection = {hip_projection!r}: must be one of {HIP_PROJECTIONS}")
     hip = np.asarray(hip_in_world, dtype=float)
     if p_lift_in_world is None:
         face = terrain.faces[terrain.face_index(hip)]
-        fwd = forward_on_face(heading_in_world, face.normal)
-        anchor = hip + step_length_offset_m * fwd
     else:
         lift = np.asarray(p_lift_in_world, dtype=float)
         face = terrain.faces[terrain.face_index(lift)]
-        fwd = forward_on_face(heading_in_world, face.normal)
-        anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
     normal = face.normal
+    fwd = forward_on_face(heading_in_world, normal)
+    if hip_projection == "vertical":
+        if abs(normal[2]) < 1e-9:
+            raise ValueError(f"face normal {normal} is horizontal: no vertical projection")
+        # The point of the face plane straight below (or above) the hip.
+        hip = hip - ((normal @ hip - face.offset_m) / normal[2]) * np.array([0.0, 0.0, 1.0])
+    if p_lift_in_world is None:
+        anchor = hip + step_length_offset_m * fwd
+    else:
+        anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
     surface = anchor - (normal @ anchor - face.offset_m) * normal
     return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
 

@@ -651,14 +651,17 @@ def nominal_stance(
     penetration, see ``SimConfig.foot_penetration_m``): for a face ``n.p = offset``, the centre
     height is the ``z`` solving ``n.p = offset + radius - penetration``. The base is at
     ``(base_x, 0, z_b)`` with ``z_b`` chosen so that the whole-body CoM is ``height_m`` above the
-    feet's mean height (a few fixed-point iterations, the CoM moves with the legs).
+    feet's mean plane at the CoM's horizontal position
+    (:meth:`~steepwalk.terrain.TerrainGeometry.footing_height_at`, the planner's measure; the
+    feet's mean height on flat ground and on the groove) (a few fixed-point iterations, the CoM
+    moves with the legs).
 
     Args:
         kinematics: the leg kinematics.
         terrain: the terrain to stand on.
         foot_x_offset_m: ``GaitConfig.foot_x_offset_m``, m.
         stance_width_m: ``GaitConfig.stance_width_m``, m.
-        height_m: ``GaitConfig.height_m``, CoM above the feet's mean height, m.
+        height_m: ``GaitConfig.height_m``, CoM above the feet's mean plane, m (vertical).
         foot_penetration_m: ``SimConfig.foot_penetration_m``, m.
         com_in_base: callable ``q_joints -> CoM (3,) in the base frame, m``; None: the CoM is
             taken at the base origin.
@@ -688,7 +691,8 @@ def nominal_stance(
     com_b = np.zeros(3)
     for _ in range(max(1, iterations)):
         com_w = R @ com_b
-        p_base = np.array([base_x_m, 0.0, p_feet[:, 2].mean() + height_m - com_w[2]])
+        ground_z = terrain.footing_height_at(p_feet, base_x_m + com_w[0], com_w[1])
+        p_base = np.array([base_x_m, 0.0, ground_z + height_m - com_w[2]])
         q = kinematics.inverse((p_feet - p_base) @ R, strict=True).q_joints_rad
         if com_in_base is None:
             break

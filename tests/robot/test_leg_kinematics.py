@@ -158,7 +158,11 @@ def test_nominal_stance_with_a_pitched_trunk(hyq, kin):
     np.testing.assert_allclose(feet, st.p_feet_in_world, atol=1e-9)
     hyq.update(hyq.configuration(st.p_base_in_world, R, st.q_joints_rad), False)
     np.testing.assert_allclose(hyq.com_in_world(), st.com_in_world, atol=1e-9)
-    assert st.com_in_world[2] - st.p_feet_in_world[:, 2].mean() == pytest.approx(0.6, abs=1e-9)
+    # height_m is measured (vertically) from the plane of the foot centres, which on the slope
+    # is the surface raised by (radius - penetration) along its normal, at the CoM's x.
+    x, _, z = st.com_in_world
+    plane_z = x * np.tan(terrain.theta_rad) + (FOOT_RADIUS_M - 0.002) / np.cos(terrain.theta_rad)
+    assert z - plane_z == pytest.approx(0.6, abs=1e-9)
 
 
 def test_rejects_non_hyq_geometry():
