@@ -120,13 +120,12 @@ class TerrainGeometry:
 
         Args:
             p_feet_in_world: footholds (n, 3), m, world.
-            x_m, y_m: the horizontal point, m, world.
+            x_m: the horizontal point's x, m, world.
+            y_m: the horizontal point's y, m, world.
         """
         p = np.asarray(p_feet_in_world, dtype=float)
         n = self.normals_at(p).mean(axis=0)
-        centroid_z = p[:, 2].mean()
-        if n[2] <= 0.0:
-            raise ValueError(f"mean normal {n} of the footholds is not upward: no footing height")
+        centroid_z = p[:, 2].mean()  # n[2] > 0: every face normal points up (|theta| < pi/2)
         dx, dy = x_m - p[:, 0].mean(), y_m - p[:, 1].mean()
         return float(centroid_z - (n[0] * dx + n[1] * dy) / n[2])
 

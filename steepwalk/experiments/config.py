@@ -310,6 +310,11 @@ class GaitConfig:
         trunk_pitch_deg: desired trunk pitch, deg, nose up positive (0: level, the paper's
             groove). On an incline walked uphill a trunk parallel to the slope keeps the hind
             legs off full extension (slope20).
+        foothold_hip_projection: how a foothold's anchor, the hip, is brought onto the terrain
+            face: ``normal`` (along the face normal, the paper's reading; the default, the
+            groove's behaviour) or ``vertical`` (along gravity, where static balance keeps the
+            feet: use it on inclines walked up or down, slope20; see
+            :mod:`steepwalk.planning.swing`). The same footholds on the groove.
         search_speed_m_s: speed of the searching motion along the terrain normal, m/s.
         min_singular_value: lowest singular value of the foot Jacobian below which the leg
             stops (the searching motion's singularity guard).

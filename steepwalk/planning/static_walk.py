@@ -11,8 +11,13 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
 * Move-CoM (sec. 3.1): a minimum-jerk quintic over ``t_mcom`` from the *previous desired* CoM
   (so the reference is continuous; the paper writes it ``x^d_com(0)``) to the target of Fig. 5
   (:func:`steepwalk.planning.support.com_target`) in the support triangle of the three feet that
-  stay, with height ``height_m`` above the mean height of the four planned footholds (all four are
-  down in move-CoM; using the three support feet would make the trunk bob on uneven footholds).
+  stay, with height ``height_m`` above the mean plane of the four planned footholds at the
+  target (:meth:`~steepwalk.terrain.TerrainGeometry.footing_height_at`: through their centroid,
+  normal to their mean contact normal; all four are down in move-CoM, using the three support
+  feet would make the trunk bob on uneven footholds). On flat ground and on the groove it is the
+  feet's mean height; on a slope it keeps the CoM's height above the surface constant while the
+  target moves up and down the slope relative to the feet's centroid (+-3 cm on 20 deg with the
+  mean height instead).
   The trunk is kept level (or at ``GaitConfig.trunk_pitch_deg``) at the heading it had at
   :meth:`reset` (``omega_des = 0``).
 * Stance-leg references (sec. 3.1, eq. 13): each stance foot is fixed in world at its touchdown
@@ -26,16 +31,17 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   ``f_max_nominal_n`` to 0 over ``t_load`` and back. The leg counts as stance (intent) until the
   swing starts and again from the touchdown.
 * Swing (sec. 3.3): foothold and trajectory from :mod:`steepwalk.planning.swing`, computed at the
-  start of the swing from the estimated base pose (hip in world, heading); lift-off from the
+  start of the swing from the estimated base pose (hip in world, heading; the hip brought onto
+  the face along ``GaitConfig.foothold_hip_projection``); lift-off from the
   foot's stance reference. The touchdown point kept for stance is the *estimated* foot position at
   the touchdown (where the foot really is). A searching foot that reaches the workspace limit
   (IK, joint limits or ``min_singular_value``) is held at its last valid reference.
 * Height correction (sec. 3.4, eq. 14): the paper shifts the new stance foot's reference along z
   relative to the base so that the CoM is ``h_d`` above it. Here stance feet are fixed in world and
   the base follows the planned CoM, so the same correction is the CoM height target: during load
-  the desired CoM height is splined (minimum jerk over ``t_load``) to ``h_d`` above the mean height
-  of the four feet, touchdown point included; the legs' references then have the corrected
-  lengths. Its size, the Delta of eq. (14), is reported in ``height_correction_m``.
+  the desired CoM height is splined (minimum jerk over ``t_load``) to ``h_d`` above the mean plane
+  of the four feet at the CoM, touchdown point included; the legs' references then have the
+  corrected lengths. Its size, the Delta of eq. (14), is reported in ``height_correction_m``.
 """
 
 from __future__ import annotations

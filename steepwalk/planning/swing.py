@@ -13,6 +13,20 @@ coordinate comes from the hip: the anchor is the lift-off point moved along ``fo
 is ``step_length_offset_m`` ahead of the hip (measured along ``forward``), then projected onto
 the lift-off face; the foot keeps its place across the slope and the stance width never drifts.
 
+Which point of the face "under the hip" is (``hip_projection``). The paper's reading projects
+along the face normal (``normal``). A static walk, though, keeps the CoM's *vertical* projection
+in the support triangle, so over a face of inclination theta walked up or down the trunk stands
+above its feet along gravity, not along the normal: with the hips ``h_n`` above the face
+(perpendicular), the normal foot of a hip is ``h_n tan(theta)`` up the slope from the point
+straight below it. Footholds taken from the normal projection are then that much too far up the
+slope for the balance (0.2 m on 20 deg at h_n = 0.56 m); the CoM follows the feet, the hips follow
+the CoM, and the strides grow until the trailing feet hang 0.4-0.5 m behind their hips, beyond
+the hind legs' reach (slope20, docs/slope.md). ``vertical`` takes the point of the face straight
+below the hip (along gravity), which is where the balance keeps the feet: the stance relative to
+the hips is the flat-ground one whatever theta is. Where the normals lie across the walk (the
+groove, whose walls are inclined about x) the two have the same forward coordinate, so with the
+lift-off's place kept across the slope they give the same foothold.
+
 Trajectory, in the plane normal to the terrain that contains the lift-off point and the target
 (spanned by ``n`` and the tangential direction ``e_t`` from lift-off to target). With ``s`` the
 distance along ``e_t`` and ``z`` the height along ``n`` above the target::

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
-from steepwalk.experiments.config import GaitConfig
+from steepwalk.experiments.config import GaitConfig, load_scenario
 from steepwalk.planning.gait import Event, State
 from steepwalk.planning.static_walk import StaticWalkPlanner, run_open_loop
 from steepwalk.planning.support import margin, project_xy, support_triangle
@@ -249,3 +251,98 @@ def test_touchdown_joint_reference_is_bumpless(setup):
     assert pl._blend is None
     q_ref = kin.leg_inverse(i, *(r.p_feet_des_in_world[i] - r.p_base_in_world))[:3]
     np.testing.assert_allclose(r.q_joints_des[3 * i : 3 * i + 3], q_ref, atol=1e-4)
+
+
+def _min_joint_margin_rad(kin, q_joints: np.ndarray) -> float:
+    return float(np.min(np.minimum(q_joints - kin.q_lower_rad, kin.q_upper_rad - q_joints)))
+
+
+@pytest.fixture(scope="module")
+def slope_walk(setup):
+    scenario = load_scenario("slope20")
+    slope = TerrainGeometry.from_degrees("slope", scenario.terrain.theta_deg)
+    gait = replace(scenario.gait, n_cycles=3)
+    pl, st = _planner(setup, gait, terrain=slope)
+    return pl, slope, run_open_loop(pl, 200.0, DT)
+
+
+def test_slope20_references_stay_in_the_workspace(setup, slope_walk):
+    """slope20 (trunk parallel, vertical hip projection): three cycles within reach and limits.
+
+    Every foot reference is reached inside the joint limits, away from the singular stretched
+    leg (the foot Jacobian's lowest singular value above the searching guard).
+    """
+    _, kin, _ = setup
+    pl, _, refs = slope_walk
+    assert refs[-1].state is State.DONE
+    assert all(r.ik_ok.all() for r in refs)
+    assert min(_min_joint_margin_rad(kin, r.q_joints_des) for r in refs) > 0.0
+    sv = min(kin.min_singular_values(r.q_joints_des).min() for r in refs[::5])
+    assert sv > pl.gait.min_singular_value
+
+
+def test_slope20_com_vertical_projection_in_support_and_height_constant(slope_walk):
+    """On the slope the CoM stays inside the support triangle, and at height_m after each load.
+
+    Inside: its vertical projection, with a leg up. Height: above the feet's mean plane.
+    """
+    pl, slope, refs = slope_walk
+    for r in refs:
+        if r.state in (State.SWING, State.SEARCH):
+            tri = project_xy(support_triangle(r.p_feet_des_in_world, r.swing_leg))
+            assert margin(r.com_in_world[:2], tri) > 0.02
+    loads_end = [
+        refs[k] for k in range(1, len(refs)) if refs[k - 1].state is State.LOAD
+        and refs[k].state is not State.LOAD
+    ]  # fmt: skip
+    assert len(loads_end) == 12
+    for r in loads_end:
+        x, y, z = r.com_in_world
+        h = z - slope.footing_height_at(r.p_feet_des_in_world, x, y)
+        assert h == pytest.approx(pl.gait.height_m, abs=1e-4)
+
+
+def test_slope20_stride_and_trailing_feet(setup, slope_walk):
+    """Footholds from the hip's vertical projection: flat-ground strides, no foot far behind.
+
+    Each stride is near the flat ground's 0.14 m; no foot is more than 0.3 m (horizontally)
+    behind its hip; each touchdown is about stepLoff ahead of its hip.
+    """
+    _, kin, _ = setup
+    pl, _, refs = slope_walk
+    starts = [h.t_s for h in pl.machine.history if h.target is State.MOVE_COM]
+    a, b = (refs[int(round(starts[k] / DT))] for k in (4, 8))  # second cycle
+    steps = b.p_feet_des_in_world[:, 0] - a.p_feet_des_in_world[:, 0]
+    assert np.all(steps > 0.08) and np.all(steps < 0.16)
+    for r in refs[::10]:
+        hips = r.p_base_in_world + kin.hip_in_base @ r.R_base_to_world_des.T
+        assert np.all(r.p_feet_des_in_world[:, 0] - hips[:, 0] > -0.3)
+    for a, b in zip(refs, refs[1:], strict=False):
+        if a.state is State.SWING and b.state is State.LOAD:  # touchdown
+            i = LEG_INDEX[a.swing_leg]
+            hip = b.p_base_in_world + b.R_base_to_world_des @ kin.hip_in_base[i]
+            assert 0.05 < b.p_feet_des_in_world[i, 0] - hip[0] < 0.15
+
+
+def test_normal_hip_projection_leaves_the_workspace_on_the_slope(setup):
+    """The diagnosis: the normal hip projection puts the footholds too far up the slope.
+
+    On the 20 deg slope the hip's normal projection is h_n tan(theta) up the slope from the
+    point below the hip, where the balance keeps the feet. So the footholds land some 0.3 m
+    ahead of the hips instead of about 0.1 m, the strides grow, and a trailing hind foot leaves
+    its leg's workspace within the first cycle.
+    """
+    _, kin, _ = setup
+    scenario = load_scenario("slope20")
+    slope = TerrainGeometry.from_degrees("slope", scenario.terrain.theta_deg)
+    gait = replace(scenario.gait, n_cycles=1, foothold_hip_projection="normal")
+    pl, _ = _planner(setup, gait, terrain=slope)
+    refs = run_open_loop(pl, 60.0, DT)
+    for a, b in zip(refs, refs[1:], strict=False):
+        if a.state is State.SWING and b.state is State.LOAD:  # touchdown
+            i = LEG_INDEX[a.swing_leg]
+            hip = b.p_base_in_world + b.R_base_to_world_des @ kin.hip_in_base[i]
+            assert b.p_feet_des_in_world[i, 0] - hip[0] > 0.25
+    bad = [r for r in refs if not r.ik_ok.all()]
+    assert bad, "expected a hind leg to leave the workspace"
+    assert all(LEGS[k][1] == "H" for k in np.flatnonzero(~bad[0].ik_ok))

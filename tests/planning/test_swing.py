@@ -56,6 +56,54 @@ def test_foothold_keeps_lift_off_place_across_slope():
     assert GROOVE.signed_distance(p) == pytest.approx(FOOT_RADIUS_M - 0.002, abs=1e-12)
 
 
+def test_foothold_from_the_hip_vertical_projection_on_a_slope():
+    """vertical: the target is stepLoff along the slope ahead of the point right below the hip."""
+    slope = TerrainGeometry.from_degrees("slope", 20.0)
+    th = slope.theta_rad
+    fwd = np.array([np.cos(th), 0.0, np.sin(th)])
+    hip = np.array([-0.35, -0.207, 0.5])
+    below_hip = np.array([hip[0], hip[1], hip[0] * np.tan(th)])
+    p, surface, n = foothold(hip, slope, 0.11, penetration_m=0.002, hip_projection="vertical")
+    np.testing.assert_allclose(surface, below_hip + 0.11 * fwd, atol=1e-12)
+    np.testing.assert_allclose(p, surface + (FOOT_RADIUS_M - 0.002) * n, atol=1e-12)
+    # Keeping the lift-off's place across the slope: the same forward coordinate, its y.
+    lift = np.array([-0.6, -0.33, -0.6 * np.tan(th)]) + (FOOT_RADIUS_M - 0.002) * n
+    p2, surface2, _ = foothold(
+        hip, slope, 0.11, p_lift_in_world=lift, penetration_m=0.002, hip_projection="vertical"
+    )
+    assert surface2[1] == pytest.approx(lift[1])
+    assert (surface2 - below_hip) @ fwd == pytest.approx(0.11, abs=1e-12)
+    # The normal projection lands h_n tan(theta) further up the slope (h_n: hip above the face).
+    p3, _, _ = foothold(hip, slope, 0.11, penetration_m=0.002)
+    h_n = n @ hip
+    assert (p3 - p) @ fwd == pytest.approx(h_n * np.tan(th), abs=1e-12)
+
+
+def test_foothold_projections_agree_on_the_groove():
+    """On the groove (normals across the walk) both projections give the same forward place.
+
+    Keeping the lift-off's place across the wall (the planner's way), the targets are the same;
+    the literal projection lands elsewhere across the wall, at the same x.
+    """
+    hip = np.array([-0.3, 0.267, 1.0])
+    lift, _, _ = foothold(np.array([-0.5, 0.33, 1.0]), GROOVE, 0.0, penetration_m=0.002)
+    for p_lift in (None, lift):
+        a, _, _ = foothold(hip, GROOVE, 0.11, p_lift_in_world=p_lift, penetration_m=0.002)
+        b, _, _ = foothold(
+            hip, GROOVE, 0.11, p_lift_in_world=p_lift, penetration_m=0.002,
+            hip_projection="vertical",
+        )  # fmt: skip
+        assert a[0] == pytest.approx(b[0], abs=1e-12)
+        if p_lift is not None:
+            np.testing.assert_allclose(a, b, atol=1e-12)
+
+
+def test_foothold_rejects_unknown_projection():
+    """An unknown hip_projection is rejected with the valid choices."""
+    with pytest.raises(ValueError, match="'normal', 'vertical'"):
+        foothold(np.array([0.0, 0.2, 1.0]), GROOVE, 0.11, hip_projection="up")
+
+
 def test_endpoints_and_via_point():
     """The swing starts at lift-off and ends at the target at rest; T1 is at the via point."""
     sw = _swing_on_left_wall()

@@ -1,0 +1,35 @@
+"""Tests of the terrain geometry (steepwalk.terrain)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from steepwalk.terrain import TerrainGeometry
+
+
+def test_footing_height_on_a_slope_is_the_plane_of_the_feet():
+    """On a slope the footing plane is the slope raised to the feet, at any horizontal point."""
+    slope = TerrainGeometry.from_degrees("slope", 20.0)
+    t = np.tan(slope.theta_rad)
+    lift = 0.021  # the foot centres' height above the surface, vertically
+    rng = np.random.default_rng(0)
+    xy = rng.uniform(-0.5, 0.5, size=(4, 2))
+    feet = np.column_stack([xy, xy[:, 0] * t + lift])
+    for x, y in rng.uniform(-1.0, 1.0, size=(5, 2)):
+        assert slope.footing_height_at(feet, x, y) == pytest.approx(x * t + lift, abs=1e-12)
+
+
+def test_footing_height_on_the_groove_is_the_mean_foot_height():
+    """Two feet on each groove wall: the mean normal is vertical, the height the feet's mean."""
+    groove = TerrainGeometry.from_degrees("groove", 50.0)
+    feet = np.array([[0.4, 0.33, 0.41], [0.3, -0.33, 0.40], [-0.4, 0.35, 0.43], [-0.3, -0.3, 0.38]])
+    for x, y in ((0.0, 0.0), (0.2, -0.1), (-1.0, 0.3)):
+        assert groove.footing_height_at(feet, x, y) == feet[:, 2].mean()
+
+
+def test_footing_height_on_flat_ground():
+    """On flat ground the footing height is the feet's mean height."""
+    flat = TerrainGeometry.from_degrees("flat", 0.0)
+    feet = np.array([[0.4, 0.3, 0.02], [0.4, -0.3, 0.021], [-0.4, 0.3, 0.019], [-0.4, -0.3, 0.02]])
+    assert flat.footing_height_at(feet, 0.1, 0.05) == pytest.approx(feet[:, 2].mean(), abs=1e-15)
