@@ -315,6 +315,10 @@ class GaitConfig:
             groove's behaviour) or ``vertical`` (along gravity, where static balance keeps the
             feet: use it on inclines walked up or down, slope20; see
             :mod:`steepwalk.planning.swing`). The same footholds on the groove.
+        foothold_plane: the surface a foothold is placed on: ``terrain`` (the believed face,
+            the default) or ``lift_off`` (parallel to it through the lift-off foot as
+            estimated: footholds immune to the leg odometry's drift normal to the terrain,
+            which on a slope grows with the distance walked; slope20).
         search_speed_m_s: speed of the searching motion along the terrain normal, m/s.
         min_singular_value: lowest singular value of the foot Jacobian below which the leg
             stops (the searching motion's singularity guard).
@@ -334,6 +338,7 @@ class GaitConfig:
     stance_width_m: float = 0.33
     trunk_pitch_deg: float = 0.0
     foothold_hip_projection: str = "normal"
+    foothold_plane: str = "terrain"
     search_speed_m_s: float = 0.05
     min_singular_value: float = 0.05
     swing_touchdown_fraction: float = 0.3
@@ -359,6 +364,7 @@ class GaitConfig:
         _check_choice(
             p + "foothold_hip_projection", self.foothold_hip_projection, ("normal", "vertical")
         )
+        _check_choice(p + "foothold_plane", self.foothold_plane, ("terrain", "lift_off"))
         _check_range(p + "search_speed_m_s", self.search_speed_m_s, 0.0, 1.0, lo_open=True)
         _check_range(p + "min_singular_value", self.min_singular_value, 0.0, 1.0)
         _check_range(p + "swing_touchdown_fraction", self.swing_touchdown_fraction, 0.05, 0.95)

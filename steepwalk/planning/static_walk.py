@@ -404,6 +404,7 @@ class StaticWalkPlanner:
                 foot_radius_m=self.foot_radius_m,
                 penetration_m=self.penetration_m,
                 hip_projection=g.foothold_hip_projection,
+                plane=g.foothold_plane if self.keep_stance_width else "terrain",
             )
             self._swing = SwingTrajectory(
                 self._feet_stance[i],

@@ -27,6 +27,16 @@ the hips is the flat-ground one whatever theta is. Where the normals lie across 
 groove, whose walls are inclined about x) the two have the same forward coordinate, so with the
 lift-off's place kept across the slope they give the same foothold.
 
+Which surface (``plane``). The literal reading places the foot on the believed face. The planner
+works in the estimated frame, though (hips and feet from leg odometry), and the odometry drifts:
+on slope20 the estimate ends some 0.16 m above the believed face (along its normal) after 35
+cycles, so targets on the believed face are 0.16 m below the feet as estimated, the swing foot
+strikes the true slope early in its transfer, and (with the vertical projection, which grows with
+the hip's height above the face by ``tan(theta)``) the strides shrink to nothing. ``lift_off``
+places the target on the plane parallel to the face through the lift-off foot as estimated:
+the foothold then depends only on where the hip is relative to that foot, which the drift does not
+change (the face's normal still comes from the believed terrain).
+
 Trajectory, in the plane normal to the terrain that contains the lift-off point and the target
 (spanned by ``n`` and the tangential direction ``e_t`` from lift-off to target). With ``s`` the
 distance along ``e_t`` and ``z`` the height along ``n`` above the target::
@@ -55,6 +65,7 @@ from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX
 from steepwalk.terrain import TerrainGeometry
 
 HIP_PROJECTIONS = ("normal", "vertical")  # how :func:`foothold` brings the hip onto the face
+FOOTHOLD_PLANES = ("terrain", "lift_off")  # the surface :func:`foothold` places the foot on
 
 
 def forward_on_face(heading_in_world: np.ndarray, normal: np.ndarray) -> np.ndarray:
@@ -77,6 +88,7 @@ def foothold(
     foot_radius_m: float = FOOT_RADIUS_M,
     penetration_m: float = 0.0,
     hip_projection: str = "normal",
+    plane: str = "terrain",
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Foothold of a swing foot (see the module docstring).
 
@@ -93,6 +105,11 @@ def foothold(
         hip_projection: how the hip is brought onto the face before the offset is added:
             ``normal`` (along the face normal, the paper's reading) or ``vertical`` (along
             gravity, the line the static balance is about; see the module docstring).
+        plane: the surface the foothold is placed on: ``terrain`` (the believed face) or
+            ``lift_off`` (the plane parallel to that face through the lift-off point as
+            estimated, ``radius - penetration`` below the foot centre; needs
+            ``p_lift_in_world``): a foothold that depends only on the hip relative to the foot,
+            whatever the estimate's drift (see the module docstring).
 
     Returns:
         ``(p_foot_target, p_surface, normal)``: foot-centre target, surface point and the unit
@@ -106,18 +123,25 @@ def foothold(
     else:
         lift = np.asarray(p_lift_in_world, dtype=float)
         face = terrain.faces[terrain.face_index(lift)]
+    if plane not in FOOTHOLD_PLANES:
+        raise ValueError(f"plane = {plane!r}: must be one of {FOOTHOLD_PLANES}")
     normal = face.normal
+    offset = face.offset_m
+    if plane == "lift_off":
+        if p_lift_in_world is None:
+            raise ValueError("plane = 'lift_off' needs p_lift_in_world")
+        offset = float(normal @ lift) - (foot_radius_m - penetration_m)
     fwd = forward_on_face(heading_in_world, normal)
     if hip_projection == "vertical":
         if abs(normal[2]) < 1e-9:
             raise ValueError(f"face normal {normal} is horizontal: no vertical projection")
-        # The point of the face plane straight below (or above) the hip.
-        hip = hip - ((normal @ hip - face.offset_m) / normal[2]) * np.array([0.0, 0.0, 1.0])
+        # The point of the plane straight below (or above) the hip.
+        hip = hip - ((normal @ hip - offset) / normal[2]) * np.array([0.0, 0.0, 1.0])
     if p_lift_in_world is None:
         anchor = hip + step_length_offset_m * fwd
     else:
         anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
-    surface = anchor - (normal @ anchor - face.offset_m) * normal
+    surface = anchor - (normal @ anchor - offset) * normal
     return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
 
 

@@ -98,6 +98,29 @@ def test_foothold_projections_agree_on_the_groove():
             np.testing.assert_allclose(a, b, atol=1e-12)
 
 
+def test_foothold_on_the_lift_off_plane_ignores_a_common_drift():
+    """plane=lift_off: a drift of hip and lift-off together shifts the target by as much.
+
+    With the lift-off on the face it is the terrain's foothold.
+    """
+    slope = TerrainGeometry.from_degrees("slope", 20.0)
+    n = slope.faces[0].normal
+    hip = np.array([-0.35, -0.207, 0.5])
+    lift = np.array([-0.6, -0.33, -0.6 * np.tan(slope.theta_rad)]) + (FOOT_RADIUS_M - 0.002) * n
+    kw = dict(penetration_m=0.002, hip_projection="vertical")
+    on_face, _, _ = foothold(hip, slope, 0.11, p_lift_in_world=lift, **kw)
+    a, _, _ = foothold(hip, slope, 0.11, p_lift_in_world=lift, plane="lift_off", **kw)
+    np.testing.assert_allclose(a, on_face, atol=1e-12)
+    drift = np.array([-0.2, 0.01, 0.1])
+    b, surface, _ = foothold(
+        hip + drift, slope, 0.11, p_lift_in_world=lift + drift, plane="lift_off", **kw
+    )
+    np.testing.assert_allclose(b, a + drift, atol=1e-12)
+    assert n @ (b - surface) == pytest.approx(FOOT_RADIUS_M - 0.002, abs=1e-12)
+    with pytest.raises(ValueError, match="needs p_lift_in_world"):
+        foothold(hip, slope, 0.11, plane="lift_off")
+
+
 def test_foothold_rejects_unknown_projection():
     """An unknown hip_projection is rejected with the valid choices."""
     with pytest.raises(ValueError, match="'normal', 'vertical'"):
