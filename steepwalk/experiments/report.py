@@ -38,7 +38,7 @@ import math
 import shutil
 import sys
 from collections.abc import Collection
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -382,6 +382,13 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
 
     # 1. the walk
     g = data.runs.get("groove50")
+    q_walk = q
+    planned = plan["groove50"].duration_s
+    if g is not None and g.get("outcome") == "completed" and planned is not None:
+        if (g.get("sim_time_s") or 0.0) > planned:
+            # The directory holds the whole walk (run without the shortened limit): say so.
+            cmd["groove50"] = f"`{replace(plan['groove50'], duration_s=None).command(data_dir)}`"
+            q_walk = "the whole walk, not shortened"
     if g is None:
         ours, note = NOT_RUN, ""
     else:
@@ -396,7 +403,7 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
             )
             if g.get("outcome_reason"):
                 note += f" ({_clean(g['outcome_reason'])})"
-        note = _note(note, shortened(g), q)
+        note = _note(note, shortened(g), q_walk)
     rows.append(
         Row(
             "1",
@@ -426,7 +433,7 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
             note = f"measured forces leave the controller's cone ({ratio:.3f} > {mu_c:g})"
         elif ratio is not None and ratio < 0.8 * mu_c:
             note = f"forces stay well inside the mu = {mu_c:g} boundary, not near it"
-        note = _note(note, "Figs. below", q)
+        note = _note(note, "Figs. below", q_walk)
     rows.append(
         Row(
             "2",
@@ -452,7 +459,7 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
                 "points; the stance joint PD gains here are 300 Nm/rad, 6 Nms/rad "
                 "(ControllerConfig), the paper gives none"
             )
-        note = _note(note, q)
+        note = _note(note, q_walk)
     rows.append(
         Row(
             "3",

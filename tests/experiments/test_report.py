@@ -239,6 +239,17 @@ def test_quick_results_are_marked_and_timeouts_are_not_disagreements():
     assert "--duration 30" in rows["1"][4] and "--duration 15" in rows["7"][4]
 
 
+def test_a_whole_walk_among_quick_runs_is_reported_as_such():
+    """A completed groove50 walk longer than the quick limit: its own command, no quick mark."""
+    d = full_data(quick=True)
+    d.runs["groove50"] = summary("completed", distance_m=2.56, sim_time_s=800.0)
+    rows = claim_rows(rp.render_report(d, rp.make_plan(quick=True)))
+    for item in ("1", "2", "3"):
+        assert "--duration" not in rows[item][4]
+        assert rp.QUICK_MARK not in rows[item][5] and "whole walk" in rows[item][5]
+    assert rp.QUICK_MARK in rows["7"][5]
+
+
 def test_pipes_in_cells_are_escaped():
     """|f_t|/f_n stays one cell: every table row has its six cells."""
     md = rp.render_report(full_data(), PLAN)
