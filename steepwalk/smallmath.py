@@ -3,13 +3,12 @@
 ``np.cross`` on 3-vectors spends most of its time in argument handling (about 37 us per call
 here, against 13 us for this closed form); the loop calls it several times per 1 ms cycle. (A
 closed-form batched 3x3 solve was tried too and lost to ``np.linalg.solve``, 54 vs 13 us.)
-Each function is tested against its NumPy counterpart; :func:`congruence` is compiled (numba).
+Each function is tested against its NumPy counterpart.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 
 def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -28,23 +27,4 @@ def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.nda
     out[..., 0] = a1 * b2 - a2 * b1
     out[..., 1] = a2 * b0 - a0 * b2
     out[..., 2] = a0 * b1 - a1 * b0
-    return out
-
-
-@njit(cache=True)
-def _congruence_kernel(R: np.ndarray, M: np.ndarray, out: np.ndarray) -> None:
-    T = np.empty((3, 3))  # R M
-    for r in range(3):
-        for c in range(3):
-            T[r, c] = R[r, 0] * M[0, c] + R[r, 1] * M[1, c] + R[r, 2] * M[2, c]
-    for r in range(3):
-        for c in range(3):
-            out[r, c] = T[r, 0] * R[c, 0] + T[r, 1] * R[c, 1] + T[r, 2] * R[c, 2]
-
-
-def congruence(R: np.ndarray, M: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """``R M R^T`` of 3x3 float arrays (e.g. an inertia from base into world axes)."""
-    if out is None:
-        out = np.empty((3, 3))
-    _congruence_kernel(R, M, out)
     return out

@@ -120,7 +120,6 @@ class CentroidalPD:
         com_acc_des_in_world: np.ndarray,
         R_des_base_to_world: np.ndarray,
         omega_des_in_world: np.ndarray,
-        I_com_in_world: np.ndarray,
     ) -> np.ndarray:
         """Compute the desired wrench ``b`` (6,): force (N) then moment about the CoM (Nm), world.
 

@@ -3,21 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 from steepwalk.control.baselines import JointPDController, PDGravityController
 from steepwalk.control.controller import Controller
 from steepwalk.control.wbc import WholeBodyController
 from steepwalk.experiments.config import Scenario
 from steepwalk.robot.model import HyqModel
-
-
-def centroidal_inertia_in_base(model: HyqModel, q_joints_rad: np.ndarray) -> np.ndarray:
-    """Centroidal rotational inertia ``I_G`` (3, 3), kg m^2, base axes, at a posture."""
-    q = model.neutral()
-    q[7:] = q_joints_rad
-    pin.ccrba(model.model, model.data, q, np.zeros(model.model.nv))
-    return np.array(model.data.Ig.inertia)
 
 
 def make_controller(scenario: Scenario, model: HyqModel, q_joints0_rad: np.ndarray) -> Controller:
@@ -28,7 +19,6 @@ def make_controller(scenario: Scenario, model: HyqModel, q_joints0_rad: np.ndarr
         return WholeBodyController(
             c,
             model.mass_kg,
-            centroidal_inertia_in_base(model, q_joints0_rad),
             limits,
             vertical_normals=c.kind == "wbc_flat",
         )

@@ -34,7 +34,6 @@ from steepwalk.control.regularisers import (
 from steepwalk.control.torque_map import _feedforward_kernel, _joint_pd_kernel, feedforward_torques
 from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.legs import N_LEGS
-from steepwalk.smallmath import congruence
 
 _STATUS_CODE = {GrfStatus.OPTIMAL: 0, GrfStatus.BEST_EFFORT: 1, GrfStatus.FALLBACK: 2}
 _VERTICAL = np.array([0.0, 0.0, 1.0])
@@ -173,8 +172,6 @@ class WholeBodyController(Controller):
     Args:
         cfg: the controller configuration (Table 1 defaults).
         mass_kg: total mass of the controller's model, kg.
-        I_com_in_base: (3, 3) centroidal rotational inertia in base axes, kg m^2 (the ``I_G``
-            of eq. 7), rotated into the world every cycle.
         torque_limit_nm: (12,) actuator limits (saturation and optional QP rows), or None.
         vertical_normals: tell the QP every normal is vertical (baseline 2, "theta = 0").
     """
@@ -185,7 +182,6 @@ class WholeBodyController(Controller):
         self,
         cfg: ControllerConfig,
         mass_kg: float,
-        I_com_in_base: np.ndarray,
         torque_limit_nm: np.ndarray | None,
         vertical_normals: bool = False,
     ) -> None:
@@ -201,7 +197,6 @@ class WholeBodyController(Controller):
             facets=cfg.friction_facets,
             inscribed=(cfg.friction_pyramid == "inscribed"),
         )
-        self.I_com_in_base = np.asarray(I_com_in_base, dtype=float)
         self.decimation = max(1, int(round(1000.0 / cfg.rate_hz)))
         self.vertical_normals = vertical_normals
         self.leg_gravity = cfg.leg_gravity
@@ -215,7 +210,6 @@ class WholeBodyController(Controller):
         self._w_tau = np.asarray(cfg.w_tau, dtype=float)
         self._kp = np.empty(3 * N_LEGS)
         self._kd = np.empty(3 * N_LEGS)
-        self._I_world = np.empty((3, 3))
         self.last_result = None
         # The common case (torque regulariser, no transition penalty, no torque rows) has a
         # compiled fast path; anything else goes through the validated general one.
@@ -247,7 +241,7 @@ class WholeBodyController(Controller):
         elif kind == "tangential":
             W = tangential_weight(normals, *self.cfg.tangential_weights)
         k = self.cfg.transition_tangential_weight
-        loading = f_max < self.cfg.f_max_n
+        loading = f_max < self.cfg.f_max_n if k > 0 else None
         if k > 0 and loading.any():
             # A foot being loaded or unloaded carries little normal force, so a few newtons of
             # difference between the QP's force and the contact's make a large |f_t|/f_n: keep
@@ -305,7 +299,6 @@ class WholeBodyController(Controller):
                 est.com_in_world, est.com_vel_in_world, est.R_base_to_world,
                 est.omega_base_in_world, ref.com_in_world, ref.com_vel_in_world,
                 ref.com_acc_in_world, ref.R_base_to_world_des, ref.omega_des_in_world,
-                self._I_world,
             )  # fmt: skip
             forces = self.f_des_in_world  # unused: no stance foot
         _post_qp_kernel(
@@ -321,7 +314,6 @@ class WholeBodyController(Controller):
 
     def _solve_forces_general(self, est, ref) -> None:
         R = est.R_base_to_world
-        I_world = congruence(R, self.I_com_in_base, self._I_world)
         wrench = self.pd.update(
             est.com_in_world,
             est.com_vel_in_world,
@@ -332,7 +324,6 @@ class WholeBodyController(Controller):
             ref.com_acc_in_world,
             ref.R_base_to_world_des,
             ref.omega_des_in_world,
-            I_world,
         )
         idx, key, all_feet = self._stance_index(ref.stance)
         self.f_des_in_world[:] = 0.0

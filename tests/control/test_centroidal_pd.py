@@ -25,7 +25,7 @@ def test_wrench_at_rest_on_target_is_the_weight():
     """With zero errors the desired wrench is m g upward and no moment."""
     pd = _pd()
     z = np.zeros(3)
-    w = pd.update(z, z, np.eye(3), z, z, z, z, np.eye(3), z, np.eye(3))
+    w = pd.update(z, z, np.eye(3), z, z, z, z, np.eye(3), z)
     np.testing.assert_allclose(w, [0, 0, 87.0 * GRAVITY_M_S2, 0, 0, 0])
 
 
@@ -44,7 +44,6 @@ def test_gains_act_on_position_velocity_and_orientation_errors():
         z,
         R_des,
         z,
-        np.eye(3),
     )
     np.testing.assert_allclose(w[:3], [10.0, -20.0, 10.0 + 87.0 * GRAVITY_M_S2])
     np.testing.assert_allclose(w[3:], [-40.0, 0.0, 100.0], atol=1e-12)
@@ -74,7 +73,7 @@ def test_compiled_wrench_matches_the_numpy_formula():
         axis = rng.normal(size=3)
         R = pin.exp3(rng.normal(size=3))
         R_des = pin.exp3(angle * axis / np.linalg.norm(axis)) @ R
-        b = pd.update(x, v, R, w, xd, vd, ad, R_des, wd, np.eye(3))
+        b = pd.update(x, v, R, w, xd, vd, ad, R_des, wd)
         e = _so3_log_reference(R_des @ R.T)
         np.testing.assert_allclose(so3_log(R_des @ R.T), e, rtol=0, atol=1e-12)
         force = 87.0 * ad + pd.kp_com * (xd - x) + pd.kd_com * (vd - v)

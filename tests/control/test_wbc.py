@@ -4,7 +4,6 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from steepwalk.control.factory import centroidal_inertia_in_base
 from steepwalk.control.wbc import WholeBodyController
 from steepwalk.estimation.state_estimator import StateEstimator
 from steepwalk.experiments.config import ControllerConfig
@@ -59,9 +58,7 @@ def _setup(cfg=None):
         qd_joints_des=np.zeros(12),
     )
     cfg = cfg or ControllerConfig()
-    wbc = WholeBodyController(
-        cfg, model.mass_kg, centroidal_inertia_in_base(model, st.q_joints_rad), np.full(12, 150.0)
-    )
+    wbc = WholeBodyController(cfg, model.mass_kg, np.full(12, 150.0))
     return wbc, est, ref, model
 
 
