@@ -11,7 +11,7 @@ from steepwalk.experiments.config import Scenario
 from steepwalk.robot.model import HyqModel
 
 
-def make_controller(scenario: Scenario, model: HyqModel, q_joints0_rad: np.ndarray) -> Controller:
+def make_controller(scenario: Scenario, model: HyqModel) -> Controller:
     """The controller of ``scenario.controller.kind`` on the controller's ``model``."""
     c = scenario.controller
     limits = np.full(12, scenario.robot.torque_limit_nm) if scenario.robot.limits_on else None

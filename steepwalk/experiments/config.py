@@ -8,6 +8,7 @@ what would be valid.
 
 The keys ``terrain.kind``, ``terrain.theta_deg``, ``terrain.mu``, ``terrain.length_m``,
 ``controller.mu``, ``controller.rate_hz``, ``controller.slope_error_deg``,
+``controller.normal_error_deg``,
 ``controller.com_offset_x_m``, ``controller.com_offset_y_m``, ``robot.torque_limits`` and
 ``gait.*`` are a public contract (sweeps and checks use them): add keys, rename none.
 """
@@ -159,6 +160,10 @@ class ControllerConfig:
         mu: friction coefficient the controller assumes (Table 1: 0.5).
         rate_hz: rate of the whole-body controller, Hz (1 kHz default; 133 Hz as on HyQ).
         slope_error_deg: error added to the terrain inclination the controller is told, deg.
+        normal_error_deg: error added to the inclination of the contact normals only (the
+            friction cones of the QP and the estimator's normals), deg; the planner's
+            footholds and swing stay on the told terrain. Isolates the paper's argument
+            that a conservative mu absorbs normal-direction errors (section 4.2.1).
         com_offset_x_m, com_offset_y_m: error of the CoM the controller believes in, base frame,
             m (the paper's CAD error was 2.7 cm in xy).
         kp_com_n_m: Kp_com diagonal, N/m, eq. (5).
@@ -212,6 +217,7 @@ class ControllerConfig:
     mu: float = 0.5
     rate_hz: float = 1000.0
     slope_error_deg: float = 0.0
+    normal_error_deg: float = 0.0
     com_offset_x_m: float = 0.0
     com_offset_y_m: float = 0.0
     kp_com_n_m: tuple[float, float, float] = (1000.0, 1000.0, 500.0)
@@ -253,6 +259,7 @@ class ControllerConfig:
         _check_range(p + "mu", self.mu, 0.0, None, lo_open=True)
         _check_range(p + "rate_hz", self.rate_hz, 10.0, 1000.0)
         _check_range(p + "slope_error_deg", self.slope_error_deg, -45.0, 45.0)
+        _check_range(p + "normal_error_deg", self.normal_error_deg, -45.0, 45.0)
         _check_range(p + "com_offset_x_m", self.com_offset_x_m, -0.2, 0.2)
         _check_range(p + "com_offset_y_m", self.com_offset_y_m, -0.2, 0.2)
         _check_positive_vector(p + "kp_com_n_m", self.kp_com_n_m, 3, allow_zero=True)

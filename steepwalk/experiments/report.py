@@ -20,8 +20,10 @@ hundred simulated seconds; the whole report takes hours). ``--quick`` shortens e
 run (walks :data:`QUICK_WALK_S`, sweeps and comparisons :data:`QUICK_SHORT_S`), uses the
 3-pose CoM identification, two friction values and fewer benchmark repetitions; the generated
 file then says "quick: not the paper's full experiment" at the top and on every row. In quick
-mode a run that reached its shortened time limit (outcome ``timeout``) counts as *survived*; in
-full mode only ``completed`` does.
+mode a run that reached its shortened time limit (outcome ``timeout``) counts as *survived* when
+it also walked: in a sweep, at least :data:`STALL_FRACTION` of the distance of the sweep's
+farthest run (a robot that stands or steps in place until the time runs out has not tolerated
+anything); in full mode only ``completed`` does.
 
 ``--from DIR`` runs nothing. It looks first for the data directory's layout (``DIR/<key>/``) and
 otherwise anywhere under ``DIR``: a ``summary.json`` whose configuration equals a planned run's
@@ -74,6 +76,8 @@ CAD_COM_ERROR = ("controller.com_offset_x_m=0.02", "controller.com_offset_y_m=0.
 
 NOT_RUN = "not run yet"
 QUICK_MARK = "quick: not the paper's full experiment"
+#: A shortened run that covered less than this fraction of its sweep's farthest run stalled.
+STALL_FRACTION = 0.5
 MANIFEST = "report.json"
 FIG6_9 = ("com_tracking", "orientation_tracking", "lf_contact_force", "friction_cones")
 REPORT_FIGURES = (
@@ -264,9 +268,34 @@ def _disagree(text: str, quick: bool, outcome: str | None) -> str:
     return f"disagrees: {text}"
 
 
-def survived(outcome: str | None, quick: bool) -> bool:
-    """A run that neither fell, slipped nor crashed; in full mode only a completed one."""
-    return outcome == "completed" or (quick and outcome == "timeout")
+def survived(s: dict[str, Any], quick: bool, reach_m: float | None = None) -> bool:
+    """A run that walked: completed, or in quick mode cut by its time limit while walking.
+
+    Args:
+        s: the run's summary (``outcome``, ``distance_m``).
+        quick: shortened runs; a ``timeout`` may then count.
+        reach_m: the distance of the farthest run it is compared with (a sweep's); a timed-out
+            run that covered less than :data:`STALL_FRACTION` of it stalled and did not survive.
+    """
+    outcome = s.get("outcome")
+    if outcome == "completed":
+        return True
+    if not (quick and outcome == "timeout"):
+        return False
+    return not stalled(s, reach_m)
+
+
+def stalled(s: dict[str, Any], reach_m: float | None) -> bool:
+    """A timed-out run that covered less than :data:`STALL_FRACTION` of ``reach_m``."""
+    if s.get("outcome") != "timeout" or reach_m is None or reach_m <= 0.0:
+        return False
+    return (s.get("distance_m") or 0.0) < STALL_FRACTION * reach_m
+
+
+def sweep_reach(rows: list[tuple[Any, dict[str, Any]]]) -> float | None:
+    """The distance of the farthest run among ``(value, summary)`` rows (None if there is none)."""
+    d = [s["distance_m"] for _, s in rows if s.get("distance_m") is not None]
+    return max(d) if d else None
 
 
 def saturated_joints(cycles: list[int] | None) -> list[str]:
@@ -336,13 +365,14 @@ def _by_value(records: list[dict[str, Any]], key: str) -> list[tuple[float, dict
 def tolerated_range(
     rows: list[tuple[float, dict[str, Any]]], quick: bool
 ) -> tuple[float, float] | None:
-    """The widest interval of swept values around 0 in which every run survived.
+    """The widest interval of swept values around 0 in which every run survived (and walked).
 
     Returns:
         ``(lo, hi)`` (lo <= 0 <= hi), or None if there is no run at 0 or it failed.
     """
     values = [v for v, _ in rows]
-    ok = {v: survived(s.get("outcome"), quick) for v, s in rows}
+    reach = sweep_reach(rows)
+    ok = {v: survived(s, quick, reach) for v, s in rows}
     if 0.0 not in ok or not ok[0.0]:
         return None
     i0 = values.index(0.0)
@@ -524,6 +554,13 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
             note = "disagrees"
         else:
             ours = f"tolerated e in [{band[0]:+g}, {band[1]:+g}] deg ({tried})"
+            reach = sweep_reach(rr)
+            stuck = [f"{v:+g}" for v, s in rr if stalled(s, reach)]
+            if stuck:
+                ours += (
+                    f"; stalled (timed out having walked less than {STALL_FRACTION:g} of the "
+                    f"farthest run's {reach:.3f} m): e = {', '.join(stuck)} deg"
+                )
             tol = min(-band[0], band[1])
             note = ""
             if tol < PAPER_SLOPE_ERROR_DEG:
@@ -550,8 +587,9 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         ours, note = NOT_RUN, ""
     else:
         rr = _by_value(ms, "controller.mu")
-        ok = [f"{v:g}" for v, s in rr if survived(s.get("outcome"), data.quick)]
-        bad = [f"{v:g}" for v, s in rr if not survived(s.get("outcome"), data.quick)]
+        reach = sweep_reach(rr)
+        ok = [f"{v:g}" for v, s in rr if survived(s, data.quick, reach)]
+        bad = [f"{v:g}" for v, s in rr if not survived(s, data.quick, reach)]
         ours = f"survived with controller mu {', '.join(ok) or 'none'}; failed with " + (
             ", ".join(bad) or "none"
         )
@@ -629,7 +667,7 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         ours, note = NOT_RUN, ""
     else:
         ours = _walk_text(ci)
-        ok = survived(ci.get("outcome"), data.quick)
+        ok = survived(ci, data.quick)
         note = _note(
             ""
             if ok
@@ -750,8 +788,9 @@ def _theta_band_text(records: list[dict[str, Any]], quick: bool) -> str:
         rr = [(k[0], s) for k, s in _theta_rows(records) if k[1] == lim]
         if not rr:
             continue
-        ok = [v for v, s in rr if survived(s.get("outcome"), quick)]
-        first_fail = next((v for v, s in rr if not survived(s.get("outcome"), quick)), None)
+        reach = sweep_reach(rr)
+        ok = [v for v, s in rr if survived(s, quick, reach)]
+        first_fail = next((v for v, s in rr if not survived(s, quick, reach)), None)
         label = "with limits" if lim == "on" else "without"
         if first_fail is None:
             parts.append(f"{label} every theta survived ({rr[0][0]:g}-{rr[-1][0]:g} deg)")
@@ -816,10 +855,11 @@ def _section_walk(data: ReportData, figures: Collection[str], cmd: str) -> str:
 
 
 def _sweep_table(rows: list[tuple[float, dict[str, Any]]], label: str, unit: str) -> str:
+    reach = sweep_reach(rows)
     body = [
         [
             f"{v:g} {unit}".strip(),
-            _outcome_text(s),
+            _outcome_text(s) + (" (stalled)" if stalled(s, reach) else ""),
             fmt(s.get("distance_m"), ".3f", "m"),
             fmt(s.get("max_stance_slip_m"), ".1f", "mm", 1e3),
             fmt(s.get("max_base_tilt_deg"), ".1f", "deg"),
@@ -1325,7 +1365,8 @@ def _plot_sweep(
     fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels) + 0.5), sharex=True)
     for k, (label, rows) in enumerate(series.items()):
         x = [v for v, _ in rows]
-        ok = [survived(s.get("outcome"), quick) for _, s in rows]
+        reach = sweep_reach(rows)
+        ok = [survived(s, quick, reach) for _, s in rows]
         c = f"C{k}"
         for ax, (name, scale, _) in zip(axes, panels, strict=True):
             y = [scale * (s.get(name) or 0.0) for _, s in rows]
@@ -1333,7 +1374,7 @@ def _plot_sweep(
             for xi, yi, oi in zip(x, y, ok, strict=True):
                 ax.plot(xi, yi, "o" if oi else "x", color=c, ms=7, mfc="none" if oi else c)
     axes[0].plot([], [], "ko", mfc="none", label="survived")
-    axes[0].plot([], [], "kx", label="fell / slipped / error")
+    axes[0].plot([], [], "kx", label="fell / slipped / stalled / error")
     axes[0].legend(fontsize=8)
     for ax, (_, _, ylabel) in zip(axes, panels, strict=True):
         ax.set_ylabel(ylabel)

@@ -173,7 +173,7 @@ def build_stack(scenario: Scenario) -> Stack:
         scenario.controller.contact_threshold_n,
     )
     planner = make_planner(scenario, believed, LegKinematics(model.model), model, start)
-    controller = make_controller(scenario, model, start.q_joints_rad)
+    controller = make_controller(scenario, model)
     metrics = RunMetrics(
         world,
         true_model.mass_kg * 9.81,

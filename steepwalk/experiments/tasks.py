@@ -12,6 +12,8 @@ Every task exposes the same small interface to the runner: ``reference`` (the cu
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from steepwalk.experiments.config import Scenario
@@ -30,8 +32,18 @@ def _planner_at_start(
     model: HyqModel,
     start: NominalStance,
 ) -> tuple[StaticWalkPlanner, MotionReference, np.ndarray]:
-    """A planner reset at the start stance, its first reference and the believed start CoM."""
+    """A planner reset at the start stance, its first reference and the believed start CoM.
+
+    With ``controller.normal_error_deg`` the contact normals come from the believed terrain
+    tilted by that error, while footholds and swings stay on the believed terrain.
+    """
     com_in_base = model.com_in_base
+    e = scenario.controller.normal_error_deg
+    normals = None
+    if e != 0.0:
+        normals = TerrainGeometry(
+            believed.kind, believed.theta_rad + math.radians(e), believed.length_m
+        )
     planner = StaticWalkPlanner(
         scenario.gait,
         believed,
@@ -39,6 +51,7 @@ def _planner_at_start(
         com_in_base=com_in_base,
         f_max_nominal_n=scenario.controller.f_max_n,
         penetration_m=scenario.sim.foot_penetration_m,
+        normals_terrain=normals,
     )
     R0 = start.R_base_to_world
     com0 = start.p_base_in_world + R0 @ com_in_base(start.q_joints_rad)

@@ -169,6 +169,9 @@ class StaticWalkPlanner:
             ``com_in_base.with_jacobian``), the planner calls it once per cycle instead of
             ``com_in_base`` twice, and the CoM drift uses the exact Jacobian rather than a
             finite difference.
+        normals_terrain: where the contact normals of the reference come from, face by face of
+            ``terrain`` (same kind, so the same faces), e.g. ``terrain`` tilted by an error;
+            None: ``terrain``'s own normals.
     """
 
     def __init__(
@@ -182,9 +185,15 @@ class StaticWalkPlanner:
         penetration_m: float = 0.0,
         keep_stance_width: bool = True,
         com_with_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
+        normals_terrain: TerrainGeometry | None = None,
     ) -> None:
         if not f_max_nominal_n > 0.0:
             raise ValueError(f"f_max_nominal_n = {f_max_nominal_n}: must be > 0")
+        if normals_terrain is not None and normals_terrain.kind != terrain.kind:
+            raise ValueError(
+                f"normals_terrain is a {normals_terrain.kind!r} terrain, the planner's a "
+                f"{terrain.kind!r}: the normals are taken face by face, so the kinds must match"
+            )
         self.gait = gait
         self.terrain = terrain
         self.kin = kinematics
@@ -201,10 +210,14 @@ class StaticWalkPlanner:
         self._cb_val = tuple(np.asarray(self._com_in_base(None), dtype=float).tolist()) if (
             not self._com_varies) else (0.0, 0.0, 0.0)  # fmt: skip
         default = type(terrain)
+        self._normals_from = normals_terrain
         self._normals_f = (
-            tuple(tuple(f.normal.tolist()) for f in terrain.faces)
-            if default.normal_at is TerrainGeometry.normal_at
-            and default.face_index is TerrainGeometry.face_index
+            tuple(tuple(f.normal.tolist()) for f in (normals_terrain or terrain).faces)
+            if normals_terrain is not None
+            or (
+                default.normal_at is TerrainGeometry.normal_at
+                and default.face_index is TerrainGeometry.face_index
+            )
             else None
         )  # the faces' normals (the terrain is piecewise planar), None: ask normal_at
         self.f_max_nominal_n = float(f_max_nominal_n)
@@ -234,6 +247,12 @@ class StaticWalkPlanner:
         self._blend_start = 0.0
 
     # -- set-up ---------------------------------------------------------------------------------
+    def _normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
+        """The contact normal at a point of the terrain (from ``normals_terrain`` if given)."""
+        if self._normals_from is None:
+            return self.terrain.normal_at(p_in_world)
+        return self._normals_from.faces[self.terrain.face_index(p_in_world)].normal
+
     def reset(
         self,
         t_s: float,
@@ -664,7 +683,7 @@ class StaticWalkPlanner:
             else:
                 break
         for k in range(N_LEGS):
-            r.normals_in_world[k] = self.terrain.normal_at(r.p_feet_des_in_world[k])
+            r.normals_in_world[k] = self._normal_at(r.p_feet_des_in_world[k])
 
 
 def run_open_loop(

@@ -75,6 +75,7 @@ def test_overrides_apply_and_convert_types():
         ("terrain.kind=stairs", ["terrain.kind", "stairs", "groove"]),
         ("robot.torque_limits=maybe", ["robot.torque_limits", "'on'", "'off'"]),
         ("gait.foothold_hip_projection=up", ["gait.foothold_hip_projection", "'vertical'"]),
+        ("controller.normal_error_deg=50", ["controller.normal_error_deg", "50"]),
         ("terrain.mu=abc", ["terrain.mu", "abc", "number"]),
         ("gait.n_cycles=1.5", ["gait.n_cycles", "integer"]),
         ("terrain.mu", ["section.key=value"]),

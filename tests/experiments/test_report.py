@@ -372,3 +372,21 @@ def test_the_report_refuses_to_mix_quick_and_full_runs(tmp_path):
         rp._check_manifest(tmp_path, True, None)
     code = cli.main(["report", "--data", str(tmp_path), "--quick", "--items", "nope"])
     assert code == 2
+
+
+def test_a_shortened_run_that_stalled_did_not_survive():
+    """A quick timeout counts only if it walked at least STALL_FRACTION of the farthest run."""
+    mk = lambda o, d: {"outcome": o, "distance_m": d}  # noqa: E731
+    rows = [(-15.0, mk("timeout", 0.022)), (-5.0, mk("timeout", 0.25)), (0.0, mk("timeout", 0.30)),
+            (5.0, mk("timeout", 0.16)), (10.0, mk("fell", 0.1))]  # fmt: skip
+    reach = rp.sweep_reach(rows)
+    assert reach == 0.30
+    assert rp.stalled(rows[0][1], reach) and not rp.stalled(rows[1][1], reach)
+    assert not rp.stalled(rows[4][1], reach)  # fell is not "stalled": it is a failure already
+    assert rp.tolerated_range(rows, quick=True) == (-5.0, 5.0)
+    assert not rp.survived(rows[0][1], quick=True, reach_m=reach)
+    assert rp.survived(rows[0][1], quick=True)  # no sweep to compare with: the time limit only
+    assert rp.survived(mk("completed", 0.0), quick=False, reach_m=reach)
+    assert not rp.survived(mk("timeout", 0.3), quick=False, reach_m=reach)
+    table = rp._sweep_table(rows, "e", "deg")
+    assert table.count("(stalled)") == 1

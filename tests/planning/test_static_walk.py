@@ -173,6 +173,30 @@ def test_normals_from_believed_terrain(walk):
         )
 
 
+def test_normals_terrain_tilts_only_the_normals(setup):
+    """With ``normals_terrain`` the normals follow it while every other reference is unchanged."""
+    hyq, kin, cib = setup
+    tilted = TerrainGeometry.from_degrees("groove", 60.0)
+    pl, st = _planner(setup, GaitConfig(n_cycles=1))
+    pl_n = StaticWalkPlanner(
+        pl.gait, GROOVE, kin, com_in_base=cib, f_max_nominal_n=10 * hyq.mass_kg * 9.81,
+        penetration_m=0.002, normals_terrain=tilted,
+    )  # fmt: skip
+    pl_n.reset(0.0, st.p_base_in_world, st.R_base_to_world, st.com_in_world, st.p_feet_in_world)
+    refs, refs_n = run_open_loop(pl, 12.0, DT), run_open_loop(pl_n, 12.0, DT)
+    for r, rn in zip(refs[::50], refs_n[::50], strict=True):
+        np.testing.assert_array_equal(rn.p_feet_des_in_world, r.p_feet_des_in_world)
+        np.testing.assert_array_equal(rn.com_in_world, r.com_in_world)
+        for i in range(4):
+            n = tilted.normal_at(r.p_feet_des_in_world[i])
+            np.testing.assert_allclose(rn.normals_in_world[i], n)
+            # 10 deg steeper than the wall under the foot
+            c = float(n @ GROOVE.normal_at(r.p_feet_des_in_world[i]))
+            assert np.degrees(np.arccos(min(c, 1.0))) == pytest.approx(10.0)
+    with pytest.raises(ValueError, match="kinds must match"):
+        StaticWalkPlanner(pl.gait, GROOVE, kin, normals_terrain=TerrainGeometry("flat", 0.0))
+
+
 def test_searching_motion_when_terrain_is_lower(setup):
     """A true wall 1 cm below the believed one: the foot searches along -normal until contact."""
     pl, _ = _planner(setup, GaitConfig(n_cycles=1))
