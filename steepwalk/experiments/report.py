@@ -84,6 +84,7 @@ REPORT_FIGURES = (
     *FIG6_9,
     "torque_limits_theta",
     "slope_error",
+    "normal_error",
     "controller_mu",
     "identify_com_rls",
 )
@@ -95,6 +96,7 @@ ITEMS = (
     "groove60_nolimits",
     "theta_sweep",
     "slope_error_sweep",
+    "normal_error_sweep",
     "mu_sweep",
     "com_offset",
     "identify_com",
@@ -189,6 +191,13 @@ def make_plan(quick: bool, duration_s: float | None = None) -> dict[str, Experim
             duration_s=short,
         ),
         Experiment(
+            "normal_error_sweep",
+            "sweep",
+            "groove50",
+            grid=(grid("controller.normal_error_deg", SLOPE_ERRORS_DEG),),
+            duration_s=short,
+        ),
+        Experiment(
             "mu_sweep",
             "sweep",
             "groove50",
@@ -222,7 +231,8 @@ class ReportData:
         runs: experiment key -> the run's ``summary.json`` dict (``groove50``, ``groove60``,
             ``groove60_nolimits``, ``com_offset``, ``com_identified``).
         sweeps: experiment key -> ``results.jsonl`` records (``theta_sweep``,
-            ``slope_error_sweep``, ``mu_sweep``), each with ``overrides`` and ``summary``.
+            ``slope_error_sweep``, ``normal_error_sweep``, ``mu_sweep``), each with
+            ``overrides`` and ``summary``.
         compare: rows of :func:`steepwalk.experiments.compare.compare_rows`, or None.
         identify_com: ``com.json`` of ``identify-com``, or None.
         friction: rows of ``friction.json`` of ``estimate-friction``, or None.
@@ -388,6 +398,36 @@ def tolerated_range(
     return lo, hi
 
 
+def _error_band_text(
+    records: list[dict[str, Any]] | None, key: str, quick: bool
+) -> tuple[str, str]:
+    """``(ours, note)`` of an error sweep: its tolerated band around 0 vs the paper's 18 deg."""
+    if not records:
+        return NOT_RUN, ""
+    rr = _by_value(records, key)
+    band = tolerated_range(rr, quick)
+    tried = f"tried {rr[0][0]:+g}..{rr[-1][0]:+g} deg, {len(rr)} runs"
+    if band is None:
+        return f"the run without error failed ({tried})", "disagrees"
+    ours = f"tolerated e in [{band[0]:+g}, {band[1]:+g}] deg ({tried})"
+    reach = sweep_reach(rr)
+    stuck = [f"{v:+g}" for v, s in rr if stalled(s, reach)]
+    if stuck:
+        ours += (
+            f"; stalled (timed out having walked less than {STALL_FRACTION:g} of the "
+            f"farthest run's {reach:.3f} m): e = {', '.join(stuck)} deg"
+        )
+    tol = min(-band[0], band[1])
+    note = ""
+    if tol < PAPER_SLOPE_ERROR_DEG:
+        note = f"tolerates less than the paper's 18 deg (symmetric band {tol:g} deg)"
+    elif tol > PAPER_SLOPE_ERROR_DEG:
+        note = f"tolerates more than the paper's 18 deg (symmetric band {tol:g} deg)"
+    if quick and note:
+        note = f"within the shortened runs only: {note}"
+    return ours, note
+
+
 # -- the rows -------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Row:
@@ -541,45 +581,25 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         )
     )
 
-    # 5a. slope-estimation error
-    se = data.sweeps.get("slope_error_sweep")
-    if not se:
-        ours, note = NOT_RUN, ""
-    else:
-        rr = _by_value(se, "controller.slope_error_deg")
-        band = tolerated_range(rr, data.quick)
-        tried = f"tried {rr[0][0]:+g}..{rr[-1][0]:+g} deg, {len(rr)} runs"
-        if band is None:
-            ours = f"the run without error failed ({tried})"
-            note = "disagrees"
-        else:
-            ours = f"tolerated e in [{band[0]:+g}, {band[1]:+g}] deg ({tried})"
-            reach = sweep_reach(rr)
-            stuck = [f"{v:+g}" for v, s in rr if stalled(s, reach)]
-            if stuck:
-                ours += (
-                    f"; stalled (timed out having walked less than {STALL_FRACTION:g} of the "
-                    f"farthest run's {reach:.3f} m): e = {', '.join(stuck)} deg"
-                )
-            tol = min(-band[0], band[1])
-            note = ""
-            if tol < PAPER_SLOPE_ERROR_DEG:
-                note = f"tolerates less than the paper's 18 deg (symmetric band {tol:g} deg)"
-            elif tol > PAPER_SLOPE_ERROR_DEG:
-                note = f"tolerates more than the paper's 18 deg (symmetric band {tol:g} deg)"
-            if data.quick and note:
-                note = f"within the shortened runs only: {note}"
-        note = _note(note, q, "table below")
-    rows.append(
-        Row(
-            "5a",
-            "Slope-estimation error e (controller told theta + e), controller mu 0.5",
-            "tolerated up to 18 deg",
-            ours,
-            cmd["slope_error_sweep"],
-            note,
+    # 5a. slope-estimation error (whole terrain model); 5c. the contact normals alone
+    for item, key, ov, claim in (
+        ("5a", "slope_error_sweep", "controller.slope_error_deg",
+         "Slope-estimation error e (controller told theta + e), controller mu 0.5"),
+        ("5c", "normal_error_sweep", "controller.normal_error_deg",
+         "Normal-direction error alone: the QP's contact normals tilted by e, footholds and "
+         "swings on the true walls (the paper's argument for mu = 0.5), controller mu 0.5"),
+    ):  # fmt: skip
+        ours, note = _error_band_text(data.sweeps.get(key), ov, data.quick)
+        rows.append(
+            Row(
+                item,
+                claim,
+                "tolerated up to 18 deg",
+                ours,
+                cmd[key],
+                _note(note, q if ours != NOT_RUN else "", "table below" if ours != NOT_RUN else ""),
+            )
         )
-    )
 
     # 5b. controller mu
     ms = data.sweeps.get("mu_sweep")
@@ -931,10 +951,12 @@ def _section_torque(data: ReportData, figures: Collection[str], plan, data_dir: 
 
 
 def _section_slope_mu(data: ReportData, figures: Collection[str], plan, data_dir: str) -> str:
-    out = ["## 5. Slope-estimation error and the controller's mu", ""]
+    out = ["## 5. Slope-estimation error, contact-normal error and the controller's mu", ""]
     for key, ov, label, unit, fig, cap in (
         ("slope_error_sweep", "controller.slope_error_deg", "e", "deg", "slope_error",
          "outcome vs slope-estimation error"),
+        ("normal_error_sweep", "controller.normal_error_deg", "e (normals only)", "deg",
+         "normal_error", "outcome vs an error of the contact normals alone"),
         ("mu_sweep", "controller.mu", "controller mu", "", "controller_mu",
          "outcome vs the controller's mu"),
     ):  # fmt: skip
@@ -1184,6 +1206,7 @@ def classify_summary(summary: dict[str, Any], plan: dict[str, Experiment]) -> st
 _SWEEP_KEYS = {
     "theta_sweep": {"terrain.theta_deg", "robot.torque_limits"},
     "slope_error_sweep": {"controller.slope_error_deg"},
+    "normal_error_sweep": {"controller.normal_error_deg"},
     "mu_sweep": {"controller.mu"},
     "compare": {"controller.kind"},
 }
@@ -1434,6 +1457,8 @@ def write_figures(data: ReportData, run_dirs: dict[str, Path], fig_dir: Path | s
     for key, ov, fig, xlabel in (
         ("slope_error_sweep", "controller.slope_error_deg", "slope_error",
          "slope-estimation error e [deg]"),
+        ("normal_error_sweep", "controller.normal_error_deg", "normal_error",
+         "error of the contact normals alone e [deg]"),
         ("mu_sweep", "controller.mu", "controller_mu", "friction coefficient of the controller"),
     ):  # fmt: skip
         recs = data.sweeps.get(key)

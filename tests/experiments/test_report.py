@@ -11,7 +11,7 @@ from steepwalk.experiments.config import load_scenario
 from steepwalk.experiments.sweep import expand, make_spec
 from steepwalk.robot.legs import JOINT_NAMES
 
-ITEM_IDS = ["1", "2", "3", "4", "5a", "5b", "6a", "6b", "6c", "7", "8", "t"]
+ITEM_IDS = ["1", "2", "3", "4", "5a", "5c", "5b", "6a", "6b", "6c", "7", "8", "t"]
 
 
 def summary(outcome="completed", **kw) -> dict:
@@ -82,6 +82,11 @@ def full_data(quick=False) -> rp.ReportData:
                 "controller.slope_error_deg",
                 rp.SLOPE_ERRORS_DEG,
                 lambda e: "completed" if -15 <= e <= 18 else "slipped",
+            ),
+            "normal_error_sweep": sweep_records(
+                "controller.normal_error_deg",
+                rp.SLOPE_ERRORS_DEG,
+                lambda e: "completed" if -20 <= e <= 20 else "fell",
             ),
             "mu_sweep": sweep_records(
                 "controller.mu", rp.CONTROLLER_MUS, lambda m: "completed" if m <= 0.7 else "slipped"
@@ -220,6 +225,7 @@ def test_agreement_and_disagreement_notes():
     for item in ("1", "4", "6a", "6c", "7"):
         assert "disagrees" not in rows[item][5], item
     assert "18 deg" in rows["5a"][5]  # the band [-15, +18] is narrower than the paper's
+    assert "[-20, +20] deg" in rows["5c"][3] and "more than the paper" in rows["5c"][5]
     d.compare[1] = dict(d.compare[1], outcome="completed", time_to_failure_s=None)
     d.runs["groove50"] = summary("fell")
     rows = claim_rows(rp.render_report(d, PLAN))
@@ -341,12 +347,14 @@ def test_figures_are_written_for_the_sweeps(tmp_path):
     d = full_data()
     d.sweeps.pop("mu_sweep")
     names = rp.write_figures(d, {}, tmp_path)
-    assert set(names) == {"torque_limits_theta", "slope_error"}
+    assert set(names) == {"torque_limits_theta", "slope_error", "normal_error"}
     assert (tmp_path / "torque_limits_theta.png").stat().st_size > 1000
     assert not (tmp_path / "controller_mu.png").exists()
 
 
-@pytest.mark.parametrize("key", ["theta_sweep", "slope_error_sweep", "mu_sweep", "compare"])
+@pytest.mark.parametrize(
+    "key", ["theta_sweep", "slope_error_sweep", "normal_error_sweep", "mu_sweep", "compare"]
+)
 def test_printed_sweep_commands_resume_the_reports_runs(key):
     """The command in the report builds the same run ids as the report's own run."""
     for quick in (False, True):
