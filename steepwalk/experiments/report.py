@@ -633,14 +633,24 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
     if co is None:
         ours, note = NOT_RUN, ""
     else:
-        ours = f"{_outcome_text(co)}, {co.get('steps_completed', 'n/a')} steps"
+        steps = co.get("steps_completed")
+        ours = f"{_outcome_text(co)}, {steps if steps is not None else 'n/a'} steps"
+        if co.get("distance_m") is not None:
+            ours += f", {co['distance_m']:.3f} m"
         if co.get("outcome_reason"):
             ours += f" ({_clean(co['outcome_reason'])})"
         failed = co.get("outcome") in ("fell", "slipped")
+        # The paper's robot fell after half a gait cycle (two steps): a run that stood a whole
+        # cycle (four steps) has decided the claim even if it was shortened.
+        decided = steps is not None and steps >= 4
         note = _note(
             ""
             if failed
-            else _disagree("did not fall", data.quick or bool(shortened(co)), co.get("outcome")),
+            else (
+                f"disagrees: did not fall in {steps} steps (the paper fell after 2)"
+                if decided
+                else _disagree("did not fall", data.quick or bool(shortened(co)), co.get("outcome"))
+            ),
             shortened(co),
             q,
         )

@@ -398,3 +398,14 @@ def test_a_shortened_run_that_stalled_did_not_survive():
     assert not rp.survived(mk("timeout", 0.3), quick=False, reach_m=reach)
     table = rp._sweep_table(rows, "e", "deg")
     assert table.count("(stalled)") == 1
+
+
+def test_a_shortened_com_error_run_that_walked_a_cycle_disagrees():
+    """The paper fell within half a cycle: four steps without a fall decide the claim."""
+    d = full_data(quick=True)
+    d.runs["com_offset"] = summary("timeout", steps_completed=9, sim_time_s=100.0)
+    rows = claim_rows(rp.render_report(d, rp.make_plan(quick=True), figures=()))
+    assert "disagrees: did not fall in 9 steps" in rows["6a"][5]
+    d.runs["com_offset"] = summary("timeout", steps_completed=1, sim_time_s=15.0)
+    rows = claim_rows(rp.render_report(d, rp.make_plan(quick=True), figures=()))
+    assert "not decided by the shortened run" in rows["6a"][5]
