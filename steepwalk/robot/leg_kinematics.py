@@ -86,12 +86,6 @@ class IkResult:
         return bool(np.all(self.reachable) and np.all(self.within_limits))
 
 
-def _r2(angle: np.ndarray, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rotate the 2-D vectors ``(x, y)`` counter-clockwise by ``angle`` (all (4,) arrays)."""
-    c, s = np.cos(angle), np.sin(angle)
-    return c * x - s * y, s * x + c * y
-
-
 class _LegConst(NamedTuple):
     """One leg's geometry as Python floats (unpacked at the top of the scalar fast paths)."""
 
@@ -389,27 +383,6 @@ class LegKinematics:
             for i in range(n)
         )
 
-    # -- forward kinematics ---------------------------------------------------------------------
-    def _chain(self, q_joints: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Foot, HFE and KFE positions (4, 3) and the rotated HFE axis (4, 3), base frame."""
-        q = np.asarray(q_joints, dtype=float).reshape(len(LEGS), 3)
-        q0, q1, q2 = q[:, 0], q[:, 1], q[:, 2]
-        a, b, c, h = self.haa_axis, self.hfe_axis, self._c, self.hip_in_base
-        # Knee in the (c, a) plane relative to HFE, then the foot.
-        k_u, k_w = _r2(q1, self._L2[:, 0], self._L2[:, 1])
-        t_u, t_w = _r2(q1 + q2, self._L3[:, 0], self._L3[:, 1])
-        cos0, sin0 = np.cos(q0), np.sin(q0)
-
-        def place(along_a, along_b, along_c):
-            bb, cc = cos0 * along_b - sin0 * along_c, sin0 * along_b + cos0 * along_c
-            return h + along_a[:, None] * a + bb[:, None] * b + cc[:, None] * c
-
-        p_hfe = place(self._d1_a, self._d1_b, self._d1_c)
-        p_kfe = place(self._d1_a + k_w, self._d1_b + self._l2_b, self._d1_c + k_u)
-        p_foot = place(self._d1_a + k_w + t_w, self._y0, self._d1_c + k_u + t_u)
-        b_rot = cos0[:, None] * b + sin0[:, None] * c
-        return p_foot, p_hfe, p_kfe, b_rot
-
     # -- scalar fast paths (Python floats per leg; NumPy only to take inputs and give outputs) ---
     def forward(self, q_joints: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Foot-centre positions (4, 3), m, base frame, in :data:`LEGS` order.
@@ -518,90 +491,14 @@ class LegKinematics:
         """Lowest singular value of one leg's foot Jacobian, m/rad (closed form, no SVD)."""
         return _min_singular_value(_jac_leg(self._k[leg_index], q0, q1, q2))
 
-    def _reference_forward(self, q_joints: np.ndarray) -> np.ndarray:
-        """Vectorised NumPy FK (4, 3): the reference the scalar fast path is tested against."""
-        return self._chain(q_joints)[0]
-
-    def _reference_foot_jacobians(self, q_joints: np.ndarray) -> np.ndarray:
-        """Vectorised NumPy foot Jacobians (4, 3, 3): the reference of the fast path."""
-        p, p_hfe, p_kfe, b_rot = self._chain(q_joints)
-        J = np.empty((len(LEGS), 3, 3))
-        J[:, :, 0] = np.cross(self.haa_axis, p - self.hip_in_base)
-        J[:, :, 1] = np.cross(b_rot, p - p_hfe)
-        J[:, :, 2] = np.cross(b_rot, p - p_kfe)
-        return J
-
     def foot_velocities(self, q_joints: np.ndarray, qd_joints: np.ndarray) -> np.ndarray:
         """Foot-centre velocities (4, 3) relative to the base, base axes, m/s."""
         J = self.foot_jacobians(q_joints)
         return np.einsum("lij,lj->li", J, np.asarray(qd_joints, dtype=float).reshape(-1, 3))
 
-    def _reference_joint_velocities(
-        self, q_joints: np.ndarray, v_feet_in_base: np.ndarray, min_singular_value: float = 1e-6
-    ) -> np.ndarray:
-        """Vectorised NumPy damped joint rates (12,): the reference of the fast path."""
-        J = self._reference_foot_jacobians(q_joints)
-        v = np.asarray(v_feet_in_base, dtype=float).reshape(-1, 3)
-        lam2 = min_singular_value**2
-        JJt = np.einsum("lij,lkj->lik", J, J) + lam2 * np.eye(3)
-        x = np.linalg.solve(JJt, v[:, :, None])[:, :, 0]
-        return np.einsum("lji,lj->li", J, x).reshape(-1)
-
     def min_singular_values(self, q_joints: np.ndarray) -> np.ndarray:
         """Lowest singular value (4,) of each leg's foot Jacobian, m/rad (0 at a singularity)."""
         return np.linalg.svd(self.foot_jacobians(q_joints), compute_uv=False)[:, -1]
-
-    # -- inverse kinematics ---------------------------------------------------------------------
-    def _reference_inverse(self, p_feet_in_base: np.ndarray, strict: bool = False) -> IkResult:
-        """Vectorised NumPy IK: the reference the scalar fast path is tested against."""
-        p = np.asarray(p_feet_in_base, dtype=float).reshape(len(LEGS), 3)
-        q, reachable = self._solve(p, self._z0_sign)
-        within = self._within_limits(q)
-        if not within.all():
-            # The foot above the HFE level in the leg plane: the other HAA solution.
-            q_alt, reach_alt = self._solve(p, -self._z0_sign)
-            use = ~within & self._within_limits(q_alt) & reach_alt
-            if use.any():
-                q = np.where(np.repeat(use, 3), q_alt, q)
-                reachable = np.where(use, reach_alt, reachable)
-                within = within | use
-        if strict and not reachable.all():
-            legs = tuple(leg for leg, ok in zip(LEGS, reachable, strict=True) if not ok)
-            raise UnreachableFootTargetError(legs, p)
-        return IkResult(q_joints_rad=q, reachable=reachable, within_limits=within)
-
-    def _within_limits(self, q: np.ndarray) -> np.ndarray:
-        """(4,) bool: every joint of the leg inside its URDF limits (1e-9 rad slack)."""
-        inside = (q >= self.q_lower_rad - 1e-9) & (q <= self.q_upper_rad + 1e-9)
-        return inside.reshape(len(LEGS), 3).all(axis=1)
-
-    def _solve(self, p: np.ndarray, z0_sign: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """IK for one choice of the side of ``c`` the foot is on; returns (q (12,), reachable)."""
-        r = p - self.hip_in_base
-        a, b, c = self.haa_axis, self.hfe_axis, self._c
-        r_a = np.einsum("ij,ij->i", r, a)
-        r_b = np.einsum("ij,ij->i", r, b)
-        r_c = np.einsum("ij,ij->i", r, c)
-        reachable = np.ones(len(LEGS), dtype=bool)
-        # HAA: the foot's distance from the HAA axis fixes |z0|.
-        z0_sq = r_b**2 + r_c**2 - self._y0**2
-        reachable &= z0_sq >= 0.0
-        z0 = z0_sign * np.sqrt(np.maximum(z0_sq, 0.0))
-        q0 = np.arctan2(r_c, r_b) - np.arctan2(z0, self._y0)
-        # Planar 2-link in the (c, a) plane.
-        u = z0 - self._d1_c
-        w = r_a - self._d1_a
-        dist = np.hypot(u, w)
-        reachable &= (dist <= self._r_max + 1e-12) & (dist >= self._r_min - 1e-12)
-        dist_c = np.clip(dist, self._r_min, self._r_max)
-        cos_rel = (dist_c**2 - self._len2**2 - self._len3**2) / (2.0 * self._len2 * self._len3)
-        rel = self.knee_sign * np.arccos(np.clip(cos_rel, -1.0, 1.0))  # angle of L3 w.r.t. L2
-        q2 = rel - (self._phi3 - self._phi2)
-        k_u, k_w = _r2(q2, self._L3[:, 0], self._L3[:, 1])
-        q1 = np.arctan2(w, u) - np.arctan2(self._L2[:, 1] + k_w, self._L2[:, 0] + k_u)
-        q = np.stack([q0, q1, q2], axis=1)
-        q = (q + np.pi) % (2.0 * np.pi) - np.pi
-        return q.reshape(-1), reachable
 
 
 @dataclass

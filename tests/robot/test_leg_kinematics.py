@@ -219,56 +219,72 @@ def test_ik_too_close_to_haa_axis_flagged(kin):
     assert not kin.inverse(p).reachable[2]
 
 
-# -- the scalar fast paths against the NumPy references -------------------------------------
+# -- the per-leg and out= entry points, on many random configurations ------------------------
 def _qs(kin: LegKinematics, n: int = 200) -> np.ndarray:
     rng = np.random.default_rng(7)
     return rng.uniform(kin.q_lower_rad, kin.q_upper_rad, size=(n, 12))
 
 
-def test_forward_and_jacobians_match_reference(kin):
-    """FK and the closed-form foot Jacobians equal the NumPy cross-product reference."""
+def test_forward_and_jacobians_match_pinocchio_everywhere(hyq, kin):
+    """FK and foot Jacobians, whole-robot, per leg and with out=, equal Pinocchio's."""
     out_p, out_j = np.empty((4, 3)), np.empty((4, 3, 3))
     for q in _qs(kin):
-        np.testing.assert_allclose(kin.forward(q), kin._reference_forward(q), atol=1e-10)
-        ref = kin._reference_foot_jacobians(q)
-        np.testing.assert_allclose(kin.foot_jacobians(q), ref, atol=1e-10)
+        p_pin = _pin_feet_in_base(hyq, q)
+        J_pin = np.stack(
+            [hyq.foot_jacobian_in_world(i)[:, 6 + 3 * i : 9 + 3 * i] for i in range(4)]
+        )
+        np.testing.assert_allclose(kin.forward(q), p_pin, atol=1e-9)
+        np.testing.assert_allclose(kin.foot_jacobians(q), J_pin, atol=1e-9)
         assert kin.forward(q, out=out_p) is out_p
         assert kin.foot_jacobians(q, out=out_j) is out_j
-        np.testing.assert_allclose(out_j, ref, atol=1e-10)
+        np.testing.assert_allclose(out_j, J_pin, atol=1e-9)
         for i in range(4):
             np.testing.assert_allclose(kin.leg_jacobian(i, *q[3 * i : 3 * i + 3]),
-                                       ref[i].reshape(-1), atol=1e-10)  # fmt: skip
+                                       J_pin[i].reshape(-1), atol=1e-9)  # fmt: skip
             np.testing.assert_allclose(kin.leg_forward(i, *q[3 * i : 3 * i + 3]),
-                                       out_p[i], atol=1e-10)  # fmt: skip
+                                       p_pin[i], atol=1e-9)  # fmt: skip
 
 
 @pytest.mark.parametrize("damping", [1e-6, 1e-3, 0.05])
-def test_joint_velocities_match_reference(kin, damping):
-    """The adjugate solve of the damped inverse equals np.linalg.solve to 1e-9."""
+def test_joint_velocities_are_the_damped_least_squares_solution(kin, damping):
+    """qd = J^T (J J^T + lambda^2 I)^-1 v per leg, against np.linalg.solve, to 1e-9."""
     rng = np.random.default_rng(3)
     out = np.empty(12)
     for q in _qs(kin):
         v = rng.normal(scale=0.2, size=(4, 3))
-        ref = kin._reference_joint_velocities(q, v, damping)
+        J = kin.foot_jacobians(q)
+        JJt = np.einsum("lij,lkj->lik", J, J) + damping**2 * np.eye(3)
+        x = np.linalg.solve(JJt, v[:, :, None])[:, :, 0]
+        ref = np.einsum("lji,lj->li", J, x).reshape(-1)
         np.testing.assert_allclose(kin.joint_velocities(q, v, damping), ref, atol=1e-9)
         assert kin.joint_velocities(q, v, damping, out=out) is out
         np.testing.assert_allclose(out, ref, atol=1e-9)
 
 
-def test_inverse_matches_reference(kin):
-    """IK (both HAA branches, reachability, limits) equals the reference, in and out of reach."""
+def test_inverse_flags_are_what_they_say(kin):
+    """IK's flags on random targets in and out of reach mean what they say.
+
+    ``reachable`` iff FK(IK(p)) = p, ``within_limits`` iff the angles are inside the URDF
+    limits, and the per-leg IK gives the same answer.
+    """
     rng = np.random.default_rng(5)
+    lo, hi = kin.q_lower_rad - 1e-9, kin.q_upper_rad + 1e-9
+    seen = {True: 0, False: 0}
     for q in _qs(kin):
         p = kin.forward(q)
         for target in (p, p + rng.normal(scale=0.3, size=(4, 3))):
-            a, b = kin.inverse(target), kin._reference_inverse(target)
-            np.testing.assert_array_equal(a.reachable, b.reachable)
-            np.testing.assert_array_equal(a.within_limits, b.within_limits)
-            np.testing.assert_allclose(a.q_joints_rad, b.q_joints_rad, atol=1e-9)
+            res = kin.inverse(target)
+            got = kin.forward(res.q_joints_rad)
+            inside = ((res.q_joints_rad >= lo) & (res.q_joints_rad <= hi)).reshape(4, 3).all(1)
+            np.testing.assert_array_equal(res.within_limits, inside)
             for i in range(4):
+                hit = np.linalg.norm(got[i] - target[i]) < 1e-9
+                assert res.reachable[i] == hit, (q, target[i])
+                seen[bool(hit)] += 1
                 leg = kin.leg_inverse(i, *target[i])
-                np.testing.assert_allclose(leg[:3], b.q_joints_rad[3 * i : 3 * i + 3], atol=1e-9)
-                assert leg[3:] == (b.reachable[i], b.within_limits[i])
+                np.testing.assert_allclose(leg[:3], res.q_joints_rad[3 * i : 3 * i + 3], atol=1e-12)
+                assert leg[3:] == (res.reachable[i], res.within_limits[i])
+    assert seen[True] > 100 and seen[False] > 100  # both cases were exercised
 
 
 def test_min_singular_value_matches_svd(kin):
