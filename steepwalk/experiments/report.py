@@ -644,7 +644,11 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         # cycle (four steps) has decided the claim even if it was shortened.
         decided = steps is not None and steps >= 4
         note = _note(
-            ""
+            (
+                f"fell much later than the paper's robot: after {steps} steps, not 2"
+                if decided
+                else ""
+            )
             if failed
             else (
                 f"disagrees: did not fall in {steps} steps (the paper fell after 2)"

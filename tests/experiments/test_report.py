@@ -409,3 +409,6 @@ def test_a_shortened_com_error_run_that_walked_a_cycle_disagrees():
     d.runs["com_offset"] = summary("timeout", steps_completed=1, sim_time_s=15.0)
     rows = claim_rows(rp.render_report(d, rp.make_plan(quick=True), figures=()))
     assert "not decided by the shortened run" in rows["6a"][5]
+    d.runs["com_offset"] = summary("fell", steps_completed=86, sim_time_s=962.5)
+    rows = claim_rows(rp.render_report(d, rp.make_plan(quick=True), figures=()))
+    assert "after 86 steps, not 2" in rows["6a"][5] and "disagrees" not in rows["6a"][5]
