@@ -77,6 +77,17 @@ class GrfStatus(enum.StrEnum):
     FALLBACK = "fallback"
 
 
+@njit(cache=True, inline="always")
+def normal_force_lower_bound(f_min: float, f_max: float) -> float:
+    """Lower bound of a contact's normal force: ``f_min`` clipped to its ``f_max``.
+
+    While a foot is unloaded or loaded its ``f_max`` is splined through 0 (section 3), below the
+    constant ``f_min`` of eq. (8): the bounds then become ``[f_max, f_max]``. A NaN ``f_max``
+    stays NaN (as ``np.minimum``, the array form used where whole rows are set at once).
+    """
+    return f_max if (f_max < f_min or f_max != f_max) else f_min
+
+
 @dataclass(slots=True)
 class GrfResult:
     """The forces and diagnostics of one GRF solve.
@@ -334,14 +345,14 @@ class _Workspace:
             key_b = (f_min, f_max)  # scalars: compare and clip in Python (cheap)
             if key_b != self.key_bounds:
                 self.upper_fn[...] = f_max
-                self.lower_fn[...] = min(f_min, f_max)  # f_min clipped to f_max
+                self.lower_fn[...] = normal_force_lower_bound(f_min, f_max)
                 self.key_bounds = key_b
                 self.problem.bounds_revision += 1
         else:
             key_b = (_bound_key(f_min), _bound_key(f_max))
             if key_b != self.key_bounds:
                 self.upper_fn[...] = f_max
-                np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # f_min clipped to f_max
+                np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # normal_force_lower_bound
                 self.key_bounds = key_b
                 self.problem.bounds_revision += 1
         if self.torque_rows:
@@ -389,7 +400,7 @@ class _Workspace:
         np.negative(self.g, out=self.g)
         self._build_rows(normals, mu)
         self.upper_fn[...] = f_max
-        np.minimum(f_min, self.upper_fn, out=self.lower_fn)
+        np.minimum(f_min, self.upper_fn, out=self.lower_fn)  # normal_force_lower_bound
         if self.torque_rows:
             np.negative(J_legs.transpose(0, 2, 1), out=self.torque_view)
             self.tau_up[...] = tau_max

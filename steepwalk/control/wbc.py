@@ -24,7 +24,7 @@ from numba import njit
 
 from steepwalk.control.centroidal_pd import CentroidalPD, _wrench_kernel
 from steepwalk.control.controller import Controller
-from steepwalk.control.grf_qp import GrfQp, GrfStatus, _build_kernel
+from steepwalk.control.grf_qp import GrfQp, GrfStatus, _build_kernel, normal_force_lower_bound
 from steepwalk.control.regularisers import (
     TORQUE_WEIGHT_EPS,
     _torque_weight_kernel,
@@ -120,13 +120,13 @@ def _pre_qp_kernel(
     new_b = force
     for i in range(idx.shape[0]):
         up = f_max_all[idx[i]]
-        lo = up if (up < f_min or up != up) else f_min  # np.minimum(f_min, up)
+        lo = normal_force_lower_bound(f_min, up)
         new_b = new_b or _differs(up, upper_fn[i]) or _differs(lo, lower_fn[i])
     if new_b:
         for i in range(idx.shape[0]):
             up = f_max_all[idx[i]]
             upper_fn[i] = up
-            lower_fn[i] = up if (up < f_min or up != up) else f_min
+            lower_fn[i] = normal_force_lower_bound(f_min, up)
         flags |= _BOUNDS_CHANGED
     return flags
 

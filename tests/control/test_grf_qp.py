@@ -505,3 +505,16 @@ def test_fallback_clamp_inside_facet_pyramid(facets):
     assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.05, 10, 8500, **kw) < 1e-9)
     ft, fn = tangential_ratio(res.forces, N_GROOVE)
     assert np.all(ft <= 0.05 * fn + 1e-9)
+
+
+def test_normal_force_lower_bound_is_f_min_clipped_to_f_max():
+    """The scalar rule the compiled kernels use equals np.minimum, the array form."""
+    from steepwalk.control.grf_qp import normal_force_lower_bound
+
+    assert normal_force_lower_bound(20.0, 850.0) == 20.0
+    assert normal_force_lower_bound(20.0, 5.0) == 5.0  # a foot being unloaded
+    assert normal_force_lower_bound(20.0, 20.0) == 20.0
+    assert np.isnan(normal_force_lower_bound(20.0, float("nan")))
+    rng = np.random.default_rng(0)
+    for f_max in rng.uniform(-10.0, 100.0, 50):
+        assert normal_force_lower_bound(20.0, f_max) == np.minimum(20.0, f_max)
