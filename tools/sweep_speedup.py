@@ -40,8 +40,7 @@ def cpu_ticks() -> list[int]:
 
 
 def sweep_cmd(steepwalk: str, theta: str, duration: str, out: Path, workers: int | None):
-    """One ``steepwalk sweep`` command over ``theta`` x torque limits on/off."""
-    shutil.rmtree(out, ignore_errors=True)
+    """One ``steepwalk sweep`` command over ``theta`` x torque limits on/off, into ``out``."""
     cmd = [steepwalk, "sweep", "groove50", "--grid", f"terrain.theta_deg={theta}",
            "--grid", "robot.torque_limits=on,off", "--duration", duration,
            "--out", str(out), "-q"]  # fmt: skip
@@ -68,8 +67,11 @@ def main(argv: list[str] | None = None) -> int:
     names = list(modes)
     for rep in range(args.reps):
         for name in names[rep % 3 :] + names[: rep % 3]:
+            cmds = modes[name]()
+            for c in cmds:  # a fresh sweep directory: nothing to resume
+                shutil.rmtree(c[c.index("--out") + 1], ignore_errors=True)
             a, t0 = cpu_ticks(), time.perf_counter()
-            procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL) for c in modes[name]()]
+            procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL) for c in cmds]
             codes = [p.wait() for p in procs]
             wall = time.perf_counter() - t0
             dt = [y - x for x, y in zip(a, cpu_ticks(), strict=True)]

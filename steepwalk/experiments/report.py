@@ -597,7 +597,7 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
                 "tolerated up to 18 deg",
                 ours,
                 cmd[key],
-                _note(note, q if ours != NOT_RUN else "", "table below" if ours != NOT_RUN else ""),
+                _note(note, q, "table below") if ours != NOT_RUN else note,
             )
         )
 
@@ -643,21 +643,16 @@ def _rows(data: ReportData, plan: dict[str, Experiment], data_dir: str) -> list[
         # The paper's robot fell after half a gait cycle (two steps): a run that stood a whole
         # cycle (four steps) has decided the claim even if it was shortened.
         decided = steps is not None and steps >= 4
-        note = _note(
-            (
-                f"fell much later than the paper's robot: after {steps} steps, not 2"
-                if decided
-                else ""
+        if failed:
+            verdict = f"fell much later than the paper's robot: after {steps} steps, not 2"
+            verdict = verdict if decided else ""
+        elif decided:
+            verdict = f"disagrees: did not fall in {steps} steps (the paper fell after 2)"
+        else:
+            verdict = _disagree(
+                "did not fall", data.quick or bool(shortened(co)), co.get("outcome")
             )
-            if failed
-            else (
-                f"disagrees: did not fall in {steps} steps (the paper fell after 2)"
-                if decided
-                else _disagree("did not fall", data.quick or bool(shortened(co)), co.get("outcome"))
-            ),
-            shortened(co),
-            q,
-        )
+        note = _note(verdict, shortened(co), q)
     rows.append(
         Row(
             "6a",
