@@ -7,6 +7,7 @@ Commands:
     sweep SCENARIO       parameter sweeps on Ray (or in-process), resumable
     sweep-plot DIR       feasibility map and success rates of a sweep
     identify-com         CoM identification from static poses (section 5.2)
+    identify-foot RUN    the feet's sink per unit load, fitted from a run (odometry's compliance)
     estimate-friction    friction estimation by pushing until a foot slips (section 5.1)
 """
 
@@ -18,7 +19,7 @@ from pathlib import Path
 
 from steepwalk.experiments import compare, report, sweep, sweep_plot
 from steepwalk.experiments.config import ConfigError, available_scenarios, load_scenario
-from steepwalk.identification import com_experiment, friction_experiment
+from steepwalk.identification import com_experiment, foot_compliance, friction_experiment
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -101,7 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("bench", help="time the QP and the controller cycle")
     s.add_argument("--repeats", type=int, default=2000, help="timed repetitions per row")
     s.set_defaults(func=_cmd_bench)
-    for module in (sweep, sweep_plot, com_experiment, friction_experiment, compare, report):
+    modules = (sweep, sweep_plot, com_experiment, foot_compliance, friction_experiment, compare)
+    for module in (*modules, report):
         module.register(sub)
     return p
 
@@ -111,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))
-    except ValueError as exc:  # ConfigError, an unreachable start pose, ...: bad input
+    except (ValueError, FileNotFoundError) as exc:  # ConfigError, a missing file, ...: bad input
         print(f"steepwalk: error: {exc}", file=sys.stderr)
         return 2
 

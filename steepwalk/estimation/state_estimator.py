@@ -27,7 +27,11 @@ from numba import njit
 
 from steepwalk.estimation.contact import ContactDetector, detect_contacts, odometry_stance
 from steepwalk.estimation.foot_force import estimate_foot_forces
-from steepwalk.estimation.leg_odometry import LegOdometry, update_leg_odometry
+from steepwalk.estimation.leg_odometry import (
+    LegOdometry,
+    foot_contact_motion,
+    update_leg_odometry,
+)
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
 from steepwalk.robot.model import HyqModel
 
@@ -203,6 +207,7 @@ def _leg_chain(
 def _estimate_kernel(
     q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, chain, inertias,
     anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
+    compliance, rolling, dt,
 ):  # fmt: skip
     """Everything :meth:`StateEstimator.update` does, in one call.
 
@@ -213,7 +218,8 @@ def _estimate_kernel(
     compiled there and called here: the foot forces ``f = -J^{-T} (tau - g)``
     (:func:`~steepwalk.estimation.foot_force.estimate_foot_forces`), the contact threshold on
     ``f . n`` and the stance (:func:`~steepwalk.estimation.contact.detect_contacts`,
-    :func:`~steepwalk.estimation.contact.odometry_stance`), leg odometry
+    :func:`~steepwalk.estimation.contact.odometry_stance`), the feet's sink and rolling
+    (:func:`~steepwalk.estimation.leg_odometry.foot_contact_motion`), leg odometry
     (:func:`~steepwalk.estimation.leg_odometry.update_leg_odometry`, on the state ``anchors``,
     ``p_base_odo``, ``v_base_odo`` of the :class:`LegOdometry`); last the feet and the CoM in
     the world.
@@ -267,8 +273,14 @@ def _estimate_kernel(
     for i in range(n_legs):
         contact[i] = contact_det[i]
     odometry_stance(planned, contact, stance)
+    sink, roll = np.empty((n_legs, 3)), np.empty((n_legs, 3))
+    foot_contact_motion(
+        R, omega_w, J_w_b, qd, normals, normal_force, radius, compliance, rolling, dt, sink, roll
+    )
     pw = np.empty((n_legs, 3))  # R p_i, the feet relative to the base, world axes
-    update_leg_odometry(R, omega_w, p_feet_b, v_feet_b, stance, anchors, p_base_odo, v_base_odo, pw)
+    update_leg_odometry(
+        R, omega_w, p_feet_b, v_feet_b, stance, sink, roll, anchors, p_base_odo, v_base_odo, pw
+    )
     for r in range(3):
         p_base[r], v_base[r] = p_base_odo[r], v_base_odo[r]
     for i in range(n_legs):
@@ -304,6 +316,9 @@ class StateEstimator:
         q_joints0_rad: starting joint angles (to anchor the feet).
         R0_base_to_world: starting orientation.
         contact_threshold_n: normal-force threshold of contact detection, N.
+        foot_compliance_m_per_n: the feet's sink per unit normal load, m/N, for the odometry's
+            anchors (0: rigid feet, the paper's odometry).
+        foot_rolling: move the stance anchors with the rolling of the foot spheres.
     """
 
     def __init__(
@@ -313,8 +328,15 @@ class StateEstimator:
         q_joints0_rad: np.ndarray,
         R0_base_to_world: np.ndarray,
         contact_threshold_n: float,
+        foot_compliance_m_per_n: float = 0.0,
+        foot_rolling: bool = False,
     ) -> None:
+        if not foot_compliance_m_per_n >= 0.0:
+            raise ValueError(f"foot_compliance_m_per_n {foot_compliance_m_per_n}: must be >= 0")
         self.model = model
+        self.foot_compliance_m_per_n = float(foot_compliance_m_per_n)
+        self.foot_rolling = bool(foot_rolling)
+        self._time_prev_s: float | None = None
         self._packed = np.zeros(_N_PACKED)
         views = {
             name: self._packed[_OFFSET[name] : _OFFSET[name] + _SIZE[name]].reshape(shape)
@@ -371,6 +393,8 @@ class StateEstimator:
             The (in-place updated) :class:`EstimatedState`.
         """
         s, odo, det = self.state, self.odometry, self.contacts
+        dt_s = 0.0 if self._time_prev_s is None else time_s - self._time_prev_s
+        self._time_prev_s = time_s
         s.time_s = time_s
         m = self.model
         _estimate_kernel(
@@ -380,5 +404,6 @@ class StateEstimator:
             np.asarray(normals_in_world, dtype=float), FOOT_RADIUS_M, det.threshold_n, self._g0_z,
             m.leg_chain, m.body_inertias, odo.anchors_in_world, odo.p_base_in_world,
             odo.v_base_in_world, det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
+            self.foot_compliance_m_per_n, self.foot_rolling, dt_s,
         )  # fmt: skip
         return s

@@ -199,6 +199,12 @@ class ControllerConfig:
         kp_pd_gravity_nm_rad, kd_pd_gravity_nms_rad: gains of baseline 3 (K = 150, D = 3).
         contact_threshold_n: normal force (estimated from joint torques) above which a foot is
             taken to be in contact, N.
+        foot_compliance_mm_per_kn: how far a foot sinks into the ground per kN of normal load,
+            as the leg odometry believes it, mm/kN (0: rigid feet, the paper's odometry). The
+            simulated feet sink 8.4 mm/kN (`steepwalk identify-foot`); rigid anchors then
+            drift up by about half the sink per step (docs/results.md, "Odometry drift").
+        foot_rolling: the leg odometry moves each stance anchor with its foot sphere's rolling
+            (``omega_shank x r n``); off holds the foot centre fixed, as the paper's odometry.
         friction_pyramid: ``inscribed`` (default) puts the pyramid's edges on the cone of
             ``mu`` (faces at ``mu / sqrt 2``), so every allowed force has ``|f_t| <= mu f_n``;
             ``circumscribed`` uses eq. (10) with ``mu`` itself, whose faces touch the cone and
@@ -245,6 +251,8 @@ class ControllerConfig:
     kp_pd_gravity_nm_rad: float = 150.0
     kd_pd_gravity_nms_rad: float = 3.0
     contact_threshold_n: float = 30.0
+    foot_compliance_mm_per_kn: float = 0.0
+    foot_rolling: bool = False
     friction_pyramid: str = "inscribed"
     friction_facets: int = 8
     leg_gravity: bool = True
@@ -292,6 +300,7 @@ class ControllerConfig:
         ):
             _check_range(p + name, getattr(self, name), 0.0, 1e5)
         _check_range(p + "contact_threshold_n", self.contact_threshold_n, 0.0, 1e4)
+        _check_range(p + "foot_compliance_mm_per_kn", self.foot_compliance_mm_per_kn, 0.0, 100.0)
         _check_range(p + "pd_load_ramp_n", self.pd_load_ramp_n, 0.0, 1e5)
 
 

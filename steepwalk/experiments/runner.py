@@ -171,6 +171,8 @@ def build_stack(scenario: Scenario) -> Stack:
         start.q_joints_rad,
         start.R_base_to_world,
         scenario.controller.contact_threshold_n,
+        foot_compliance_m_per_n=1e-6 * scenario.controller.foot_compliance_mm_per_kn,
+        foot_rolling=scenario.controller.foot_rolling,
     )
     planner = make_planner(scenario, believed, LegKinematics(model.model), model, start)
     controller = make_controller(scenario, model)

@@ -69,8 +69,9 @@ class _ReferenceEstimator:
     NumPy expressions of their module docstrings.
     """
 
-    def __init__(self, model, p_base0, q0, R0, threshold):
+    def __init__(self, model, p_base0, q0, R0, threshold, compliance=0.0, rolling=False):
         self.model = model
+        self.compliance, self.rolling, self.t_prev = compliance, rolling, None
         self.q = model.neutral()
         self.q[:3] = 0.0
         p_feet = self._kinematics(q0, np.array(model.model.gravity.linear))[0]
@@ -96,7 +97,8 @@ class _ReferenceEstimator:
         m.gravity.linear = np.array([0.0, 0.0, -9.81])
         return p, Jv, Jw, com, J_com, g
 
-    def update(self, q, qd, tau, R, omega_b, planned, normals):
+    def update(self, t, q, qd, tau, R, omega_b, planned, normals):
+        dt, self.t_prev = (0.0 if self.t_prev is None else t - self.t_prev), t
         omega_w = R @ omega_b
         p_b, Jv, Jw, com_b, J_com, g = self._kinematics(q, R.T @ np.array([0.0, 0.0, -9.81]))
         d = -FOOT_RADIUS_M * normals @ R
@@ -109,10 +111,17 @@ class _ReferenceEstimator:
         if not stance.any():
             stance = planned.copy()
         pw = p_b @ R.T
+        # The leg odometry module's contact model: the sink c f_n n, the rolling of the spheres.
+        sink = self.compliance * np.maximum(np.einsum("ij,ij->i", f, normals), 0)[:, None] * normals
+        omega_feet = omega_w + np.einsum(
+            "ij,lj->li", R, np.einsum("lij,lj->li", Jw, qd.reshape(4, 3))
+        )
+        if self.rolling:
+            self.anchors[stance] += dt * np.cross(omega_feet, FOOT_RADIUS_M * normals)[stance]
         if stance.any():
-            self.p_base = (self.anchors[stance] - pw[stance]).mean(axis=0)
+            self.p_base = (self.anchors[stance] - pw[stance] - sink[stance]).mean(axis=0)
             self.v_base = -(v_feet_b @ R.T + np.cross(omega_w, pw))[stance].mean(axis=0)
-        self.anchors[~stance] = self.p_base + pw[~stance]
+        self.anchors[~stance] = self.p_base + pw[~stance] + sink[~stance]
         p_base, v_base = self.p_base.copy(), self.v_base.copy()
         p_feet_w = pw + p_base
         com_rel = R @ com_b
@@ -134,14 +143,21 @@ class _ReferenceEstimator:
         }
 
 
-def test_compiled_update_matches_the_numpy_reference():
-    """Every estimated field equals the NumPy/Pinocchio formulas over a random sequence (1e-9)."""
+@pytest.mark.parametrize(
+    ("compliance", "rolling"), [(0.0, False), (1e-5, False), (0.0, True), (1e-5, True)]
+)
+def test_compiled_update_matches_the_numpy_reference(compliance, rolling):
+    """Every estimated field equals the NumPy/Pinocchio formulas over a random sequence (1e-9).
+
+    With and without the odometry's foot compliance and rolling.
+    """
     rng = np.random.default_rng(3)
     model = HyqModel(extra_trunk_mass_kg=4.0, com_offset_in_base_m=(0.03, -0.01, 0.0))
     R0 = pin.exp3(rng.normal(0, 0.2, 3))
-    est = StateEstimator(model, np.array([0.1, 0.0, 0.6]), Q0, R0, 30.0)
+    p0 = np.array([0.1, 0.0, 0.6])
+    est = StateEstimator(model, p0, Q0, R0, 30.0, compliance, rolling)
     ref = _ReferenceEstimator(
-        HyqModel(4.0, (0.03, -0.01, 0.0)), np.array([0.1, 0.0, 0.6]), Q0, R0, 30.0
+        HyqModel(4.0, (0.03, -0.01, 0.0)), p0, Q0, R0, 30.0, compliance, rolling
     )
     n_contact_changes = 0
     for k in range(200):
@@ -155,7 +171,7 @@ def test_compiled_update_matches_the_numpy_reference():
         normals = NORMALS + rng.normal(0, 0.2, (4, 3))
         normals /= np.linalg.norm(normals, axis=1, keepdims=True)
         s = est.update(1e-3 * k, q, qd, tau, R, omega, planned, normals)
-        expect = ref.update(q, qd, tau, R, omega, planned, normals)
+        expect = ref.update(1e-3 * k, q, qd, tau, R, omega, planned, normals)
         for name, value in expect.items():
             got = getattr(s, name)
             if value.dtype == bool:
