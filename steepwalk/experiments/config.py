@@ -201,8 +201,9 @@ class ControllerConfig:
             taken to be in contact, N.
         foot_compliance_mm_per_kn: how far a foot sinks into the ground per kN of normal load,
             as the leg odometry believes it, mm/kN (0: rigid feet, the paper's odometry). The
-            simulated feet sink 8.4 mm/kN (`steepwalk identify-foot`); rigid anchors then
-            drift up by about half the sink per step (docs/results.md, "Odometry drift").
+            simulated feet sink 10 mm/kN (`steepwalk identify-foot RUN_DIR`: 9.93 on flat
+            ground, 10.00 in the groove); rigid anchors drift up by about half the sink per
+            step (docs/results.md, "Odometry drift").
         foot_rolling: the leg odometry moves each stance anchor with its foot sphere's rolling
             (``omega_shank x r n``); off holds the foot centre fixed, as the paper's odometry.
         friction_pyramid: ``inscribed`` (default) puts the pyramid's edges on the cone of
