@@ -35,6 +35,7 @@ def test_fit_recovers_a_known_line_through_noise():
     ],
 )
 def test_fit_rejects_what_does_not_determine_a_line(pen, f_n, match):
+    """Unpaired samples, too few, or a single load: a clear error instead of a line."""
     with pytest.raises(ValueError, match=match):
         fit_foot_compliance(pen, f_n)
 
@@ -76,6 +77,7 @@ def test_fit_from_a_run_directory_uses_the_recorded_terrain(tmp_path):
 
 
 def test_cli_prints_the_setting_and_names_a_missing_run(tmp_path, capsys):
+    """`identify-foot` prints the --set to use and writes the JSON; a missing run exits 2."""
     out = tmp_path / "fit.json"
     assert main(["identify-foot", str(_fake_run(tmp_path)), "--out", str(out)]) == 0
     assert "controller.foot_compliance_mm_per_kn=10.00" in capsys.readouterr().out
