@@ -246,7 +246,10 @@ def test_a_killed_sweep_resumes_with_only_the_missing_runs(ray_cluster, tmp_path
     )
     results = tmp_path / sw.RESULTS_FILE
     try:
-        deadline = time.monotonic() + 45.0
+        # Generous: the first result needs a Ray worker to start and compile the kernels (the
+        # cache is clean under `make test`), 45 s was not enough on the 2 CPUs while two other
+        # simulations ran; the sweep is killed as soon as one line is there.
+        deadline = time.monotonic() + 240.0
         while time.monotonic() < deadline and proc.poll() is None:
             if results.is_file() and results.read_text().count("\n") >= 1:
                 break
