@@ -94,8 +94,12 @@ class TerrainGeometry:
 
     def signed_distance(self, p_in_world: np.ndarray) -> float:
         """Distance of a point from the terrain, m: positive in free space."""
-        p = np.asarray(p_in_world, dtype=float)
-        return float(min(f.normal @ p - f.offset_m for f in self.faces))
+        return float(self.signed_distances(p_in_world))
+
+    def signed_distances(self, points_in_world: np.ndarray) -> np.ndarray:
+        """:meth:`signed_distance` of every point of ``points_in_world`` (..., 3): shape (...)."""
+        p = np.asarray(points_in_world, dtype=float)
+        return np.min([p @ f.normal - f.offset_m for f in self.faces], axis=0)
 
     def height_at(self, x_m: float, y_m: float) -> float:
         """Terrain height z under (x, y), m."""

@@ -33,3 +33,20 @@ def test_footing_height_on_flat_ground():
     flat = TerrainGeometry.from_degrees("flat", 0.0)
     feet = np.array([[0.4, 0.3, 0.02], [0.4, -0.3, 0.021], [-0.4, 0.3, 0.019], [-0.4, -0.3, 0.02]])
     assert flat.footing_height_at(feet, 0.1, 0.05) == pytest.approx(feet[:, 2].mean(), abs=1e-15)
+
+
+def test_signed_distances_of_many_points_match_the_planes():
+    """Array and point forms give each plane's n . p (the nearer wall in the groove)."""
+    rng = np.random.default_rng(1)
+    points = rng.uniform(-1.0, 1.0, size=(5, 4, 3))
+    x, y, z = points[..., 0], points[..., 1], points[..., 2]
+    s, c = np.sin(np.radians(30.0)), np.cos(np.radians(30.0))
+    planes = {
+        "flat": z,
+        "slope": -s * x + c * z,
+        "groove": np.minimum(-s * y + c * z, s * y + c * z),
+    }
+    for kind, expect in planes.items():
+        terrain = TerrainGeometry.from_degrees(kind, 30.0)
+        np.testing.assert_allclose(terrain.signed_distances(points), expect, rtol=0, atol=1e-15)
+        assert terrain.signed_distance(points[2, 1]) == pytest.approx(expect[2, 1], abs=1e-15)

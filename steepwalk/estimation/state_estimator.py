@@ -42,7 +42,8 @@ def _zeros(*shape: int) -> np.ndarray:
 
 # Every float array the estimator's kernel writes, as views of one buffer (unboxing an array
 # argument costs ~0.15 us, more with cold caches): the EstimatedState fields and the estimator's
-# own leg Jacobians and foot velocities. Name, shape; the offsets follow.
+# own leg Jacobians, foot velocities and the feet's sink and rolling. Name, shape; the offsets
+# follow.
 _PACKED = (
     ("q_joints_rad", (12,)),
     ("qd_joints_rad_s", (12,)),
@@ -63,12 +64,15 @@ _PACKED = (
     ("J_v_base", (N_LEGS, 3, 3)),
     ("J_w_base", (N_LEGS, 3, 3)),
     ("v_feet_base", (N_LEGS, 3)),
+    ("sink_in_world", (N_LEGS, 3)),
+    ("roll_in_world", (N_LEGS, 3)),
 )
 _SIZE = {name: int(np.prod(shape)) for name, shape in _PACKED}
 _OFFSET = {name: sum(_SIZE[n] for n, _ in _PACKED[:k]) for k, (name, _) in enumerate(_PACKED)}
 _N_PACKED = sum(_SIZE.values())
 (_O_Q, _O_QD, _O_TAU, _O_R, _O_OMEGA, _O_COM_B, _O_COM_W, _O_COM_V, _O_P_BASE, _O_V_BASE,
- _O_FEET_B, _O_FEET_W, _O_CONTACTS_W, _O_J_LEGS, _O_G, _O_F, _O_JV, _O_JW, _O_V_FEET) = (
+ _O_FEET_B, _O_FEET_W, _O_CONTACTS_W, _O_J_LEGS, _O_G, _O_F, _O_JV, _O_JW, _O_V_FEET, _O_SINK,
+ _O_ROLL) = (
     _OFFSET[n] for n, _ in _PACKED
 )  # fmt: skip
 
@@ -238,6 +242,8 @@ def _estimate_kernel(
     J_v_b = packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3)
     J_w_b = packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3)
     v_feet_b = packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3)
+    sink = packed[_O_SINK : _O_SINK + 3 * n_legs].reshape(n_legs, 3)
+    roll = packed[_O_ROLL : _O_ROLL + 3 * n_legs].reshape(n_legs, 3)
     mJ_com = np.empty((3, q.shape[0]))  # m times the CoM Jacobian (joint columns)
     mass = _leg_chain(chain, inertias, q, p_feet_b, J_v_b, J_w_b, com_b, mJ_com)
     for k in range(q.shape[0]):
@@ -273,10 +279,21 @@ def _estimate_kernel(
     for i in range(n_legs):
         contact[i] = contact_det[i]
     odometry_stance(planned, contact, stance)
-    sink, roll = np.empty((n_legs, 3)), np.empty((n_legs, 3))
-    foot_contact_motion(
-        R, omega_w, J_w_b, qd, normals, normal_force, radius, compliance, rolling, dt, sink, roll
-    )
+    if compliance > 0.0 or rolling:  # else sink and roll stay the zeros they start as
+        foot_contact_motion(
+            R,
+            omega_w,
+            J_w_b,
+            qd,
+            normals,
+            normal_force,
+            radius,
+            compliance,
+            rolling,
+            dt,
+            sink,
+            roll,
+        )
     pw = np.empty((n_legs, 3))  # R p_i, the feet relative to the base, world axes
     update_leg_odometry(
         R, omega_w, p_feet_b, v_feet_b, stance, sink, roll, anchors, p_base_odo, v_base_odo, pw
@@ -344,6 +361,7 @@ class StateEstimator:
         }
         self._J_base, self._Jw_base = views.pop("J_v_base"), views.pop("J_w_base")
         self._v_feet_b = views.pop("v_feet_base")
+        del views["sink_in_world"], views["roll_in_world"]  # the kernel's scratch only
         self._flags = np.zeros(2 * N_LEGS, dtype=bool)
         self.state = EstimatedState(
             **views, contact=self._flags[:N_LEGS], stance=self._flags[N_LEGS:]

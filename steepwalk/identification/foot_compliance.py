@@ -101,10 +101,7 @@ def foot_compliance_from_run(run_dir: Path | str, min_force_n: float = 30.0) -> 
     log, _ = load_log(run_dir / "log.npz")
     t = json.loads((run_dir / "summary.json").read_text())["config"]["terrain"]
     terrain = TerrainGeometry.from_degrees(t["kind"], t["theta_deg"], t["length_m"])
-    centres = log["p_feet_true_in_world"]  # (T, 4, 3)
-    faces_n = terrain.face_normals  # (n_faces, 3)
-    offsets = np.array([f.offset_m for f in terrain.faces])
-    distance = (centres @ faces_n.T - offsets).min(axis=-1)  # (T, 4): signed, m
+    distance = terrain.signed_distances(log["p_feet_true_in_world"])  # (T, 4), m
     loaded = log["stance_planned"].astype(bool) & (log["fn_meas_n"] > min_force_n)
     return fit_foot_compliance(FOOT_RADIUS_M - distance[loaded], log["fn_meas_n"][loaded])
 
