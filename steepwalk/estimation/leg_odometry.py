@@ -13,16 +13,17 @@ Two motions of a stance foot break "the foot centre is fixed" (docs/results.md, 
 drift"), and each has an optional correction from the foot's contact model
 (:func:`foot_contact_motion`):
 
-* **compliance**: a loaded foot sinks into the ground (MuJoCo's soft contact: about 2.4 mm
-  between the contact threshold and full load). A foot anchored at touchdown and loaded
-  afterwards pulls the estimate up, and since the next foot is anchored to the biased estimate
-  the bias accumulates (about half the sink per step: 1.2 mm per step, 85 mm in the flat walk).
+* **compliance**: a loaded foot sinks into the ground (MuJoCo's soft contact: 10 mm/kN, about
+  2.7 mm between the 30 N contact threshold and a 300 N share). A foot anchored at touchdown
+  and loaded afterwards pulls the estimate up, and since the next foot is anchored to the
+  biased estimate the bias accumulates (about half the sink per step: 1.2 mm per step, 85 mm
+  over the 70 steps of the flat walk).
   With a compliance ``c`` the anchor is the *unloaded* centre, ``a_i = p_i^w + s_i`` with the
   sink ``s_i = c f_n n_i`` along the normal ``n_i``.
 * **rolling**: the foot is a sphere of radius ``r`` rigid on the shank; when the shank pitches
   over a stance foot the sphere rolls, and its centre moves by ``omega_f x r n`` per unit time
-  (the material contact point is at rest; ``omega_f`` the shank's angular velocity): 4-5 mm per
-  stance in the walks, all forward, so the estimate lags. The stance anchors move by that.
+  (the material contact point is at rest; ``omega_f`` the shank's angular velocity): 2.8-5.1 mm
+  per stance in the walks, all forward, so the estimate lags. The stance anchors move by that.
 
 The update is compiled (numba) and called by the state estimator's kernel; see
 :mod:`steepwalk.estimation.state_estimator` for the cache caveat of compiled callees.
