@@ -11,6 +11,15 @@ Geometry (world frame, z up, walking along +x):
 * ``groove``: the horizontal V of the paper, z = |y| tan(theta); the left wall (y > 0) has normal
   (0, -sin theta, cos theta), the right wall (y < 0) has normal (0, sin theta, cos theta). The
   free space is the intersection of the half-spaces above the walls, so each wall is a plane.
+
+The seam for other terrains is :class:`Terrain`: the queries the world builder, the planner and
+the estimator make of a terrain (signed distance, height, the normal under a point, the faces
+and which face is under a point). :class:`TerrainGeometry` is its one implementation today; a
+height map or a mesh would be another class with the same methods (its faces the local planes
+or triangles), built from its own config section, with no change to the code that queries it.
+The MuJoCo world (:mod:`steepwalk.sim.world`) turns faces into planes; a height map would add
+a height-field branch there. :class:`TerrainConfig` is the scenario files' ``[terrain]``
+section.
 """
 
 from __future__ import annotations
@@ -18,8 +27,11 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
+
+from steepwalk.validation import check_choice, check_range
 
 
 @dataclass(frozen=True)
@@ -29,6 +41,64 @@ class Face:
     name: str
     normal: np.ndarray
     offset_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class TerrainConfig:
+    """The true terrain, as the simulator builds it.
+
+    Attributes:
+        kind: ``flat``, ``slope`` (a single incline rising along world +x) or ``groove`` (the
+            paper's horizontal V-shaped groove along world x, two walls inclined ``theta_deg``).
+        theta_deg: inclination of the slope or of each groove wall, deg, in [0, 90).
+        mu: the true friction coefficient the simulator uses (the paper estimated 1.0).
+        length_m: length of the terrain along x, m (a 2.5 m walk plus margins).
+    """
+
+    kind: str = "groove"
+    theta_deg: float = 50.0
+    mu: float = 1.0
+    length_m: float = 4.0
+
+    def __post_init__(self) -> None:
+        check_choice("terrain.kind", self.kind, ("flat", "slope", "groove"))
+        check_range("terrain.theta_deg", self.theta_deg, 0.0, 90.0, hi_open=True)
+        check_range("terrain.mu", self.mu, 0.0, None, lo_open=True)
+        check_range("terrain.length_m", self.length_m, 0.5, 100.0)
+
+
+@runtime_checkable
+class Terrain(Protocol):
+    """What the world, the planner and the estimator ask of a terrain (world frame, z up).
+
+    Free space is where :meth:`signed_distance` is positive. A face is a plane
+    (:class:`Face`); on a terrain that is not piecewise planar, the faces are the local planes
+    the contact model and the planner work with (a height map's cells, a mesh's triangles).
+    """
+
+    length_m: float
+
+    @property
+    def faces(self) -> tuple[Face, ...]:
+        """The planar faces (for the world builder and the swing's foothold planes)."""
+
+    def face_index(self, p_in_world: np.ndarray) -> int:
+        """Index in :attr:`faces` of the face closest to (or under) a point (3,), m."""
+
+    def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
+        """Unit normal (3,) of the face under a point (3,), m, pointing into free space."""
+
+    def normals_at(self, points_in_world: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Unit normals (n, 3) of the faces under each of the points (n, 3), m."""
+
+    def signed_distance(self, p_in_world: np.ndarray) -> float:
+        """Distance of a point (3,) from the terrain, m: positive in free space."""
+
+    def signed_distances(self, points_in_world: np.ndarray) -> np.ndarray:
+        """:meth:`signed_distance` of every point of (..., 3): shape (...)."""
+
+    def height_at(self, x_m: float, y_m: float) -> float:
+        """Terrain height z under the world point (x, y), m."""
 
 
 @dataclass(frozen=True)
@@ -138,3 +208,6 @@ class TerrainGeometry:
         p = np.asarray(p_in_world, dtype=float)
         f = self.faces[self.face_index(p)]
         return p - (f.normal @ p - f.offset_m) * f.normal
+
+
+__all__ = ["Face", "Terrain", "TerrainConfig", "TerrainGeometry"]

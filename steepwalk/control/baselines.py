@@ -18,18 +18,31 @@ import pinocchio as pin
 
 from steepwalk.control.controller import Controller
 from steepwalk.control.torque_map import joint_pd
-from steepwalk.robot.model import NV, HyqModel, quat_xyzw_from_matrix
+from steepwalk.robot.description import RobotDescription
+from steepwalk.robot.model import HyqModel, quat_xyzw_from_matrix
 
 _RCOND = 1e-9
 
 
 class JointPDController(Controller):
-    """Baseline 1: joint PD only, ``tau = K (q_d - q) + D (qd_d - qd)``."""
+    """Baseline 1: joint PD only, ``tau = K (q_d - q) + D (qd_d - qd)``.
+
+    Args:
+        kp_nm_rad, kd_nms_rad: PD gains (K = 500, D = 6 in the paper).
+        torque_limit_nm: actuator limits or None.
+        robot: the robot (its joint count); HyQ if None.
+    """
 
     name = "joint_pd"
 
-    def __init__(self, kp_nm_rad: float, kd_nms_rad: float, torque_limit_nm) -> None:
-        super().__init__(torque_limit_nm)
+    def __init__(
+        self,
+        kp_nm_rad: float,
+        kd_nms_rad: float,
+        torque_limit_nm,
+        robot: RobotDescription | None = None,
+    ) -> None:
+        super().__init__(torque_limit_nm, robot)
         self.kp, self.kd = float(kp_nm_rad), float(kd_nms_rad)
 
     def compute(self, est, ref) -> None:
@@ -74,7 +87,7 @@ class PDGravityController(Controller):
     name = "pd_gravity"
 
     def __init__(self, kp_nm_rad: float, kd_nms_rad: float, model: HyqModel, torque_limit_nm):
-        super().__init__(torque_limit_nm)
+        super().__init__(torque_limit_nm, model.description)
         self.kp, self.kd = float(kp_nm_rad), float(kd_nms_rad)
         self.model = model
         self._q = model.neutral()
@@ -89,7 +102,7 @@ class PDGravityController(Controller):
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
         idx = np.flatnonzero(ref.stance)
-        J_c = np.zeros((3 * idx.size, NV))
+        J_c = np.zeros((3 * idx.size, m.nv))
         for k, i in enumerate(idx):
             J = pin.getFrameJacobian(
                 m, d, self.model.foot_frame_ids[i], pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

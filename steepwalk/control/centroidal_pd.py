@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-GRAVITY_M_S2 = 9.81
+from steepwalk.physics import GRAVITY_M_S2
 
 
 @njit(cache=True, error_model="numpy")

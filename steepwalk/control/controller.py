@@ -1,9 +1,11 @@
 """What every controller offers the runner: torques from the estimate and the reference.
 
 A controller maps an :class:`~steepwalk.estimation.state_estimator.EstimatedState` and a motion
-reference from the planner to the 12 joint torques of one 1 ms control period, and keeps what the
-logs and the summary report: the desired contact forces (zero where it has none), the PD part of
-the torques (for the feedback ratio ``int|tau_PD| / int|tau|``), saturation counts, QP timings.
+reference from the planner to the joint torques (12 on HyQ) of one 1 ms control period, and
+keeps what the logs and the summary report: the desired contact forces (zero where it has none),
+the PD part of the torques (for the feedback ratio ``int|tau_PD| / int|tau|``), saturation
+counts, QP timings. Its buffers are sized by the robot's description
+(:class:`~steepwalk.robot.description.RobotDescription`), not by HyQ's constants.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import numpy as np
 from numba import njit
 
 from steepwalk.control.torque_map import TorqueSaturation
-from steepwalk.robot.legs import N_JOINTS, N_LEGS
+from steepwalk.robot.description import RobotDescription, hyq_description
 
 
 @njit(cache=True)
@@ -40,17 +42,22 @@ class Controller(abc.ABC):
     """Base class: bookkeeping shared by the whole-body controller and the baselines.
 
     Args:
-        torque_limit_nm: (12,) joint torque limits the actuators saturate at, or None.
+        torque_limit_nm: (n_joints,) joint torque limits the actuators saturate at, or None.
+        robot: the robot, whose legs and joints size the buffers; HyQ if None.
     """
 
     name = "controller"
 
-    def __init__(self, torque_limit_nm: np.ndarray | None) -> None:
-        self.saturation = TorqueSaturation(torque_limit_nm)
-        self.f_des_in_world = np.zeros((N_LEGS, 3))
-        self.tau_cmd_nm = np.zeros(N_JOINTS)
-        self.tau_ff_nm = np.zeros(N_JOINTS)
-        self.tau_pd_nm = np.zeros(N_JOINTS)
+    def __init__(
+        self, torque_limit_nm: np.ndarray | None, robot: RobotDescription | None = None
+    ) -> None:
+        robot = robot if robot is not None else hyq_description()
+        self.robot = robot
+        self.saturation = TorqueSaturation(torque_limit_nm, robot.n_joints)
+        self.f_des_in_world = np.zeros((robot.n_legs, 3))
+        self.tau_cmd_nm = np.zeros(robot.n_joints)
+        self.tau_ff_nm = np.zeros(robot.n_joints)
+        self.tau_pd_nm = np.zeros(robot.n_joints)
         self.qp_solve_us: list[float] = []
         self.last_qp_status_code = -1
         self._sum_abs_pd = 0.0
@@ -61,7 +68,7 @@ class Controller(abc.ABC):
         """Fill ``tau_ff_nm`` and ``tau_pd_nm`` (and ``f_des_in_world``) for this cycle."""
 
     def update(self, est, ref) -> np.ndarray:
-        """Torques (12,), Nm, to apply for the next control period (after saturation)."""
+        """Torques (n_joints,), Nm, to apply for the next control period (after saturation)."""
         self.compute(est, ref)
         self._sum_abs_pd += _add_kernel(self.tau_ff_nm, self.tau_pd_nm, self.tau_cmd_nm)
         self.saturation.apply(self.tau_cmd_nm)

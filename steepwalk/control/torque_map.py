@@ -12,8 +12,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from steepwalk.robot.legs import N_LEGS
-
 
 @njit(cache=True)
 def _feedforward_kernel(J: np.ndarray, f: np.ndarray, g, out: np.ndarray) -> None:
@@ -67,7 +65,7 @@ def feedforward_torques(
         (12,) joint torques, Nm.
     """
     if out is None:
-        out = np.empty(3 * N_LEGS)
+        out = np.empty(3 * len(J_legs_in_world))
     _feedforward_kernel(J_legs_in_world, f_feet_in_world, g_joints_nm, out)
     return out
 
@@ -98,15 +96,20 @@ class TorqueSaturation:
     """Clip commanded torques to the joint limits as the actuators would, and count it.
 
     Args:
-        limit_nm: (12,) symmetric torque limits, Nm, or None for no limits.
+        limit_nm: (n_joints,) symmetric torque limits, Nm, or None for no limits.
+        n_joints: number of joints, needed without limits (else the length of ``limit_nm``).
     """
 
-    def __init__(self, limit_nm: np.ndarray | None) -> None:
+    def __init__(self, limit_nm: np.ndarray | None, n_joints: int | None = None) -> None:
         self.limit_nm = None if limit_nm is None else np.asarray(limit_nm, dtype=float)
+        if self.limit_nm is not None:
+            n_joints = len(self.limit_nm)
+        if n_joints is None:
+            raise ValueError("TorqueSaturation(None, n_joints): give n_joints without limits")
         self.n_cycles = 0
         self.n_saturated_cycles = 0
-        self.saturated_per_joint = np.zeros(3 * N_LEGS, dtype=np.int64)
-        self.last_saturated = np.zeros(3 * N_LEGS, dtype=bool)
+        self.saturated_per_joint = np.zeros(n_joints, dtype=np.int64)
+        self.last_saturated = np.zeros(n_joints, dtype=bool)
 
     def apply(self, tau_nm: np.ndarray) -> np.ndarray:
         """Clip ``tau_nm`` in place and return it."""

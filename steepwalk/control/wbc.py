@@ -23,6 +23,7 @@ import numpy as np
 from numba import njit
 
 from steepwalk.control.centroidal_pd import CentroidalPD, _wrench_kernel
+from steepwalk.control.config import WbcConfig
 from steepwalk.control.controller import Controller
 from steepwalk.control.grf_qp import GrfQp, GrfStatus, _build_kernel, normal_force_lower_bound
 from steepwalk.control.regularisers import (
@@ -32,7 +33,6 @@ from steepwalk.control.regularisers import (
     tangential_weight,
 )
 from steepwalk.control.torque_map import _feedforward_kernel, _joint_pd_kernel, feedforward_torques
-from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.legs import N_LEGS
 
 _STATUS_CODE = {GrfStatus.OPTIMAL: 0, GrfStatus.BEST_EFFORT: 1, GrfStatus.FALLBACK: 2}
@@ -180,7 +180,7 @@ class WholeBodyController(Controller):
 
     def __init__(
         self,
-        cfg: ControllerConfig,
+        cfg: WbcConfig,
         mass_kg: float,
         torque_limit_nm: np.ndarray | None,
         vertical_normals: bool = False,

@@ -22,6 +22,8 @@ import numpy as np
 
 from steepwalk.control.grf_qp import GrfQp, solve_grf
 from steepwalk.control.qp_solvers import DaqpSolver
+from steepwalk.physics import GRAVITY_M_S2
+from steepwalk.robot.description import hyq_description
 
 PAPER_QP_MS = 6.34
 """Paper: QP with 12 variables and 20 inequalities, OOQP on a 1 GHz PC104, ms."""
@@ -29,7 +31,6 @@ PAPER_QP_MS = 6.34
 PAPER_QP_TORQUE_ROWS_MS = 9.82
 """Paper: the same QP with 12 more rows for joint-torque limits, ms."""
 
-MASS_KG = 86.8
 _S50, _C50 = np.sin(np.radians(50.0)), np.cos(np.radians(50.0))
 GROOVE_P = np.array([[0.37, 0.33, -0.6], [-0.37, 0.33, -0.6], [0.37, -0.33, -0.6],
                      [-0.37, -0.33, -0.6]])  # fmt: skip
@@ -46,7 +47,7 @@ def _wrenches(k: int) -> np.ndarray:
     b = np.zeros((k, 6))
     b[:, 0] = 40.0 * np.sin(2 * np.pi * 0.25 * t)
     b[:, 1] = 30.0 * np.cos(2 * np.pi * 0.2 * t)
-    b[:, 2] = MASS_KG * 9.81 + 20.0 * np.sin(2 * np.pi * 0.5 * t)
+    b[:, 2] = hyq_description().mass_kg * GRAVITY_M_S2 + 20.0 * np.sin(2 * np.pi * 0.5 * t)
     b[:, 3] = 5.0 * np.sin(2 * np.pi * 0.3 * t)
     b[:, 4] = 5.0 * np.cos(2 * np.pi * 0.3 * t)
     return b
@@ -200,7 +201,7 @@ def planner_bench_rows(repeats: int = 1000) -> list[dict]:
             terrain,
             kin,
             com_in_base=com_in_base,
-            f_max_nominal_n=10 * hyq.mass_kg * 9.81,
+            f_max_nominal_n=10 * hyq.mass_kg * GRAVITY_M_S2,
             penetration_m=0.002,
         )
         st = stance
@@ -276,7 +277,7 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
     from steepwalk.experiments.runner import build_stack
 
     stack = build_stack(load_scenario(scenario, ["task.stand_s=0.5"]))
-    backend, planner, ctrl = stack.backend, stack.planner, stack.controller
+    backend, task, ctrl = stack.backend, stack.task, stack.controller
     names = ("estimation", "planner", "wbc", "cycle", "sim")
     samples = {n: [] for n in names}
     clock = time.perf_counter_ns
@@ -284,7 +285,7 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
         t0 = clock()
         est = stack.estimate(backend.observe())
         t1 = clock()
-        ref = planner.update(est.time_s, est)
+        ref = task.update(est.time_s, est)
         t2 = clock()
         tau = ctrl.update(est, ref)
         t3 = clock()

@@ -32,7 +32,7 @@ import signal
 import threading
 import time
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
@@ -40,17 +40,20 @@ import numpy as np
 
 from steepwalk.control.controller import Controller
 from steepwalk.control.factory import make_controller
-from steepwalk.estimation.state_estimator import StateEstimator
+from steepwalk.estimation.state_estimator import EstimatedState, StateEstimator
+from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
 from steepwalk.experiments.metrics import RunMetrics
 from steepwalk.experiments.run_log import RunLog
-from steepwalk.experiments.tasks import make_planner
-from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+from steepwalk.experiments.tasks import Task, make_task
+from steepwalk.physics import GRAVITY_M_S2
+from steepwalk.planning.static_walk import MotionReference
+from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
 from steepwalk.robot.model import HyqModel
+from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.terrain import TerrainGeometry
 
 LOG_PERIOD_S = 0.01
-CONTROL_PERIOD_S = 0.001
 
 
 def default_out_dir(scenario_name: str) -> Path:
@@ -61,10 +64,7 @@ def default_out_dir(scenario_name: str) -> Path:
 
 def controller_terrain(scenario: Scenario) -> TerrainGeometry:
     """The terrain the controller is told: the true one with ``slope_error_deg`` added."""
-    t = scenario.terrain
-    return TerrainGeometry.from_degrees(
-        t.kind, t.theta_deg + scenario.controller.slope_error_deg, t.length_m
-    )
+    return believed_terrain(scenario.terrain, scenario.controller.beliefs)
 
 
 def true_terrain(scenario: Scenario) -> TerrainGeometry:
@@ -75,11 +75,7 @@ def true_terrain(scenario: Scenario) -> TerrainGeometry:
 
 def controller_model(scenario: Scenario) -> HyqModel:
     """The controller's model of HyQ: the URDF with the scenario's CoM and mass errors."""
-    c, n = scenario.controller, scenario.nuisance
-    return HyqModel(
-        extra_trunk_mass_kg=n.trunk_mass_error_kg,
-        com_offset_in_base_m=(c.com_offset_x_m, c.com_offset_y_m, 0.0),
-    )
+    return believed_model(scenario.controller.beliefs, scenario.nuisance.trunk_mass_error_kg)
 
 
 @dataclass
@@ -87,21 +83,29 @@ class Stack:
     """Everything one run is made of, and the one-way data flow of a control period.
 
     Attributes:
-        planner: the task (:mod:`steepwalk.experiments.tasks`), which owns the planner.
+        scenario: the validated scenario.
+        backend: the simulated robot (the only access to the world).
+        estimator: sensors to the estimated state.
+        task: what the run asks (:mod:`steepwalk.experiments.tasks`); ``task.planner`` is the
+            static-walk planner it drives.
+        controller: estimate and reference to joint torques.
+        metrics: the run's verdict from ground truth.
+        true_model: the URDF model of the simulated robot (its mass is the summary's).
+        start: the nominal stance the robot started from.
     """
 
     scenario: Scenario
-    backend: object
+    backend: Backend
     estimator: StateEstimator
-    planner: object
+    task: Task
     controller: Controller
     metrics: RunMetrics
     true_model: HyqModel
-    start: object
+    start: NominalStance
 
-    def estimate(self, obs):
+    def estimate(self, obs: Observation) -> EstimatedState:
         """The estimated state from one observation and the planner's current intent."""
-        ref = self.planner.reference
+        ref = self.task.reference
         return self.estimator.update(
             obs.time_s,
             obs.q_joints_rad,
@@ -113,7 +117,7 @@ class Stack:
             ref.normals_in_world,
         )
 
-    def control(self):
+    def control(self) -> tuple[EstimatedState, MotionReference, np.ndarray]:
         """Sensors to torques for one period: observe, estimate, plan, control.
 
         Returns:
@@ -121,10 +125,10 @@ class Stack:
         """
         obs = self.backend.observe()
         est = self.estimate(obs)
-        ref = self.planner.update(obs.time_s, est)
+        ref = self.task.update(obs.time_s, est)
         return est, ref, self.controller.update(est, ref)
 
-    def judge(self, ref):
+    def judge(self, ref: MotionReference) -> tuple[GroundTruth, str | None]:
         """Ground truth after a step and the metrics' verdict (``fell``, ``slipped`` or None)."""
         gt = self.backend.ground_truth()
         outcome = self.metrics.update(
@@ -165,24 +169,26 @@ def build_stack(scenario: Scenario) -> Stack:
     backend.reset(start.p_base_in_world, start.R_base_to_world, start.q_joints_rad)
 
     model = controller_model(scenario)
+    est_cfg = scenario.controller.estimator
     estimator = StateEstimator(
         controller_model(scenario),
         start.p_base_in_world,
         start.q_joints_rad,
         start.R_base_to_world,
-        scenario.controller.contact_threshold_n,
-        foot_compliance_m_per_n=1e-6 * scenario.controller.foot_compliance_mm_per_kn,
-        foot_rolling=scenario.controller.foot_rolling,
+        est_cfg.contact_threshold_n,
+        foot_compliance_m_per_n=est_cfg.foot_compliance_m_per_n,
+        foot_rolling=est_cfg.foot_rolling,
     )
-    planner = make_planner(scenario, believed, LegKinematics(model.model), model, start)
-    controller = make_controller(scenario, model)
+    task = make_task(scenario, believed, LegKinematics(model.model), model, start)
+    limits = scenario.robot.joint_torque_limits_nm(model.description.n_joints)
+    controller = make_controller(scenario.controller.control, model, limits)
     metrics = RunMetrics(
         world,
-        true_model.mass_kg * 9.81,
+        true_model.mass_kg * GRAVITY_M_S2,
         start.p_base_in_world,
         z_base_des_in_world=start.R_base_to_world[:, 2],
     )
-    return Stack(scenario, backend, estimator, planner, controller, metrics, true_model, start)
+    return Stack(scenario, backend, estimator, task, controller, metrics, true_model, start)
 
 
 def _log_channels() -> dict:
@@ -253,110 +259,177 @@ def run_scenario(
         progress: show a progress bar on stderr.
         plots: write the PNG plots.
     """
-    from tqdm import tqdm
-
     duration = float(duration_s if duration_s is not None else scenario.task.duration_s)
-    n_steps = int(round(duration / CONTROL_PERIOD_S))
-    log_every = int(round(LOG_PERIOD_S / CONTROL_PERIOD_S))
     if out_dir is not None:
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
-
     wall0 = time.perf_counter()
     stack = build_stack(scenario)
-    backend, planner, ctrl, metrics = stack.backend, stack.planner, stack.controller, stack.metrics
-    clock = time.perf_counter_ns
-    cycle_us = np.zeros(n_steps)
-    log = RunLog(_log_channels(), capacity=max(16, n_steps // log_every + 2))
-    recorder = None
+    run = _Run(stack, duration)
     if video and out_dir is not None:
         from steepwalk.sim.video import VideoRecorder
 
         # Real time for short runs; a long walk is sped up to about a minute and a half of video.
         speedup = max(1.0, round(duration / 90.0))
-        recorder = VideoRecorder(backend, out_dir / "video.mp4", speedup=speedup)
-    view = None
+        run.recorder = VideoRecorder(stack.backend, out_dir / "video.mp4", speedup=speedup)
     if viewer:
-        view = backend.launch_viewer()
+        run.view = stack.backend.launch_viewer()
+    run.execute(_ProgressBar(duration, progress))
+    if run.recorder is not None:
+        run.recorder.close()
+    if run.view is not None:
+        run.view.close()
+    stack.backend.close()
+    summary = _summary(run, time.perf_counter() - wall0)
+    if out_dir is not None:
+        _write_outputs(run, summary, out_dir, plots)
+    if run.error_text and run.outcome == "error":
+        summary["traceback"] = run.error_text
+    return summary
 
-    outcome = None
-    error_text = ""
-    step = 0
-    # SIGTERM (a job scheduler, `kill`, a sweep's time limit) ends the run like Ctrl-C does:
-    # the summary and the log of what ran are still written.
-    previous_sigterm = None
-    if threading.current_thread() is threading.main_thread():
-        previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
-    bar = tqdm(
-        total=round(duration, 3),
-        unit="sim-s",
-        disable=not progress,
-        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim-s [{elapsed}<{remaining}, {postfix}]",
-    )
-    loop_wall0 = time.perf_counter()
-    try:
-        for step in range(n_steps):
+
+class _ProgressBar:
+    """The run's progress bar on stderr: simulated seconds towards the time limit."""
+
+    def __init__(self, duration_s: float, enabled: bool) -> None:
+        from tqdm import tqdm
+
+        self.enabled = enabled
+        self.bar = tqdm(
+            total=round(duration_s, 3),
+            unit="sim-s",
+            disable=not enabled,
+            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim-s [{elapsed}<{remaining}, {postfix}]",
+        )
+
+    def update(self, time_s: float, elapsed_s: float, distance_m: float) -> None:
+        """Show the simulated time, the real-time factor and the distance walked."""
+        self.bar.n = round(time_s, 3)
+        self.bar.set_postfix_str(
+            f"RTF {time_s / max(elapsed_s, 1e-9):.2f}, x {distance_m:.2f} m",
+            refresh=True,
+        )
+
+    def close(self) -> None:
+        """Close the bar (its last line stays on stderr)."""
+        self.bar.close()
+
+
+@dataclass
+class _Run:
+    """One run's closed loop and what it leaves: the log, the cycle times, the outcome.
+
+    Attributes:
+        stack: the run's parts.
+        duration_s: the simulated time limit, s.
+        n_steps: control periods until the time limit.
+        log_every: control periods between two log rows.
+        log: one row every ``LOG_PERIOD_S`` (``log.npz``).
+        cycle_us: wall time of each period's estimate-plan-control, us.
+        recorder, view: the optional video recorder and viewer, fed at the log's rate.
+        step: index of the last period run.
+        outcome: ``completed``, ``fell``, ``slipped``, ``timeout``, ``error`` (None until set).
+        error_text: why an interrupted or crashed run ended.
+        loop_wall_s: wall time of the loop, s.
+    """
+
+    stack: Stack
+    duration_s: float
+    n_steps: int = 0
+    log_every: int = 0
+    log: RunLog = field(init=False)
+    cycle_us: np.ndarray = field(init=False)
+    recorder: object = None
+    view: object = None
+    step: int = 0
+    outcome: str | None = None
+    error_text: str = ""
+    loop_wall_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.n_steps = int(round(self.duration_s / CONTROL_PERIOD_S))
+        self.log_every = int(round(LOG_PERIOD_S / CONTROL_PERIOD_S))
+        self.cycle_us = np.zeros(self.n_steps)
+        self.log = RunLog(_log_channels(), capacity=max(16, self.n_steps // self.log_every + 2))
+
+    @property
+    def sim_time_s(self) -> float:
+        """Simulated time run, s."""
+        return (self.step + 1) * CONTROL_PERIOD_S
+
+    def execute(self, progress: _ProgressBar) -> None:
+        """Run the loop to its end; an interrupt or a crash still leaves the record."""
+        # SIGTERM (a job scheduler, `kill`, a sweep's time limit) ends the run like Ctrl-C does:
+        # the summary and the log of what ran are still written.
+        previous_sigterm = None
+        if threading.current_thread() is threading.main_thread():
+            previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
+        loop_wall0 = time.perf_counter()
+        try:
+            self._loop(progress, loop_wall0)
+        except KeyboardInterrupt as exc:
+            self.outcome = self.outcome or "timeout"
+            self.error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
+        except Exception:  # noqa: BLE001 - a crash still leaves its summary and log
+            self.outcome = "error"
+            self.error_text = traceback.format_exc()
+        finally:
+            progress.close()
+            if previous_sigterm is not None:
+                signal.signal(signal.SIGTERM, previous_sigterm)
+        self.loop_wall_s = time.perf_counter() - loop_wall0
+
+    def _loop(self, progress: _ProgressBar, loop_wall0: float) -> None:
+        stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
+        backend, task, ctrl, metrics = stack.backend, stack.task, stack.controller, stack.metrics
+        recorder, view, log = self.recorder, self.view, self.log
+        clock = time.perf_counter_ns
+        for step in range(self.n_steps):
+            self.step = step
             t0 = clock()
             est, ref, tau = stack.control()
             cycle_us[step] = (clock() - t0) * 1e-3
             backend.step(tau)
-            gt, outcome = stack.judge(ref)
+            gt, self.outcome = stack.judge(ref)
             if step % log_every == 0:
                 _append_log(log, gt, est, ref, ctrl, metrics)
                 if recorder is not None:
                     recorder.capture(gt.time_s)
                 if view is not None:
                     view.sync()
-            if step % 250 == 0 and progress:
-                elapsed = time.perf_counter() - loop_wall0
-                bar.n = round(gt.time_s, 3)
-                bar.set_postfix_str(
-                    f"RTF {gt.time_s / max(elapsed, 1e-9):.2f}, x {metrics.distance_m:.2f} m",
-                    refresh=True,
-                )
-            if outcome is not None:
-                break
-            if planner.done:
-                outcome = "completed"
-                break
-        else:
-            outcome = planner.outcome_at_time_limit()
-    except KeyboardInterrupt as exc:
-        outcome = outcome or "timeout"
-        error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
-    except Exception:  # noqa: BLE001 - a crash still leaves its summary and log
-        outcome = "error"
-        error_text = traceback.format_exc()
-    finally:
-        bar.close()
-        if previous_sigterm is not None:
-            signal.signal(signal.SIGTERM, previous_sigterm)
-    loop_wall = time.perf_counter() - loop_wall0
-    sim_time = (step + 1) * CONTROL_PERIOD_S
-    if recorder is not None:
-        recorder.close()
-    if view is not None:
-        view.close()
-    backend.close()
+            if step % 250 == 0 and progress.enabled:
+                progress.update(gt.time_s, time.perf_counter() - loop_wall0, metrics.distance_m)
+            if self.outcome is not None:
+                return
+            if task.done:
+                self.outcome = "completed"
+                return
+        self.outcome = task.outcome_at_time_limit()
 
-    summary = {
+
+def _summary(run: _Run, wall_time_s: float) -> dict:
+    """``summary.json``'s dict (the contract of the module docstring, then the rest)."""
+    stack, log = run.stack, run.log
+    scenario, ctrl, metrics = stack.scenario, stack.controller, stack.metrics
+    sim_time = run.sim_time_s
+    return {
         "scenario": scenario.name,
         "controller": scenario.controller.kind,
-        "outcome": outcome,
+        "outcome": run.outcome,
         "distance_m": metrics.distance_m,
         "sim_time_s": sim_time,
-        "wall_time_s": time.perf_counter() - wall0,
-        "realtime_factor": sim_time / max(loop_wall, 1e-9),
+        "wall_time_s": wall_time_s,
+        "realtime_factor": sim_time / max(run.loop_wall_s, 1e-9),
         "max_stance_slip_m": metrics.max_stance_slip_m,
         "max_base_tilt_deg": metrics.max_base_tilt_deg,
         "feedback_ratio": ctrl.feedback_ratio,
         "max_tangential_ratio": metrics.max_tangential_ratio,
         "torque_saturation_fraction": ctrl.saturation.fraction,
         "qp_solve_us": _percentiles(ctrl.qp_solve_us),
-        "wbc_cycle_us": _percentiles(cycle_us[: step + 1].tolist()),
-        "steps_completed": planner.steps_completed,
+        "wbc_cycle_us": _percentiles(run.cycle_us[: run.step + 1].tolist()),
+        "steps_completed": stack.task.steps_completed,
         # Beyond the contract:
-        "outcome_reason": metrics.reason or error_text,
+        "outcome_reason": metrics.reason or run.error_text,
         "slip_per_foot_m": metrics.slip_per_foot_m.tolist(),
         "max_stance_foot_displacement_m": metrics.max_stance_foot_displacement_m,
         "foot_displacement_per_foot_m": metrics.displacement_per_foot_m.tolist(),
@@ -369,23 +442,24 @@ def run_scenario(
         "mass_kg": stack.true_model.mass_kg,
         "config": scenario.to_dict(),
     }
-    if out_dir is not None:
-        log.save(out_dir / "log.npz")
-        (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=_json))
-        if plots:
-            from steepwalk.experiments.plots import plot_run
 
-            plot_run(
-                log.arrays(),
-                out_dir,
-                scenario.terrain.mu,
-                scenario.controller.mu,
-                stack.true_model.mass_kg * 9.81,
-                scenario.robot.torque_limit_nm if scenario.robot.limits_on else None,
-            )
-    if error_text and outcome == "error":
-        summary["traceback"] = error_text
-    return summary
+
+def _write_outputs(run: _Run, summary: dict, out_dir: Path, plots: bool) -> None:
+    """``log.npz``, ``summary.json`` and (``plots``) the PNG plots in ``out_dir``."""
+    scenario = run.stack.scenario
+    run.log.save(out_dir / "log.npz")
+    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=_json))
+    if plots:
+        from steepwalk.experiments.plots import plot_run
+
+        plot_run(
+            run.log.arrays(),
+            out_dir,
+            scenario.terrain.mu,
+            scenario.controller.wbc.mu,
+            run.stack.true_model.mass_kg * GRAVITY_M_S2,
+            scenario.robot.torque_limit_nm if scenario.robot.limits_on else None,
+        )
 
 
 def _interrupt(signum, frame):

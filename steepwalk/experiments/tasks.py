@@ -5,17 +5,19 @@ stop: the walk ends when leg odometry says the trunk has travelled ``task.distan
 after ``gait.n_cycles`` cycles), at the next four-foot stance. The ground-truth distance is
 reported by the metrics, not used here.
 
-Every task exposes the same small interface to the runner: ``reference`` (the current
-:class:`~steepwalk.planning.static_walk.MotionReference`), ``update(t_s, est)``, ``done``,
-``steps_completed`` and ``outcome_at_time_limit()``.
+Every task exposes the same small interface to the runner, :class:`Task`: ``planner``, ``reference``
+(the current :class:`~steepwalk.planning.static_walk.MotionReference`), ``update(t_s, est)``,
+``done``, ``steps_completed`` and ``outcome_at_time_limit()``.
 """
 
 from __future__ import annotations
 
-import math
+from typing import Protocol
 
 import numpy as np
 
+from steepwalk.estimation.state_estimator import EstimatedState
+from steepwalk.experiments.beliefs import believed_normals_terrain
 from steepwalk.experiments.config import Scenario
 from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference, StaticWalkPlanner
@@ -23,6 +25,30 @@ from steepwalk.planning.support import com_target, project_xy, support_triangle
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance
 from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import TerrainGeometry
+
+
+class Task(Protocol):
+    """What the runner asks of a task (:class:`WalkTask`, :class:`ShiftTask`).
+
+    Attributes:
+        planner: the static-walk planner the task drives.
+        reference: the latest motion reference.
+        steps_completed: steps (walk) or CoM shifts (shift) completed so far.
+    """
+
+    planner: StaticWalkPlanner
+    reference: MotionReference
+    steps_completed: int
+
+    def update(self, t_s: float, est: EstimatedState) -> MotionReference:
+        """Advance the plan with the latest estimate; return the new reference."""
+
+    @property
+    def done(self) -> bool:
+        """The task has ended (the run is ``completed``)."""
+
+    def outcome_at_time_limit(self) -> str:
+        """The outcome of a run that reaches its time limit with the task not done."""
 
 
 def _planner_at_start(
@@ -38,18 +64,13 @@ def _planner_at_start(
     tilted by that error, while footholds and swings stay on the believed terrain.
     """
     com_in_base = model.com_in_base
-    e = scenario.controller.normal_error_deg
-    normals = None
-    if e != 0.0:
-        normals = TerrainGeometry(
-            believed.kind, believed.theta_rad + math.radians(e), believed.length_m
-        )
+    normals = believed_normals_terrain(believed, scenario.controller.beliefs)
     planner = StaticWalkPlanner(
         scenario.gait,
         believed,
         kinematics,
         com_in_base=com_in_base,
-        f_max_nominal_n=scenario.controller.f_max_n,
+        f_max_nominal_n=scenario.controller.wbc.f_max_n,
         penetration_m=scenario.sim.foot_penetration_m,
         normals_terrain=normals,
     )
@@ -80,7 +101,7 @@ class WalkTask:
         self.steps_completed = 0
         self._last_state = self.reference.state
 
-    def update(self, t_s: float, est) -> MotionReference:
+    def update(self, t_s: float, est: EstimatedState) -> MotionReference:
         """Advance the plan with the latest estimate."""
         task, gait = self.scenario.task, self.scenario.gait
         if not self.started and t_s >= task.stand_s:
@@ -155,7 +176,7 @@ class ShiftTask:
         self.steps_completed = 0
         self._next = 0
 
-    def update(self, t_s: float, est) -> MotionReference:
+    def update(self, t_s: float, est: EstimatedState) -> MotionReference:
         """Start the next CoM shift when its time comes; hold the feet."""
         if self._next < len(self._schedule) and t_s >= self._schedule[self._next][0]:
             _, goal, duration = self._schedule[self._next]
@@ -186,8 +207,14 @@ class ShiftTask:
         return "completed" if self._next == len(self._schedule) else "timeout"
 
 
-def make_planner(scenario, believed, kinematics, model, start):
-    """The task object of ``scenario.task.kind``."""
+def make_task(
+    scenario: Scenario,
+    believed: TerrainGeometry,
+    kinematics: LegKinematics,
+    model: HyqModel,
+    start: NominalStance,
+) -> Task:
+    """The task of ``scenario.task.kind``, its planner reset at the start stance."""
     if scenario.task.kind == "walk":
         return WalkTask(scenario, believed, kinematics, model, start)
     return ShiftTask(scenario, believed, kinematics, model, start)

@@ -38,7 +38,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.config import GaitConfig
 
 
 class State(enum.Enum):

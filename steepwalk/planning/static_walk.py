@@ -51,7 +51,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
 from steepwalk.planning.spline import QuinticSpline, min_jerk
 from steepwalk.planning.support import CoMTarget, com_target, project_xy, support_triangle

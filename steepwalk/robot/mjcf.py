@@ -32,9 +32,8 @@ Every kinematic and inertial number comes from parsing ``hyq_no_sensors.urdf`` w
   for the trunk (approximations of the visual meshes, :data:`UPPERLEG_CAPSULE_RADIUS_M`,
   :data:`TRUNK_BOX`). Terrain geoms have ``priority=1``: their friction (``terrain_mu``) and
   ``condim=3`` are what every contact uses.
-* **Terrain.** One MuJoCo ``plane`` per :attr:`steepwalk.terrain.TerrainGeometry.faces`. A
-  plane collides as the half-space below it, so the groove's free space (above both walls) is
-  exactly the intersection the terrain module describes.
+* **World.** This module emits the robot only (:func:`robot_mjcf`); the options, the scenery and
+  one plane per terrain face are :mod:`steepwalk.sim.world`'s, which assembles the document.
 """
 
 from __future__ import annotations
@@ -46,10 +45,9 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.experiments.config import RobotConfig, SimConfig
+from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import FOOT_LINKS, JOINT_NAMES, LEGS, URDF_JOINT_NAMES
 from steepwalk.robot.urdf import hyq_urdf_path
-from steepwalk.terrain import TerrainGeometry
 
 TRUNK_BODY = "trunk"
 """Name of the MuJoCo body with the free joint (the merged base_link + trunk + trunk_imu)."""
@@ -71,12 +69,6 @@ TRUNK_BOX = ((0.0, 0.0, 0.05), (0.62, 0.22, 0.13))
 
 SHIN_FOOT_CLEARANCE_M = 0.01
 """Gap kept between the end of the shin capsule and the foot sphere, m."""
-
-TERRAIN_MARGIN_M = 1.5
-"""Visual extent of the terrain beyond [0, length_m] along x, m (collisions are unbounded)."""
-
-TERRAIN_WALL_WIDTH_M = 2.0
-"""Visual width of each groove wall along its slope, m (and half-width of a flat/slope)."""
 
 _ROBOT_RGBA = {
     "trunk": "0.62 0.64 0.68 1",
@@ -127,7 +119,8 @@ def matrix_to_quat_wxyz(R: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q) * (1.0 if q[0] >= 0 else -1.0)
 
 
-def _fmt(values) -> str:
+def fmt(values) -> str:
+    """Numbers as MJCF writes them: space-separated, 12 significant digits."""
     return " ".join(f"{float(v):.12g}" for v in np.ravel(values))
 
 
@@ -333,14 +326,15 @@ def build_body_tree(links: dict[str, _Link], joints: list[_Joint]) -> _Body:
 
 
 # -- MJCF emission ------------------------------------------------------------------------------
-def _set(elem: ET.Element, **attrs) -> ET.Element:
+def set_attrs(elem: ET.Element, **attrs) -> ET.Element:
+    """Set attributes on ``elem`` (numbers through :func:`fmt`) and return it."""
     for k, v in attrs.items():
-        elem.set(k, v if isinstance(v, str) else _fmt(v))
+        elem.set(k, v if isinstance(v, str) else fmt(v))
     return elem
 
 
 def _pose_attrs(pose: _Pose) -> dict[str, str]:
-    return {"pos": _fmt(pose.pos), "quat": _fmt(matrix_to_quat_wxyz(pose.R))}
+    return {"pos": fmt(pose.pos), "quat": fmt(matrix_to_quat_wxyz(pose.R))}
 
 
 def _part_of(link: str) -> str:
@@ -359,12 +353,12 @@ def _collision_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], 
         if part == "foot":
             sphere = next(s for s in links[link].collisions if s.kind == "sphere")
             p = pose.compose(sphere.pose)
-            _set(
+            set_attrs(
                 ET.SubElement(body_el, "geom"),
                 name=link,
                 type="sphere",
-                size=_fmt([sphere.size[0]]),
-                pos=_fmt(p.pos),
+                size=fmt([sphere.size[0]]),
+                pos=fmt(p.pos),
                 contype="1",
                 conaffinity="0",
                 group="1",
@@ -386,34 +380,34 @@ def _collision_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], 
             )
             start = p.pos - 0.5 * length * axis + radius * axis
             end = p.pos + (0.5 * length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
-            _set(
+            set_attrs(
                 ET.SubElement(body_el, "geom"),
                 name=f"{link}_shin",
                 type="capsule",
-                size=_fmt([radius]),
-                fromto=_fmt(np.concatenate([start, end])),
+                size=fmt([radius]),
+                fromto=fmt(np.concatenate([start, end])),
                 **common,
             )
         elif part == "upperleg":
             knee = by_parent[link]
             p_knee = pose.pos + pose.R @ knee.pose.pos
-            _set(
+            set_attrs(
                 ET.SubElement(body_el, "geom"),
                 name=f"{link}_thigh",
                 type="capsule",
-                size=_fmt([UPPERLEG_CAPSULE_RADIUS_M]),
-                fromto=_fmt(np.concatenate([pose.pos, p_knee])),
+                size=fmt([UPPERLEG_CAPSULE_RADIUS_M]),
+                fromto=fmt(np.concatenate([pose.pos, p_knee])),
                 **common,
             )
         elif part == "trunk":
             centre, half = TRUNK_BOX
-            _set(
+            set_attrs(
                 ET.SubElement(body_el, "geom"),
                 name=f"{link}_box",
                 type="box",
-                size=_fmt(half),
-                pos=_fmt(pose.pos + pose.R @ np.array(centre)),
-                quat=_fmt(matrix_to_quat_wxyz(pose.R)),
+                size=fmt(half),
+                pos=fmt(pose.pos + pose.R @ np.array(centre)),
+                quat=fmt(matrix_to_quat_wxyz(pose.R)),
                 **common,
             )
 
@@ -430,23 +424,25 @@ def _visual_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], mes
                 attrs.update(type="mesh", mesh=meshes[shape.mesh_uri][0])
                 attrs["rgba"] = _ROBOT_RGBA.get(part, "0.7 0.7 0.7 1")
             elif shape.kind == "box" and part == "":  # the IMU's box; the feet are collision geoms
-                attrs.update(type="box", size=_fmt(np.array(shape.size) / 2), rgba="0.1 0.1 0.1 1")
+                attrs.update(type="box", size=fmt(np.array(shape.size) / 2), rgba="0.1 0.1 0.1 1")
             else:
                 continue
-            _set(
+            set_attrs(
                 ET.SubElement(body_el, "geom"), name=f"{link}_visual{k}", **attrs, **_pose_attrs(p)
             )
 
 
 def _emit_body(parent_el, body: _Body, links, joints, robot: RobotConfig, meshes) -> None:
-    el = _set(ET.SubElement(parent_el, "body"), name=body.name, **_pose_attrs(body.pose_in_parent))
+    el = set_attrs(
+        ET.SubElement(parent_el, "body"), name=body.name, **_pose_attrs(body.pose_in_parent)
+    )
     inert = body.inertial
     inertia = inert.inertia
-    _set(
+    set_attrs(
         ET.SubElement(el, "inertial"),
-        pos=_fmt(inert.com),
-        mass=_fmt([inert.mass]),
-        fullinertia=_fmt(
+        pos=fmt(inert.com),
+        mass=fmt([inert.mass]),
+        fullinertia=fmt(
             [inertia[i, j] for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
         ),
     )
@@ -455,17 +451,17 @@ def _emit_body(parent_el, body: _Body, links, joints, robot: RobotConfig, meshes
         _camera(el)
     else:
         j = body.joint
-        _set(
+        set_attrs(
             ET.SubElement(el, "joint"),
             name=j.name,
             type="hinge",
-            axis=_fmt(j.axis),
-            range=_fmt([j.lower, j.upper]),
+            axis=fmt(j.axis),
+            range=fmt([j.lower, j.upper]),
             limited="true" if j.type == "revolute" else "false",
-            damping=_fmt([j.damping]),
+            damping=fmt([j.damping]),
         )
     for link, pose in body.links:
-        _set(ET.SubElement(el, "site"), name=link, size="0.01", group="4", **_pose_attrs(pose))
+        set_attrs(ET.SubElement(el, "site"), name=link, size="0.01", group="4", **_pose_attrs(pose))
     _collision_geoms(el, body, links, joints)
     _visual_geoms(el, body, links, meshes)
     for child in body.children:
@@ -479,136 +475,14 @@ def _camera(trunk_el: ET.Element) -> None:
     x = np.cross([0.0, 0.0, 1.0], z)
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
-    _set(
+    set_attrs(
         ET.SubElement(trunk_el, "camera"),
         name=TRACKING_CAMERA,
         mode="trackcom",
-        pos=_fmt(offset),
-        xyaxes=_fmt(np.concatenate([x, y])),
+        pos=fmt(offset),
+        xyaxes=fmt(np.concatenate([x, y])),
         fovy="45",
     )
-
-
-def _plane_frame(normal: np.ndarray) -> np.ndarray:
-    """Rotation whose z is ``normal`` and whose x is world x projected onto the plane."""
-    z = normal / np.linalg.norm(normal)
-    x = np.array([1.0, 0.0, 0.0]) - z[0] * z
-    if np.linalg.norm(x) < 1e-9:  # pragma: no cover - a wall facing along x
-        x = np.array([0.0, 1.0, 0.0]) - z[1] * z
-    x /= np.linalg.norm(x)
-    return np.column_stack([x, np.cross(z, x), z])
-
-
-def add_terrain(worldbody: ET.Element, terrain: TerrainGeometry, terrain_mu: float) -> None:
-    """Add one textured, high-priority plane per terrain face to an MJCF ``<worldbody>``."""
-    x_lo, x_hi = -TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M
-    x_mid = 0.5 * (x_lo + x_hi)
-    for face in terrain.faces:
-        R = _plane_frame(face.normal)
-        x_axis, y_axis = R[:, 0], R[:, 1]
-        half_x = 0.5 * (x_hi - x_lo) / abs(x_axis[0])
-        origin = face.offset_m * face.normal
-        centre = origin + (x_mid - origin[0]) / x_axis[0] * x_axis
-        if terrain.kind == "groove":
-            # The wall starts at the groove's bottom line and rises away from it.
-            up = y_axis if y_axis[2] > 0 else -y_axis
-            centre = centre + 0.5 * TERRAIN_WALL_WIDTH_M * up
-            half_y = 0.5 * TERRAIN_WALL_WIDTH_M
-        else:
-            half_y = TERRAIN_WALL_WIDTH_M
-        _set(
-            ET.SubElement(worldbody, "geom"),
-            name=face.name,
-            type="plane",
-            size=_fmt([half_x, half_y, 0.25]),
-            pos=_fmt(centre),
-            quat=_fmt(matrix_to_quat_wxyz(R)),
-            friction=_fmt([terrain_mu, 0.005, 0.0001]),
-            condim="3",
-            priority="1",
-            contype="0",
-            conaffinity="1",
-            material="terrain",
-            group="0",
-        )
-
-
-def add_options(mujoco_el: ET.Element, sim: SimConfig) -> ET.Element:
-    """Add the ``<option>`` of ``sim`` (timestep, integrator, cone, impratio, no-slip)."""
-    return _set(
-        ET.SubElement(mujoco_el, "option"),
-        timestep=_fmt([sim.timestep_s]),
-        integrator=sim.integrator,
-        cone=sim.cone,
-        impratio=_fmt([sim.impratio]),
-        noslip_iterations=str(sim.noslip_iterations),
-        gravity="0 0 -9.81",
-    )
-
-
-def add_light(worldbody: ET.Element) -> None:
-    """A directional, shadow-casting sun (the headlight of :func:`add_scenery` fills in)."""
-    ET.SubElement(
-        worldbody,
-        "light",
-        name="sun",
-        directional="true",
-        pos="0 0 5",
-        dir="0.3 0.4 -1",
-        diffuse="0.6 0.6 0.6",
-        castshadow="true",
-    )
-
-
-def add_scenery(mujoco_el: ET.Element) -> ET.Element:
-    """Add visual settings, sky and the terrain material (:func:`add_terrain`); return <asset>."""
-    visual = ET.SubElement(mujoco_el, "visual")
-    ET.SubElement(
-        visual, "global", offwidth="1920", offheight="1080", azimuth="-120", elevation="-20"
-    )
-    ET.SubElement(visual, "quality", shadowsize="4096")
-    ET.SubElement(
-        visual,
-        "headlight",
-        ambient="0.35 0.35 0.35",
-        diffuse="0.5 0.5 0.5",
-        specular="0.1 0.1 0.1",
-    )
-    asset = ET.SubElement(mujoco_el, "asset")
-    ET.SubElement(
-        asset,
-        "texture",
-        name="sky",
-        type="skybox",
-        builtin="gradient",
-        rgb1="0.55 0.7 0.9",
-        rgb2="0.95 0.97 1.0",
-        width="512",
-        height="512",
-    )
-    ET.SubElement(
-        asset,
-        "texture",
-        name="grid",
-        type="2d",
-        builtin="checker",
-        rgb1="0.42 0.36 0.3",
-        rgb2="0.52 0.45 0.38",
-        mark="edge",
-        markrgb="0.25 0.2 0.16",
-        width="512",
-        height="512",
-    )
-    ET.SubElement(
-        asset,
-        "material",
-        name="terrain",
-        texture="grid",
-        texrepeat="8 8",
-        texuniform="true",
-        reflectance="0.05",
-    )
-    return asset
 
 
 def mesh_uris(links: dict[str, _Link] | None = None) -> list[str]:
@@ -618,35 +492,35 @@ def mesh_uris(links: dict[str, _Link] | None = None) -> list[str]:
     return list(dict.fromkeys(uris))
 
 
-def build_mjcf(
-    terrain: TerrainGeometry,
-    terrain_mu: float,
-    sim: SimConfig,
-    robot: RobotConfig,
-    visual_meshes: bool = True,
-) -> str:
-    """Generate the MJCF of HyQ (from its URDF) standing in ``terrain``.
+@dataclass
+class RobotMjcf:
+    """The robot's part of an MJCF document, for the world builder to place.
+
+    Attributes:
+        meshes: the ``<mesh>`` assets of the visual meshes (empty without them).
+        body: the trunk's ``<body>`` (free joint, camera) with the whole leg tree.
+        actuators: one torque ``<motor>`` per joint, in :data:`JOINT_NAMES` order.
+        sensors: joint positions, rates and torques, then the IMU's orientation, gyro and
+            accelerometer.
+    """
+
+    meshes: list[ET.Element]
+    body: ET.Element
+    actuators: list[ET.Element]
+    sensors: list[ET.Element]
+
+
+def robot_mjcf(robot: RobotConfig, visual_meshes: bool = True) -> RobotMjcf:
+    """The MJCF elements of HyQ from its URDF (see the module docstring for the rules).
 
     Args:
-        terrain: the true terrain; one plane per face.
-        terrain_mu: friction coefficient of every robot-terrain contact (sliding; condim 3).
-        sim: timestep, friction cone, impratio, no-slip iterations, integrator.
         robot: torque limits (``ctrllimited`` when ``torque_limits == "on"``).
         visual_meshes: include HyQ's visual meshes (converted to STL on first use, see
             :mod:`steepwalk.robot.meshes`); False gives a faster-to-compile, mesh-free model.
-
-    Returns:
-        The MJCF document as a string (mesh paths are absolute).
     """
-    if not (terrain_mu > 0.0 and math.isfinite(terrain_mu)):
-        raise ValueError(f"terrain_mu={terrain_mu!r}: must be a finite number > 0")
     links, joints = parse_urdf()
     tree = build_body_tree(links, joints)
-
-    mj = ET.Element("mujoco", model="hyq_steepwalk")
-    ET.SubElement(mj, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
-    add_options(mj, sim)
-    asset = add_scenery(mj)
+    mesh_els: list[ET.Element] = []
     meshes = None
     if visual_meshes:
         from steepwalk.robot.meshes import ensure_meshes
@@ -656,39 +530,35 @@ def build_mjcf(
         for uri, path in stl.items():
             name = path.stem
             meshes[uri] = (name, path)
-            ET.SubElement(asset, "mesh", name=name, file=str(path))
-
-    world = ET.SubElement(mj, "worldbody")
-    add_light(world)
-    add_terrain(world, terrain, terrain_mu)
-    _emit_body(world, tree, links, joints, robot, meshes)
+            mesh_els.append(ET.Element("mesh", name=name, file=str(path)))
+    holder = ET.Element("worldbody")
+    _emit_body(holder, tree, links, joints, robot, meshes)
 
     movable = {j.name: j for j in joints if j.type != "fixed"}
     limit = robot.torque_limit_nm
-    actuator = ET.SubElement(mj, "actuator")
+    actuators = []
     for name, urdf_name in zip(JOINT_NAMES, URDF_JOINT_NAMES, strict=True):
         if urdf_name not in movable:  # pragma: no cover
             raise ValueError(f"the URDF has no joint {urdf_name}")
-        _set(
-            ET.SubElement(actuator, "motor"),
+        motor = set_attrs(
+            ET.Element("motor"),
             name=name,
             joint=urdf_name,
             gear="1",
-            ctrlrange=_fmt([-limit, limit]),
+            ctrlrange=fmt([-limit, limit]),
             ctrllimited="true" if robot.limits_on else "false",
         )
-    sensor = ET.SubElement(mj, "sensor")
-    for name, urdf_name in zip(JOINT_NAMES, URDF_JOINT_NAMES, strict=True):
-        ET.SubElement(sensor, "jointpos", name=f"{name}_pos", joint=urdf_name)
-    for name, urdf_name in zip(JOINT_NAMES, URDF_JOINT_NAMES, strict=True):
-        ET.SubElement(sensor, "jointvel", name=f"{name}_vel", joint=urdf_name)
-    for name in JOINT_NAMES:
-        ET.SubElement(sensor, "actuatorfrc", name=f"{name}_tau", actuator=name)
-    ET.SubElement(sensor, "framequat", name="imu_quat", objtype="site", objname=IMU_SITE)
-    ET.SubElement(sensor, "gyro", name="imu_gyro", site=IMU_SITE)
-    ET.SubElement(sensor, "accelerometer", name="imu_acc", site=IMU_SITE)
-    ET.indent(mj)
-    return ET.tostring(mj, encoding="unicode")
+        actuators.append(motor)
+    pairs = list(zip(JOINT_NAMES, URDF_JOINT_NAMES, strict=True))
+    sensors = [ET.Element("jointpos", name=f"{n}_pos", joint=u) for n, u in pairs]
+    sensors += [ET.Element("jointvel", name=f"{n}_vel", joint=u) for n, u in pairs]
+    sensors += [ET.Element("actuatorfrc", name=f"{n}_tau", actuator=n) for n in JOINT_NAMES]
+    sensors += [
+        ET.Element("framequat", name="imu_quat", objtype="site", objname=IMU_SITE),
+        ET.Element("gyro", name="imu_gyro", site=IMU_SITE),
+        ET.Element("accelerometer", name="imu_acc", site=IMU_SITE),
+    ]
+    return RobotMjcf(mesh_els, holder[0], actuators, sensors)
 
 
 def foot_geom_names() -> tuple[str, ...]:

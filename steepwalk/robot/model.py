@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from steepwalk.robot.legs import FOOT_LINKS, LEGS, N_JOINTS, URDF_JOINT_NAMES
-from steepwalk.robot.urdf import hyq_urdf_path
+from steepwalk.robot.description import RobotDescription, hyq_description
+from steepwalk.robot.legs import LEGS, N_JOINTS
 
 NQ = 7 + N_JOINTS
 NV = 6 + N_JOINTS
@@ -32,12 +32,16 @@ class HyqModel:
     """Pinocchio model of HyQ built from the example-robot-data URDF.
 
     Args:
+        description: the robot (its URDF and naming); HyQ's
+            (:func:`~steepwalk.robot.description.hyq_description`) if None.
         extra_trunk_mass_kg: mass added to (or, negative, removed from) the trunk at its CoM,
             for model-error studies; 0 is the URDF.
         com_offset_in_base_m: shift of the trunk's CoM in the base frame (m), for studies of a
             wrong CoM (the paper's 2.7 cm CAD error); zeros is the URDF.
 
     Attributes:
+        description: the :class:`~steepwalk.robot.description.RobotDescription` it was built
+            from (legs, limits, foot radius, hips of the URDF robot, without the errors).
         model: the ``pinocchio.Model``.
         data: its ``pinocchio.Data``, updated by :meth:`update`.
         mass_kg: total mass.
@@ -53,11 +57,15 @@ class HyqModel:
         self,
         extra_trunk_mass_kg: float = 0.0,
         com_offset_in_base_m: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 0.0),
+        description: RobotDescription | None = None,
     ) -> None:
-        model = pin.buildModelFromUrdf(str(hyq_urdf_path()), pin.JointModelFreeFlyer())
+        desc = description if description is not None else hyq_description()
+        self.description = desc
+        model = pin.buildModelFromUrdf(str(desc.urdf_path), pin.JointModelFreeFlyer())
         names = [model.names[i] for i in range(2, model.njoints)]
-        if tuple(names) != URDF_JOINT_NAMES:  # pragma: no cover - guards a URDF change
-            raise RuntimeError(f"unexpected HyQ joint order {names}; expected {URDF_JOINT_NAMES}")
+        expected = desc.urdf_joint_names
+        if tuple(names) != expected:  # pragma: no cover - guards a URDF change
+            raise RuntimeError(f"unexpected HyQ joint order {names}; expected {expected}")
         offset = np.asarray(com_offset_in_base_m, dtype=float)
         if extra_trunk_mass_kg != 0.0 or np.any(offset != 0.0):
             trunk = model.inertias[1]
@@ -76,7 +84,7 @@ class HyqModel:
         self.model = model
         self.data = model.createData()
         self.mass_kg = float(pin.computeTotalMass(model))
-        self.foot_frame_ids = tuple(model.getFrameId(FOOT_LINKS[leg]) for leg in LEGS)
+        self.foot_frame_ids = tuple(model.getFrameId(desc.foot_links[leg]) for leg in desc.legs)
         self.effort_limit_nm = np.array(model.effortLimit[6:], dtype=float)
         self.q_lower_rad = np.array(model.lowerPositionLimit[7:], dtype=float)
         self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.robot.legs import N_JOINTS, N_LEGS
 
 CONTROL_PERIOD_S = 0.001
@@ -184,7 +185,7 @@ class MockBackend(Backend):
             np.zeros(N_JOINTS),
             np.eye(3),
             np.zeros(3),
-            np.array([0.0, 0.0, 9.81]),
+            np.array([0.0, 0.0, GRAVITY_M_S2]),
         )
         self._gt = GroundTruth(
             0.0,
@@ -221,7 +222,7 @@ class MockBackend(Backend):
             qd_joints_rad_s=np.zeros(N_JOINTS),
             R_base_to_world=R.copy(),
             omega_base_in_base_rad_s=np.zeros(3),
-            acc_base_in_base_m_s2=R.T @ np.array([0.0, 0.0, 9.81]),
+            acc_base_in_base_m_s2=R.T @ np.array([0.0, 0.0, GRAVITY_M_S2]),
         )
         self._gt = dataclasses.replace(
             self._gt,

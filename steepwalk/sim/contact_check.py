@@ -3,7 +3,7 @@
 A single rigid body of HyQ's mass (87 kg) stands on four spheres of HyQ's foot radius
 (0.02175 m) at HyQ's nominal foot positions, passively, on the same terrain planes and contact
 settings as :class:`steepwalk.sim.mujoco_backend.MujocoBackend` (built by
-:func:`steepwalk.robot.mjcf.add_terrain` and :func:`steepwalk.robot.mjcf.add_options`). No
+:func:`steepwalk.sim.world.add_terrain` and :func:`steepwalk.sim.world.add_options`). No
 controller, no joints: whatever moves is contact creep or a real slide. The feet start at
 ``sim.foot_penetration_m`` inside the terrain (their resting penetration).
 
@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from steepwalk.experiments.config import SimConfig
 from steepwalk.robot.legs import FOOT_RADIUS_M
-from steepwalk.robot.mjcf import add_light, add_options, add_scenery, add_terrain
+from steepwalk.sim.config import SimConfig
+from steepwalk.sim.world import add_light, add_options, add_scenery, add_terrain
 from steepwalk.terrain import TerrainGeometry
 
 MASS_KG = 87.0
@@ -207,7 +207,7 @@ def hyq_step_timing(n_steps: int = 2000) -> tuple[float, float]:
     HyQ stands in the 50 deg groove at the notes' nominal stance, held by a joint PD computed
     outside the timed region's per-step budget (only ``observe`` + ``step`` are timed).
     """
-    from steepwalk.experiments.config import RobotConfig
+    from steepwalk.robot.config import RobotConfig
     from steepwalk.robot.model import HyqModel
     from steepwalk.sim.mujoco_backend import MujocoBackend
 

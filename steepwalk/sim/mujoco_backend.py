@@ -39,10 +39,12 @@ import math
 import mujoco
 import numpy as np
 
-from steepwalk.experiments.config import NuisanceConfig, RobotConfig, SimConfig
+from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import JOINT_NAMES, N_JOINTS, N_LEGS
-from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, build_mjcf, foot_geom_names
+from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
+from steepwalk.sim.config import NuisanceConfig, SimConfig
+from steepwalk.sim.world import build_mjcf
 from steepwalk.terrain import TerrainGeometry
 
 

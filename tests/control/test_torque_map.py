@@ -37,7 +37,7 @@ def test_saturation_clips_and_counts():
     sat.apply(tau)
     sat.apply(np.zeros(12))
     assert tau[3] == 150.0 and sat.fraction == 0.5 and sat.saturated_per_joint[3] == 1
-    free = TorqueSaturation(None)
+    free = TorqueSaturation(None, n_joints=12)
     big = np.full(12, 1e4)
     assert free.apply(big)[0] == 1e4 and free.fraction == 0.0
 

@@ -1,0 +1,87 @@
+"""What the controller is told that differs from the world: its belief errors, and where they act.
+
+The world (terrain, robot) is simulated as the scenario says; the controller side gets its own
+copies, built here, with the scenario's errors applied (paper section 4.2: slope and normal
+errors, the CAD CoM error):
+
+* :func:`believed_terrain`: the terrain inclination plus ``slope_error_deg`` (the planner's
+  footholds and swings and the contact normals);
+* :func:`believed_normals_terrain`: with ``normal_error_deg``, the contact normals alone (the
+  QP's friction cones and the estimator's normals) come from a terrain tilted by that error;
+* :func:`believed_model`: the controller's Pinocchio model with the CoM offset and the trunk
+  mass error (the latter a ``[nuisance]`` key).
+
+The keys are the ``[controller]`` section's (``--set controller.slope_error_deg=...``), so the
+messages name them ``controller.<key>``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from steepwalk.robot.model import HyqModel
+from steepwalk.terrain import TerrainConfig, TerrainGeometry
+from steepwalk.validation import check_range
+
+SECTION = "controller."
+"""Prefix of these keys in the scenario files and in their error messages."""
+
+
+@dataclass(frozen=True)
+class BeliefErrors:
+    """Errors of what the controller believes about the terrain and its own CoM.
+
+    Attributes:
+        slope_error_deg: error added to the terrain inclination the controller is told, deg.
+        normal_error_deg: error added to the inclination of the contact normals only (the
+            friction cones of the QP and the estimator's normals), deg; the planner's
+            footholds and swing stay on the told terrain. Isolates the paper's argument
+            that a conservative mu absorbs normal-direction errors (section 4.2.1).
+        com_offset_x_m, com_offset_y_m: error of the CoM the controller believes in, base frame,
+            m (the paper's CAD error was 2.7 cm in xy).
+    """
+
+    slope_error_deg: float = 0.0
+    normal_error_deg: float = 0.0
+    com_offset_x_m: float = 0.0
+    com_offset_y_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_range(SECTION + "slope_error_deg", self.slope_error_deg, -45.0, 45.0)
+        check_range(SECTION + "normal_error_deg", self.normal_error_deg, -45.0, 45.0)
+        check_range(SECTION + "com_offset_x_m", self.com_offset_x_m, -0.2, 0.2)
+        check_range(SECTION + "com_offset_y_m", self.com_offset_y_m, -0.2, 0.2)
+
+
+def believed_terrain(terrain: TerrainConfig, beliefs: BeliefErrors) -> TerrainGeometry:
+    """The terrain the controller is told: the true one with ``slope_error_deg`` added."""
+    return TerrainGeometry.from_degrees(
+        terrain.kind, terrain.theta_deg + beliefs.slope_error_deg, terrain.length_m
+    )
+
+
+def believed_normals_terrain(
+    believed: TerrainGeometry, beliefs: BeliefErrors
+) -> TerrainGeometry | None:
+    """The terrain the contact normals come from with ``normal_error_deg``; None without it."""
+    e = beliefs.normal_error_deg
+    if e == 0.0:
+        return None
+    return TerrainGeometry(believed.kind, believed.theta_rad + math.radians(e), believed.length_m)
+
+
+def believed_model(beliefs: BeliefErrors, trunk_mass_error_kg: float) -> HyqModel:
+    """The controller's model of HyQ: the URDF with the CoM offset and the trunk mass error.
+
+    Args:
+        beliefs: the CoM offset (``com_offset_x_m``, ``com_offset_y_m``), base frame, m.
+        trunk_mass_error_kg: mass added to the trunk of the model, kg (``nuisance.``).
+    """
+    return HyqModel(
+        extra_trunk_mass_kg=trunk_mass_error_kg,
+        com_offset_in_base_m=(beliefs.com_offset_x_m, beliefs.com_offset_y_m, 0.0),
+    )
+
+
+__all__ = ["BeliefErrors", "believed_model", "believed_normals_terrain", "believed_terrain"]
