@@ -17,9 +17,16 @@ import argparse
 import sys
 from pathlib import Path
 
-from steepwalk.experiments import compare, report, sweep, sweep_plot
+from steepwalk.experiments import (
+    com_experiment,
+    compare,
+    friction_experiment,
+    report,
+    sweep,
+    sweep_plot,
+)
+from steepwalk.experiments import foot_calibration as foot_compliance
 from steepwalk.experiments.config import ConfigError, available_scenarios, load_scenario
-from steepwalk.identification import com_experiment, foot_compliance, friction_experiment
 
 
 def _cmd_list(args: argparse.Namespace) -> int:

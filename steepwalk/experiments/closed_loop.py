@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from steepwalk.estimation.state_estimator import EstimatedState
 from steepwalk.experiments.config import Scenario
+from steepwalk.experiments.runner import build_stack
+from steepwalk.planning.static_walk import StaticWalkPlanner
 
 
 class ClosedLoop:
@@ -26,24 +29,22 @@ class ClosedLoop:
     """
 
     def __init__(self, scenario: Scenario) -> None:
-        from steepwalk.experiments.runner import build_stack
-
         self.stack = build_stack(scenario)
         self.est = None
         self.gt = None
         self.outcome: str | None = None
 
     @property
-    def planner(self):
-        """The :class:`~steepwalk.planning.static_walk.StaticWalkPlanner` of the task."""
-        return self.stack.planner.planner
+    def planner(self) -> StaticWalkPlanner:
+        """The static-walk planner of the task."""
+        return self.stack.task.planner
 
     @property
     def time_s(self) -> float:
         """Simulated time, s."""
         return self.stack.backend.time_s
 
-    def step(self, extra_tau_nm: np.ndarray | None = None):
+    def step(self, extra_tau_nm: np.ndarray | None = None) -> EstimatedState:
         """One 1 ms control period; ``extra_tau_nm`` (12,) is added to the controller's torques.
 
         Returns:

@@ -12,7 +12,8 @@ each hold (``settle_s`` after the move and joint rates below ``max_joint_rate_ra
 * the URDF's whole-body CoM in the base frame at the measured joint angles (the reference for
   the controller's offset).
 
-The regression of :mod:`steepwalk.identification.com` is solved in the base frame. The trunk is
+The regression of :mod:`steepwalk.identification.com` is solved in the base frame
+(:func:`steepwalk.identification.com_fit.identify_from_samples`). The trunk is
 kept level by the planner, so the net ground force is vertical in the base frame at every pose:
 the CoM's height is unobservable (the module docstring of ``com`` derives why), and unless the
 3D problem is well conditioned (condition number below ``max_condition``) only x and y are
@@ -30,15 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
+from steepwalk.experiments.closed_loop import ClosedLoop
 from steepwalk.experiments.config import Scenario, load_scenario
-from steepwalk.identification.closed_loop import ClosedLoop
-from steepwalk.identification.com import (
-    RecursiveLeastSquares,
-    UnobservableComError,
-    com_regression,
-    fix_component,
-    identify_com,
-)
+from steepwalk.identification.com_fit import identify_from_samples
 
 DEFAULT_POSES_M: tuple[tuple[float, float, float], ...] = (
     (0.0, 0.0, 0.0),
@@ -136,7 +131,7 @@ def collect_static_poses(scenario: Scenario, schedule: PoseSchedule) -> dict:
     urdf_com = _UrdfCom()
     start = loop.stack.start
     R0 = start.R_base_to_world
-    com0 = loop.stack.planner.reference.com_in_world.copy()
+    com0 = loop.stack.task.reference.com_in_world.copy()
     dt = 0.001
     rows: dict[str, list] = {
         k: []
@@ -197,109 +192,6 @@ def collect_static_poses(scenario: Scenario, schedule: PoseSchedule) -> dict:
     out["start_R_base_to_world"] = R0
     out["urdf_com_nominal_in_base"] = urdf_com(start.q_joints_rad)
     return out
-
-
-def _solve(A, b, z_prior: float, max_condition: float):
-    """Full 3D least squares if well conditioned, else x, y with z fixed at ``z_prior``."""
-    try:
-        est = identify_com(A, b, max_condition=max_condition)
-        return est.com_m, est, True
-    except UnobservableComError:
-        est = identify_com(*fix_component(A, b, 2, z_prior), max_condition=max_condition)
-        return np.array([*est.com_m, z_prior]), est, False
-
-
-def identify_from_samples(
-    samples: dict, forgetting: float = 0.99, max_condition: float = 30.0
-) -> dict:
-    """Least squares, per-pose least squares and RLS over the samples; ``com.json``'s dict.
-
-    Args:
-        samples: the output of :func:`collect_static_poses`.
-        forgetting: RLS forgetting factor per sample.
-        max_condition: condition number above which the 3D problem counts as rank deficient
-            (z is then fixed at the controller's model value).
-    """
-    f, p = samples["f_feet_in_base"], samples["p_feet_in_base"]
-    if len(f) < 2:
-        raise RuntimeError(
-            f"only {len(f)} settled samples were collected (outcome {samples['outcome']}): "
-            "the robot did not hold the poses"
-        )
-    urdf_c = samples["urdf_com_in_base"]
-    model_c = samples["model_com_in_base"]
-    true_c = samples["true_com_in_base"]
-    A, b = com_regression(f, p)
-    s3 = np.linalg.svd(A, compute_uv=False)
-    cond3 = float(s3[0] / s3[-1]) if s3[-1] > 0 else float("inf")
-    z_prior = float(model_c[:, 2].mean())
-    com, est, z_obs = _solve(A, b, z_prior, max_condition)
-    # The model's constant error: regress against the URDF CoM at each sample's posture.
-    A_o, b_o = com_regression(f, p, com_reference=urdf_c)
-    offset, _, _ = _solve(A_o, b_o, 0.0, max_condition)
-    # Per-pose least squares and RLS (how the estimate varies over the poses).
-    poses = samples["pose"]
-    per_pose = []
-    for k in np.unique(poses):
-        m = poses == k
-        Ak, bk = com_regression(f[m], p[m])
-        c_k, _, _ = _solve(Ak, bk, z_prior, 1e12 if z_obs else max_condition)
-        per_pose.append(
-            {
-                "pose": int(k),
-                "n_samples": int(m.sum()),
-                "com_in_base_m": c_k.tolist(),
-                "true_com_in_base_m": true_c[m].mean(axis=0).tolist(),
-                "urdf_com_in_base_m": urdf_c[m].mean(axis=0).tolist(),
-            }
-        )
-    n = 3 if z_obs else 2
-    rls = RecursiveLeastSquares(n, forgetting=forgetting, initial=com[:n])
-    history = []
-    for i in range(len(f)):
-        Ai, bi = A[3 * i : 3 * i + 3], b[3 * i : 3 * i + 3]
-        if not z_obs:
-            Ai, bi = fix_component(Ai, bi, 2, z_prior)
-        x = rls.update(Ai, bi)
-        full = np.array([*x, z_prior]) if not z_obs else x
-        history.append(
-            {"time_s": float(samples["time_s"][i]), "pose": int(poses[i]), "com_in_base_m": full}
-        )
-    H = np.array([h["com_in_base_m"] for h in history])
-    first_pose_end = int(np.searchsorted(poses, poses[0], side="right"))
-    settled_H = H[first_pose_end:] if first_pose_end < len(H) else H
-    true_nominal = samples["urdf_com_nominal_in_base"]
-    err = com - true_nominal
-    err_true_poses = com - true_c.mean(axis=0)
-    pp = np.array([q["com_in_base_m"] for q in per_pose])
-    return {
-        "com_in_base_m": com.tolist(),
-        "model_com_in_base_m": model_c.mean(axis=0).tolist(),
-        "true_com_in_base_m": true_nominal.tolist(),
-        "urdf_com_in_base_m": urdf_c.mean(axis=0).tolist(),
-        "true_com_at_poses_in_base_m": true_c.mean(axis=0).tolist(),
-        "identified_offset_in_base_m": offset.tolist(),
-        "error_m": err.tolist(),
-        "error_xy_m": float(np.hypot(err[0], err[1])),
-        "error_vs_true_at_poses_m": err_true_poses.tolist(),
-        "model_error_xy_m": float(np.hypot(*(model_c.mean(axis=0) - true_c.mean(axis=0))[:2])),
-        "z_observable": bool(z_obs),
-        "condition_number_3d": cond3,
-        "singular_values_3d_n": s3.tolist(),
-        "max_condition": max_condition,
-        "residual_rms_nm": est.residual_rms_nm,
-        "n_samples": int(len(f)),
-        "n_poses": len(per_pose),
-        "per_pose": per_pose,
-        "per_pose_spread_xy_m": (pp[:, :2].max(axis=0) - pp[:, :2].min(axis=0)).tolist(),
-        "rls_forgetting": forgetting,
-        "rls_spread_xy_m": (settled_H[:, :2].max(axis=0) - settled_H[:, :2].min(axis=0)).tolist(),
-        "rls_history": [
-            {**h, "com_in_base_m": np.asarray(h["com_in_base_m"]).tolist()} for h in history
-        ],
-        "outcome": samples["outcome"],
-        "sim_time_s": samples["sim_time_s"],
-    }
 
 
 def plot_rls(result: dict, path: Path) -> Path:

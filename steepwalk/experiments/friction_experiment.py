@@ -33,8 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from steepwalk.experiments.closed_loop import ClosedLoop
 from steepwalk.experiments.config import Scenario, load_scenario
-from steepwalk.identification.closed_loop import ClosedLoop
 from steepwalk.identification.com import skew
 from steepwalk.identification.friction import detect_slip, friction_from_forces
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS

@@ -1044,7 +1044,7 @@ def _section_compare(data: ReportData, plan, data_dir: str) -> str:
 
 
 def _section_friction(data: ReportData, plan, data_dir: str) -> str:
-    from steepwalk.identification.friction_experiment import friction_table
+    from steepwalk.experiments.friction_experiment import friction_table
 
     out = ["## 8. Friction estimation", ""]
     if not data.friction:
@@ -1537,7 +1537,7 @@ def run_experiment(
 
         run_compare(exp.scenario, out, exp.duration_s, workers, exp.overrides, progress)
     elif exp.kind == "identify-com":
-        from steepwalk.identification.com_experiment import (
+        from steepwalk.experiments.com_experiment import (
             QUICK_SCHEDULE,
             PoseSchedule,
             run_identify_com,
@@ -1546,7 +1546,7 @@ def run_experiment(
         sched = QUICK_SCHEDULE if exp.quick else PoseSchedule()
         run_identify_com(load_scenario(exp.scenario, list(exp.overrides)), out, sched)
     elif exp.kind == "estimate-friction":
-        from steepwalk.identification.friction_experiment import run_estimate_friction
+        from steepwalk.experiments.friction_experiment import run_estimate_friction
 
         base = load_scenario(exp.scenario, ["terrain.kind=flat", "terrain.theta_deg=0"])
         run_estimate_friction(base, list(exp.mus), out)

@@ -53,6 +53,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
+from steepwalk.errors import SweepError
 from steepwalk.experiments.config import SECTIONS, ConfigError, load_scenario, parse_override
 from steepwalk.experiments.metrics import SUMMARY_FIELDS as CONTRACT_FIELDS
 
@@ -541,7 +542,7 @@ def _import_ray():
     return ray
 
 
-class RayUnavailableError(RuntimeError):
+class RayUnavailableError(SweepError, RuntimeError):
     """Ray is not installed but the sweep was asked to use it."""
 
 

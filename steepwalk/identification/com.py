@@ -37,10 +37,11 @@ from pathlib import Path
 
 import numpy as np
 
+from steepwalk.errors import IdentificationError
 from steepwalk.smallmath import cross
 
 
-class UnobservableComError(ValueError):
+class UnobservableComError(IdentificationError, ValueError):
     """The regression matrix is rank deficient: some CoM direction is not determined.
 
     Attributes:

@@ -38,6 +38,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+from steepwalk.errors import GaitError
 from steepwalk.planning.config import GaitConfig
 
 
@@ -82,7 +83,7 @@ SWING_LEG_STATES = frozenset({State.UNLOAD, State.SWING, State.SEARCH, State.LOA
 """States in which one leg (the swing leg) is being unloaded, swung, searched or loaded."""
 
 
-class InvalidTransitionError(ValueError):
+class InvalidTransitionError(GaitError, ValueError):
     """An event the state cannot handle (only with ``strict=True``).
 
     Attributes:

@@ -42,13 +42,14 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from steepwalk.errors import KinematicsError
 from steepwalk.robot.legs import FOOT_LINKS, FOOT_RADIUS_M, LEGS, N_JOINTS, URDF_JOINT_NAMES
 from steepwalk.terrain import TerrainGeometry
 
 _TOL_AXIS = 1e-6
 
 
-class UnreachableFootTargetError(ValueError):
+class UnreachableFootTargetError(KinematicsError, ValueError):
     """A foot target that no joint configuration reaches (``strict=True`` IK).
 
     Attributes:

@@ -39,6 +39,7 @@ import math
 import mujoco
 import numpy as np
 
+from steepwalk.errors import BackendError
 from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import JOINT_NAMES, N_JOINTS, N_LEGS
 from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
@@ -48,12 +49,18 @@ from steepwalk.sim.world import build_mjcf
 from steepwalk.terrain import TerrainGeometry
 
 
-class SimulationDivergedError(RuntimeError):
-    """MuJoCo's integrator blew up (bad qacc); carries the simulated time of the failure."""
+class SimulationDivergedError(BackendError, RuntimeError):
+    """MuJoCo's integrator blew up (bad qacc).
+
+    Attributes:
+        time_s: simulated time of the failure, s.
+        reason: what MuJoCo reported.
+    """
 
     def __init__(self, time_s: float, message: str) -> None:
         super().__init__(f"simulation diverged at t = {time_s:.4f} s: {message}")
         self.time_s = time_s
+        self.reason = message
 
 
 # -- convention conversions (the only place that knows MuJoCo's layouts) -----------------------

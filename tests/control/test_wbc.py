@@ -4,9 +4,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from steepwalk.control.config import WbcConfig
 from steepwalk.control.wbc import WholeBodyController
 from steepwalk.estimation.state_estimator import StateEstimator
-from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
 from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import TerrainGeometry
@@ -57,7 +57,7 @@ def _setup(cfg=None):
         q_joints_des=st.q_joints_rad,
         qd_joints_des=np.zeros(12),
     )
-    cfg = cfg or ControllerConfig()
+    cfg = cfg or WbcConfig()
     wbc = WholeBodyController(cfg, model.mass_kg, np.full(12, 150.0))
     return wbc, est, ref, model
 
@@ -70,7 +70,7 @@ def _ratios(f, n):
 
 def test_forces_balance_gravity_inside_the_cones():
     """On target, the QP's forces carry m g with no moment about the CoM, inside mu = 0.5."""
-    wbc, est, ref, model = _setup(ControllerConfig(friction_facets=8))
+    wbc, est, ref, model = _setup(WbcConfig(friction_facets=8))
     wbc.update(est, ref)
     f = wbc.f_des_in_world
     np.testing.assert_allclose(f.sum(0), [0, 0, model.mass_kg * 9.81], atol=1.0)
@@ -104,7 +104,7 @@ def test_vertical_normals_is_baseline_two():
 
 def test_rate_below_1khz_holds_the_feedforward():
     """At 100 Hz the QP runs every 10th cycle; the feedforward torque is held in between."""
-    wbc, est, ref, _ = _setup(ControllerConfig(rate_hz=100.0))
+    wbc, est, ref, _ = _setup(WbcConfig(rate_hz=100.0))
     wbc.update(est, ref)
     tau0 = wbc.tau_ff_nm.copy()
     ref.com_in_world = ref.com_in_world + np.array([0.01, 0, 0])
@@ -118,7 +118,7 @@ def test_rate_below_1khz_holds_the_feedforward():
 
 def test_a_leg_being_loaded_is_soft():
     """A stance leg's PD gains scale with its f_max up to pd_load_ramp_n (here 100/200 N)."""
-    wbc, est, ref, _ = _setup(ControllerConfig(pd_load_ramp_n=200.0))
+    wbc, est, ref, _ = _setup(WbcConfig(pd_load_ramp_n=200.0))
     ref.f_max_n[1] = 100.0
     q_des = ref.q_joints_des.copy()
     q_des[3:6] += 0.01
@@ -131,7 +131,7 @@ def test_a_loading_foot_is_kept_near_its_normal():
     """The transition penalty lowers |f_t|/f_n of a foot whose f_max is being ramped."""
     ratios = []
     for k in (0.0, 100.0):
-        wbc, est, ref, _ = _setup(ControllerConfig(transition_tangential_weight=k))
+        wbc, est, ref, _ = _setup(WbcConfig(transition_tangential_weight=k))
         ref.f_max_n[2] = 80.0
         wbc.update(est, ref)
         r, _ = _ratios(wbc.f_des_in_world, ref.normals_in_world)

@@ -3,7 +3,7 @@
 import pytest
 
 from steepwalk.experiments.config import load_scenario
-from steepwalk.identification.friction_experiment import estimate_friction
+from steepwalk.experiments.friction_experiment import estimate_friction
 
 pytestmark = pytest.mark.slow
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import (
     TRANSITIONS,
     Event,

@@ -7,7 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from steepwalk.experiments.config import GaitConfig, load_scenario
+from steepwalk.experiments.config import load_scenario
+from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, State
 from steepwalk.planning.static_walk import StaticWalkPlanner, run_open_loop
 from steepwalk.planning.support import margin, project_xy, support_triangle

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from steepwalk.experiments.config import GaitConfig
+from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.swing import (
     SwingTrajectory,
     foothold,

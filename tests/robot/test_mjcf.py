@@ -5,21 +5,22 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from steepwalk.experiments.config import RobotConfig, SimConfig
+from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import FOOT_LINKS, FOOT_RADIUS_M, JOINT_NAMES, LEGS, URDF_JOINT_NAMES
 from steepwalk.robot.mjcf import (
     IMU_SITE,
     TRUNK_BODY,
-    build_mjcf,
     matrix_to_quat_wxyz,
     rpy_to_matrix,
     urdf_effort_limits_nm,
 )
 from steepwalk.robot.model import HyqModel
+from steepwalk.sim.config import SimConfig
 from steepwalk.sim.mujoco_backend import (
     mujoco_qpos_from_pinocchio,
     velocity_map_pinocchio_to_mujoco,
 )
+from steepwalk.sim.world import build_mjcf
 from steepwalk.terrain import TerrainGeometry
 
 GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
@@ -127,26 +128,6 @@ def test_robot_collides_only_with_terrain(mj):
     assert (m.geom_conaffinity[terrain] & 1).all() and (m.geom_priority[terrain] > 0).all()
 
 
-def test_terrain_planes_match_faces(mj):
-    """Each face is a plane whose z axis is the face normal, friction mu, condim 3."""
-    m, d = mj
-    for face in GROOVE.faces:
-        g = m.geom(face.name)
-        assert g.type[0] == mujoco.mjtGeom.mjGEOM_PLANE
-        np.testing.assert_allclose(d.geom_xmat[g.id].reshape(3, 3)[:, 2], face.normal, atol=1e-12)
-        assert face.normal @ d.geom_xpos[g.id] == pytest.approx(face.offset_m, abs=1e-12)
-        assert g.friction[0] == 1.0 and g.condim[0] == 3
-
-
-def test_options_follow_sim_config():
-    """Timestep, cone, impratio, noslip iterations and integrator come from SimConfig."""
-    sim = SimConfig(timestep_s=0.0005, cone="pyramidal", impratio=3.0, noslip_iterations=4)
-    m = mujoco.MjModel.from_xml_string(build_mjcf(GROOVE, 0.7, sim, RobotConfig(), False))
-    assert m.opt.timestep == 0.0005 and m.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
-    assert m.opt.impratio == 3.0 and m.opt.noslip_iterations == 4
-    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
-
-
 def test_imu_site_is_the_urdf_frame(mj):
     """The IMU site sits on the trunk, rotated by pi about y (the URDF's trunk_imu joint)."""
     m, _ = mj
@@ -154,12 +135,6 @@ def test_imu_site_is_the_urdf_frame(mj):
     assert s.bodyid[0] == m.body(TRUNK_BODY).id
     q = matrix_to_quat_wxyz(rpy_to_matrix(np.array([0.0, -np.pi, 0.0])))
     assert abs(abs(q @ s.quat) - 1.0) < 1e-9
-
-
-def test_bad_mu_is_rejected():
-    """A non-positive friction coefficient raises a ValueError naming terrain_mu."""
-    with pytest.raises(ValueError, match="terrain_mu"):
-        build_mjcf(GROOVE, 0.0, SimConfig(), RobotConfig(), False)
 
 
 def test_visual_meshes_compile(tmp_path, monkeypatch):

@@ -2,7 +2,7 @@
 
 import math
 
-from steepwalk.experiments.config import SimConfig
+from steepwalk.sim.config import SimConfig
 from steepwalk.sim.contact_check import MUJOCO_DEFAULTS, rest_rigid_body
 from steepwalk.terrain import TerrainGeometry
 

@@ -6,9 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from steepwalk.experiments.config import NuisanceConfig, RobotConfig, SimConfig
+from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_JOINTS
 from steepwalk.robot.model import HyqModel
+from steepwalk.sim.config import NuisanceConfig, SimConfig
 from steepwalk.sim.mujoco_backend import (
     MujocoBackend,
     mujoco_qpos_from_pinocchio,

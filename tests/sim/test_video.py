@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from steepwalk.experiments.config import RobotConfig, SimConfig
+from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import N_JOINTS
+from steepwalk.sim.config import SimConfig
 from steepwalk.sim.mujoco_backend import MujocoBackend
 from steepwalk.terrain import TerrainGeometry
 
