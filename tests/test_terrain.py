@@ -1,11 +1,12 @@
-"""Tests of the terrain geometry (steepwalk.terrain)."""
+"""Tests of the terrain geometry, its [terrain] config and its boundary (steepwalk.terrain)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.errors import ConfigError
+from steepwalk.terrain import Terrain, TerrainConfig, TerrainGeometry
 
 
 def test_footing_height_on_a_slope_is_the_plane_of_the_feet():
@@ -50,3 +51,22 @@ def test_signed_distances_of_many_points_match_the_planes():
         terrain = TerrainGeometry.from_degrees(kind, 30.0)
         np.testing.assert_allclose(terrain.signed_distances(points), expect, rtol=0, atol=1e-15)
         assert terrain.signed_distance(points[2, 1]) == pytest.approx(expect[2, 1], abs=1e-15)
+
+
+def test_terrain_config_checks_name_the_key():
+    """[terrain] values outside their ranges are refused with the terrain.<key> message."""
+    assert TerrainConfig() == TerrainConfig("groove", 50.0, 1.0, 4.0)
+    with pytest.raises(ConfigError, match=r"terrain.theta_deg = 90.0 is invalid: .* \[0, 90\)"):
+        TerrainConfig(theta_deg=90.0)
+    with pytest.raises(ConfigError, match=r"terrain.kind = 'stairs' is invalid"):
+        TerrainConfig(kind="stairs")
+
+
+def test_terrain_geometry_is_a_terrain():
+    """The geometry offers every query of the Terrain boundary (the world's and the planner's)."""
+    for kind in ("flat", "slope", "groove"):
+        t = TerrainGeometry.from_degrees(kind, 30.0)
+        assert isinstance(t, Terrain)
+        p = np.array([0.3, -0.2, 1.0])
+        assert t.signed_distance(p) == pytest.approx(t.signed_distances(p[None])[0])
+        np.testing.assert_array_equal(t.normal_at(p), t.faces[t.face_index(p)].normal)

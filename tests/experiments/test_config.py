@@ -1,7 +1,13 @@
 """Scenario configuration: Table 1 defaults, overrides, and clear errors for bad input."""
 
+import dataclasses
+import typing
+
 import pytest
 
+from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
+from steepwalk.estimation.config import EstimatorConfig
+from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.experiments.config import (
     ConfigError,
     ControllerConfig,
@@ -112,3 +118,43 @@ def test_apply_overrides_leaves_the_original_untouched():
     base = Scenario()
     new = apply_overrides(base, ["terrain.mu=0.8"])
     assert base.terrain.mu == 1.0 and new.terrain.mu == 0.8
+
+
+CONTROLLER_KEYS = (
+    "kind mu rate_hz slope_error_deg normal_error_deg com_offset_x_m com_offset_y_m kp_com_n_m "
+    "kd_com_ns_m kp_base_nm_rad kd_base_nms_rad wrench_weights alpha regulariser w_tau "
+    "tangential_weights transition_tangential_weight torque_limit_rows torque_limit_margin_nm "
+    "f_min_n f_max_n solver kp_stance_nm_rad kd_stance_nms_rad kp_swing_nm_rad kd_swing_nms_rad "
+    "pd_load_ramp_n kp_joint_pd_nm_rad kd_joint_pd_nms_rad kp_pd_gravity_nm_rad "
+    "kd_pd_gravity_nms_rad contact_threshold_n foot_compliance_mm_per_kn foot_rolling "
+    "friction_pyramid friction_facets leg_gravity"
+).split()
+
+
+def test_controller_section_is_flat_in_its_order_and_split_by_concern():
+    """[controller] keeps its 37 keys in order; each is a field of one part, same type/default."""
+    flat = ControllerConfig()
+    assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
+    assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS
+    hints = typing.get_type_hints(ControllerConfig)
+    owners = {"kind": ControlConfig}
+    for part in (WbcConfig, BaselineGains, EstimatorConfig, BeliefErrors):
+        part_hints = typing.get_type_hints(part)
+        for f in dataclasses.fields(part):
+            assert f.name not in owners, f"{f.name} is in two parts"
+            owners[f.name] = part
+            assert hints[f.name] == part_hints[f.name]
+            assert getattr(flat, f.name) == f.default
+    assert sorted(owners) == sorted(CONTROLLER_KEYS)
+    c = ControllerConfig(kind="joint_pd", mu=0.7, foot_rolling=True, slope_error_deg=2.0)
+    assert c.control.kind == "joint_pd" and c.control.wbc is c.wbc and c.wbc.mu == 0.7
+    assert c.estimator.foot_rolling is True and c.beliefs.slope_error_deg == 2.0
+
+
+def test_controller_parts_name_their_flat_keys():
+    """A bad value of any part is reported with the flat controller.<key>, as in the files."""
+    for key, value in [("mu", "-1"), ("kind", "x"), ("contact_threshold_n", "-3")]:
+        with pytest.raises(ConfigError, match=rf"^controller\.{key} = "):
+            load_scenario("groove50", [f"controller.{key}={value}"])
+    with pytest.raises(ConfigError, match="valid keys of \\[controller\\] are kind, mu, rate_hz,"):
+        load_scenario("groove50", ["controller.nope=1"])
