@@ -1,1 +1,4 @@
-"""Motion control: centroidal PD laws, the GRF QP, regularisers, torque mapping, baselines."""
+"""Motion control: PD laws, the GRF QP, regularisers, torque map, baselines.
+
+The controllers' settings (``control.config``) live here too.
+"""

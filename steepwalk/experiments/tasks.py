@@ -71,6 +71,7 @@ def _planner_at_start(
         kinematics,
         com_in_base=com_in_base,
         f_max_nominal_n=scenario.controller.wbc.f_max_n,
+        foot_radius_m=model.description.foot_radius_m,
         penetration_m=scenario.sim.foot_penetration_m,
         normals_terrain=normals,
     )

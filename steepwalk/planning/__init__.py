@@ -1,1 +1,4 @@
-"""Motion generation: splines, support triangles, swing trajectories, the static-walk machine."""
+"""Motion generation: splines, support triangles, swings, the static-walk machine.
+
+The ``[gait]`` settings (``planning.config``) live here too.
+"""

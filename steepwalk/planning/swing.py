@@ -62,7 +62,7 @@ import numpy as np
 from steepwalk.planning.spline import min_jerk
 from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.terrain import Terrain
 
 HIP_PROJECTIONS = ("normal", "vertical")  # how :func:`foothold` brings the hip onto the face
 FOOTHOLD_PLANES = ("terrain", "lift_off")  # the surface :func:`foothold` places the foot on
@@ -80,7 +80,7 @@ def forward_on_face(heading_in_world: np.ndarray, normal: np.ndarray) -> np.ndar
 
 def foothold(
     hip_in_world: np.ndarray,
-    terrain: TerrainGeometry,
+    terrain: Terrain,
     step_length_offset_m: float,
     *,
     heading_in_world: np.ndarray = (1.0, 0.0, 0.0),

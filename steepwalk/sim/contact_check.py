@@ -32,8 +32,9 @@ from steepwalk.sim.config import SimConfig
 from steepwalk.sim.world import add_light, add_options, add_scenery, add_terrain
 from steepwalk.terrain import TerrainGeometry
 
-MASS_KG = 87.0
-"""Mass of the rigid body (HyQ's URDF: 86.77 kg)."""
+BODY_MASS_KG = 87.0
+"""Mass of the rigid test body, kg: not the robot's (``hyq_description().mass_kg``, 86.77 kg)
+but a round stand-in for it, the one docs/contacts.md's creep table was measured with."""
 
 FOOT_X_M = 0.3735
 """Half the distance between front and hind feet, m (HyQ's hip x)."""
@@ -108,7 +109,7 @@ def rigid_body_mjcf(terrain: TerrainGeometry, mu: float, sim: SimConfig) -> tupl
     body = ET.SubElement(world, "body", name="block")
     ET.SubElement(body, "freejoint", name="root")
     ET.SubElement(
-        body, "inertial", pos="0 0 0", mass=f"{MASS_KG}", diaginertia="1.6 8.5 9.2"
+        body, "inertial", pos="0 0 0", mass=f"{BODY_MASS_KG}", diaginertia="1.6 8.5 9.2"
     )  # HyQ's trunk inertia, rounded: the value barely matters at rest
     ET.SubElement(
         body, "geom", type="box", size="0.4 0.2 0.08", contype="0", conaffinity="0", mass="0"
