@@ -38,7 +38,8 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from steepwalk.experiments.config import GaitConfig
+from steepwalk.errors import GaitError
+from steepwalk.planning.config import GaitConfig
 
 
 class State(enum.Enum):
@@ -82,7 +83,7 @@ SWING_LEG_STATES = frozenset({State.UNLOAD, State.SWING, State.SEARCH, State.LOA
 """States in which one leg (the swing leg) is being unloaded, swung, searched or loaded."""
 
 
-class InvalidTransitionError(ValueError):
+class InvalidTransitionError(GaitError, ValueError):
     """An event the state cannot handle (only with ``strict=True``).
 
     Attributes:

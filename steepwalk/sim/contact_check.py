@@ -3,7 +3,7 @@
 A single rigid body of HyQ's mass (87 kg) stands on four spheres of HyQ's foot radius
 (0.02175 m) at HyQ's nominal foot positions, passively, on the same terrain planes and contact
 settings as :class:`steepwalk.sim.mujoco_backend.MujocoBackend` (built by
-:func:`steepwalk.robot.mjcf.add_terrain` and :func:`steepwalk.robot.mjcf.add_options`). No
+:func:`steepwalk.sim.world.add_terrain` and :func:`steepwalk.sim.world.add_options`). No
 controller, no joints: whatever moves is contact creep or a real slide. The feet start at
 ``sim.foot_penetration_m`` inside the terrain (their resting penetration).
 
@@ -27,13 +27,14 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from steepwalk.experiments.config import SimConfig
 from steepwalk.robot.legs import FOOT_RADIUS_M
-from steepwalk.robot.mjcf import add_light, add_options, add_scenery, add_terrain
+from steepwalk.sim.config import SimConfig
+from steepwalk.sim.world import add_light, add_options, add_scenery, add_terrain
 from steepwalk.terrain import TerrainGeometry
 
-MASS_KG = 87.0
-"""Mass of the rigid body (HyQ's URDF: 86.77 kg)."""
+BODY_MASS_KG = 87.0
+"""Mass of the rigid test body, kg: not the robot's (``hyq_description().mass_kg``, 86.77 kg)
+but a round stand-in for it, the one docs/contacts.md's creep table was measured with."""
 
 FOOT_X_M = 0.3735
 """Half the distance between front and hind feet, m (HyQ's hip x)."""
@@ -108,7 +109,7 @@ def rigid_body_mjcf(terrain: TerrainGeometry, mu: float, sim: SimConfig) -> tupl
     body = ET.SubElement(world, "body", name="block")
     ET.SubElement(body, "freejoint", name="root")
     ET.SubElement(
-        body, "inertial", pos="0 0 0", mass=f"{MASS_KG}", diaginertia="1.6 8.5 9.2"
+        body, "inertial", pos="0 0 0", mass=f"{BODY_MASS_KG}", diaginertia="1.6 8.5 9.2"
     )  # HyQ's trunk inertia, rounded: the value barely matters at rest
     ET.SubElement(
         body, "geom", type="box", size="0.4 0.2 0.08", contype="0", conaffinity="0", mass="0"
@@ -207,7 +208,7 @@ def hyq_step_timing(n_steps: int = 2000) -> tuple[float, float]:
     HyQ stands in the 50 deg groove at the notes' nominal stance, held by a joint PD computed
     outside the timed region's per-step budget (only ``observe`` + ``step`` are timed).
     """
-    from steepwalk.experiments.config import RobotConfig
+    from steepwalk.robot.config import RobotConfig
     from steepwalk.robot.model import HyqModel
     from steepwalk.sim.mujoco_backend import MujocoBackend
 
