@@ -26,7 +26,6 @@ there is none.
 
 from __future__ import annotations
 
-import argparse
 import json
 from pathlib import Path
 from typing import Any
@@ -194,55 +193,12 @@ def run_compare(
     return rows
 
 
-def _cmd(args: argparse.Namespace) -> int:
-    if args.workers < 0:
-        raise ConfigError(f"--workers {args.workers} is invalid: must be >= 0")
-    out = Path(args.out) if args.out else Path("runs") / f"compare-{Path(args.scenario).stem}"
-    rows = run_compare(
-        args.scenario,
-        out,
-        duration_s=args.duration,
-        workers=args.workers,
-        fixed=list(args.set or []),
-        progress=not args.quiet,
-    )
-    print(compare_table(rows), end="")
-    print(f"outputs in {out}/ ({COMPARE_MD}, {COMPARE_JSON}, results.jsonl, runs/)")
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``compare`` command to the ``steepwalk`` parser's subparsers."""
-    s = subparsers.add_parser(
-        "compare",
-        help="the QP controller against the paper's three baselines",
-        description="Run the scenario with controller.kind = wbc, joint_pd, wbc_flat and "
-        "pd_gravity (paper section 4.2.4) and tabulate outcome, time to slip or fall, largest "
-        "slip and tilt, distance and steps. Rerunning the same command resumes.",
-    )
-    s.add_argument("scenario", help="a name from `steepwalk list`, or a .toml path")
-    s.add_argument("--duration", type=float, help="simulated time limit of each run, s")
-    s.add_argument("--out", help="output directory (default runs/compare-<scenario>/)")
-    s.add_argument(
-        "--workers",
-        type=int,
-        default=0,
-        help="0 (default): one run after the other in this process; N: N Ray tasks at once",
-    )
-    s.add_argument(
-        "--set", action="append", metavar="SECTION.KEY=VALUE", help="fixed override (repeatable)"
-    )
-    s.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    s.set_defaults(func=_cmd)
-
-
 __all__ = [
     "CONTROLLERS",
     "CONTROLLER_LABELS",
     "compare_markdown",
     "compare_rows",
     "compare_table",
-    "register",
     "run_compare",
     "time_to_failure_s",
 ]

@@ -24,7 +24,6 @@ Cells with runs that produced no number (crashed runs) show ``-``.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 from collections import Counter
@@ -273,46 +272,11 @@ def sweep_plot(
     return png, md, table
 
 
-def _cmd_sweep_plot(args: argparse.Namespace) -> int:
-    import sys
-
-    try:
-        png, md, table = sweep_plot(args.dir, args.x, args.y, args.margin)
-    except ValueError as exc:
-        print(f"steepwalk: error: {exc}", file=sys.stderr)
-        return 2
-    print(table)
-    print(f"wrote {png} and {md}")
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``sweep-plot`` command to the ``steepwalk`` parser's subparsers."""
-    s = subparsers.add_parser(
-        "sweep-plot",
-        help="feasibility map and success rates of a sweep",
-        description="Feasibility map (PNG) and success-rate table (markdown, Wilson 95% CIs) "
-        "of a sweep directory. See docs/sweeps.md.",
-    )
-    s.add_argument("dir", help="the sweep directory (holds results.jsonl)")
-    s.add_argument("--x", help="swept key on the x axis (default: the first swept key)")
-    s.add_argument("--y", help="swept key on the y axis (default: the second swept key)")
-    s.add_argument(
-        "--margin",
-        choices=sorted(MARGINS),
-        default="slip",
-        help="number in each cell: slip (50 mm - max stance slip, default) or friction "
-        "(controller mu - max |ft|/fn)",
-    )
-    s.set_defaults(func=_cmd_sweep_plot)
-
-
 __all__ = [
     "cell_rows",
     "friction_margin",
     "markdown_table",
     "plot_feasibility",
-    "register",
     "slip_margin_m",
     "sweep_plot",
     "swept_keys",

@@ -215,6 +215,24 @@ class RecursiveLeastSquares:
 
 
 # -- the identified CoM as controller settings ------------------------------------------------
+_COM_FILE_EXPECTED = "expected the com.json that `steepwalk identify-com` writes"
+_JSON_KINDS = {list: "array", str: "string", int: "number", float: "number", bool: "boolean"}
+_JSON_KINDS[type(None)] = "null"
+
+
+def _three_numbers(path: Path, data: dict, key: str) -> np.ndarray:
+    """``data[key]`` as 3 numbers (m, base frame), or a ValueError naming the file and key."""
+    try:
+        v = np.asarray(data[key], dtype=float)
+    except (TypeError, ValueError):
+        v = None
+    if v is None or v.shape != (3,):
+        raise ValueError(
+            f"{path}: {key} = {data[key]!r} is not a list of 3 numbers; {_COM_FILE_EXPECTED}"
+        )
+    return v
+
+
 def com_overrides_from_file(path: Path | str) -> list[str]:
     """``--set`` overrides that give the controller the CoM identified in ``com.json``.
 
@@ -224,14 +242,23 @@ def com_overrides_from_file(path: Path | str) -> list[str]:
     (or ``com_in_base_m - urdf_com_in_base_m`` when absent). Only x and y exist as settings.
 
     Raises:
-        ValueError: the file lacks the keys or holds non-finite numbers.
+        FileNotFoundError: there is no file at ``path``.
+        ValueError: the file is not JSON, not a JSON object, lacks the keys or holds something
+            else than 3 finite numbers; the message names the file and what is expected.
     """
-    data = json.loads(Path(path).read_text())
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path} is not JSON ({exc}); {_COM_FILE_EXPECTED}") from None
+    if not isinstance(data, dict):
+        kind = _JSON_KINDS.get(type(data), type(data).__name__)
+        raise ValueError(f"{path} holds a JSON {kind}, not an object; {_COM_FILE_EXPECTED}")
     if "identified_offset_in_base_m" in data:
-        offset = np.asarray(data["identified_offset_in_base_m"], dtype=float)
+        offset = _three_numbers(path, data, "identified_offset_in_base_m")
     elif "com_in_base_m" in data and "urdf_com_in_base_m" in data:
-        offset = np.asarray(data["com_in_base_m"], float) - np.asarray(
-            data["urdf_com_in_base_m"], float
+        offset = _three_numbers(path, data, "com_in_base_m") - _three_numbers(
+            path, data, "urdf_com_in_base_m"
         )
     else:
         raise ValueError(

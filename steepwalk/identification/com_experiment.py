@@ -22,7 +22,6 @@ for the report only.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from dataclasses import dataclass, replace
@@ -30,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.experiments.config import Scenario, load_scenario
+from steepwalk.experiments.config import Scenario
 from steepwalk.identification.closed_loop import ClosedLoop
 from steepwalk.identification.com import (
     RecursiveLeastSquares,
@@ -360,54 +359,3 @@ def run_identify_com(
         (out_dir / "com.json").write_text(json.dumps(result, indent=2))
         plot_rls(result, out_dir / "com_rls.png")
     return result
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario, list(args.set or []))
-    schedule = QUICK_SCHEDULE if args.quick else PoseSchedule()
-    if args.hold is not None:
-        schedule = replace(schedule, hold_s=args.hold)
-    out = Path(args.out) if args.out else Path("runs") / f"identify-com-{scenario.name}"
-    r = run_identify_com(scenario, out, schedule, args.forgetting, args.max_condition)
-    mm = [f"{1e3 * v:+.1f}" for v in r["com_in_base_m"]]
-    tr = [f"{1e3 * v:+.1f}" for v in r["true_com_in_base_m"]]
-    md = [f"{1e3 * v:+.1f}" for v in r["model_com_in_base_m"]]
-    print(
-        f"identified CoM in base [mm]: {mm}  (z {'identified' if r['z_observable'] else 'fixed'})"
-    )
-    print(f"true (URDF, nominal) [mm]:   {tr}")
-    print(f"controller's model [mm]:     {md}")
-    print(
-        f"error xy {1e3 * r['error_xy_m']:.1f} mm; RLS spread over poses x/y "
-        f"{1e3 * r['rls_spread_xy_m'][0]:.1f}/{1e3 * r['rls_spread_xy_m'][1]:.1f} mm; "
-        f"3D condition number {r['condition_number_3d']:.3g}; {r['n_samples']} samples, "
-        f"{r['n_poses']} poses"
-    )
-    print(f"outputs in {out}/ (com.json, com_rls.png); use with `steepwalk run --com-file`")
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``identify-com`` command to the ``steepwalk`` parser's subparsers."""
-    s = subparsers.add_parser(
-        "identify-com",
-        help="identify the CoM from static poses (paper sec. 5.2)",
-        description="Hold the robot in a set of static poses, estimate the foot forces from "
-        "the joint torques and identify the CoM in the base frame (eq. 17). See "
-        "docs/identification.md.",
-    )
-    s.add_argument("scenario", nargs="?", default="stand50", help="scenario (default stand50)")
-    s.add_argument(
-        "--set", action="append", metavar="SECTION.KEY=VALUE", help="override a value (repeatable)"
-    )
-    s.add_argument("--out", help="output directory (default runs/identify-com-<scenario>/)")
-    s.add_argument("--quick", action="store_true", help="3 short poses (CI-sized)")
-    s.add_argument("--hold", type=float, help="hold time of each pose, s")
-    s.add_argument("--forgetting", type=float, default=0.99, help="RLS forgetting per sample")
-    s.add_argument(
-        "--max-condition",
-        type=float,
-        default=30.0,
-        help="3D condition number above which z is not identified (held at the model's)",
-    )
-    s.set_defaults(func=_cmd)

@@ -17,9 +17,8 @@ and its stiffness on the leg's configuration): the fit's residual says how far f
 
 from __future__ import annotations
 
-import argparse
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -104,33 +103,3 @@ def foot_compliance_from_run(run_dir: Path | str, min_force_n: float = 30.0) -> 
     distance = terrain.signed_distances(log["p_feet_true_in_world"])  # (T, 4), m
     loaded = log["stance_planned"].astype(bool) & (log["fn_meas_n"] > min_force_n)
     return fit_foot_compliance(FOOT_RADIUS_M - distance[loaded], log["fn_meas_n"][loaded])
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    fit = foot_compliance_from_run(args.run_dir, args.min_force)
-    print(
-        f"foot compliance {fit.compliance_mm_per_kn:.2f} mm/kN (offset {fit.offset_mm:.2f} mm, "
-        f"residual RMS {fit.rms_residual_mm:.3f} mm, {fit.n_samples} samples at "
-        f"{fit.force_range_n[0]:.0f}-{fit.force_range_n[1]:.0f} N)"
-    )
-    print(f"use it: --set controller.foot_compliance_mm_per_kn={fit.compliance_mm_per_kn:.2f}")
-    if args.out:
-        Path(args.out).write_text(json.dumps(asdict(fit), indent=2) + "\n")
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``identify-foot`` command to the ``steepwalk`` parser's subparsers."""
-    s = subparsers.add_parser(
-        "identify-foot",
-        help="fit the feet's sink per unit load from a run (a bench calibration)",
-        description="Fit penetration = offset + compliance * normal force over the loaded "
-        "stance feet of a finished run (simulator truth: a calibration of the hardware). The "
-        "result is what controller.foot_compliance_mm_per_kn wants.",
-    )
-    s.add_argument("run_dir", help="a `steepwalk run` output directory")
-    s.add_argument(
-        "--min-force", type=float, default=30.0, help="leave out lighter contacts, N (default 30)"
-    )
-    s.add_argument("--out", help="also write the fit as JSON to this file")
-    s.set_defaults(func=_cmd)

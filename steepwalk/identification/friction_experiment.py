@@ -25,7 +25,6 @@ it.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from dataclasses import dataclass, replace
@@ -33,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.experiments.config import Scenario, load_scenario
+from steepwalk.experiments.config import Scenario
 from steepwalk.identification.closed_loop import ClosedLoop
 from steepwalk.identification.com import skew
 from steepwalk.identification.friction import detect_slip, friction_from_forces
@@ -295,48 +294,3 @@ def friction_table(rows: list[dict]) -> str:
             f"{f(delay_ms, '{:.0f}')} |"
         )
     return "\n".join(lines) + "\n"
-
-
-def _parse_mus(text: str) -> list[float]:
-    try:
-        mus = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"--mu-true {text!r}: comma-separated numbers") from exc
-    if not mus or any(not m > 0 for m in mus):
-        raise argparse.ArgumentTypeError(f"--mu-true {text!r}: need positive numbers")
-    return mus
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    scenario = load_scenario(
-        args.scenario, ["terrain.kind=flat", "terrain.theta_deg=0"] + list(args.set or [])
-    )
-    schedule = PushSchedule(rate_n_s=args.rate)
-    out = Path(args.out) if args.out else Path("runs") / "estimate-friction"
-    rows = run_estimate_friction(scenario, args.mu_true, out, schedule)
-    print(friction_table(rows), end="")
-    print(f"outputs in {out}/ (friction.json, friction.md)")
-    return 0 if all(r["mu_est"] is not None for r in rows) else 1
-
-
-def register(subparsers) -> None:
-    """Add the ``estimate-friction`` command to the ``steepwalk`` parser's subparsers."""
-    s = subparsers.add_parser(
-        "estimate-friction",
-        help="estimate mu by pushing the feet apart until one slips (paper sec. 5.1)",
-        description="On flat ground, push each pair of feet apart with a growing internal "
-        "force until a foot slips; mu = |f_t|/f_n just before. See docs/identification.md.",
-    )
-    s.add_argument("scenario", nargs="?", default="flat", help="scenario (default flat)")
-    s.add_argument(
-        "--mu-true",
-        type=_parse_mus,
-        default=[0.4, 0.6, 0.8, 1.0],
-        help="true friction coefficients to test, comma-separated (default 0.4,0.6,0.8,1.0)",
-    )
-    s.add_argument(
-        "--set", action="append", metavar="SECTION.KEY=VALUE", help="override a value (repeatable)"
-    )
-    s.add_argument("--rate", type=float, default=100.0, help="growth rate of the push, N/s")
-    s.add_argument("--out", help="output directory (default runs/estimate-friction/)")
-    s.set_defaults(func=_cmd)
