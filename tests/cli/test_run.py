@@ -1,0 +1,101 @@
+"""`steepwalk run`: every argument is checked by name before the simulation starts."""
+
+import json
+import re
+
+import pytest
+
+from steepwalk.cli import main
+from steepwalk.experiments import runner
+
+
+@pytest.fixture
+def no_run(must_not_run):
+    """The simulation must not start."""
+    must_not_run(runner, "run_scenario")
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "nan", "inf"])
+def test_duration_must_be_positive_and_finite(cli_error, no_run, value):
+    """--duration 0, negative or not finite names the flag and the valid range."""
+    msg = cli_error(["run", "stand50", "--duration", value])
+    assert msg == f"--duration {float(value)} is invalid: must be > 0 s"
+
+
+def test_scenario_and_set_are_checked_before_the_run(cli_error, no_run):
+    """An unknown scenario or a bad --set value fails with the configuration's message."""
+    assert cli_error(["run", "nosuch"]).startswith("unknown scenario 'nosuch'; available:")
+    msg = cli_error(["run", "stand50", "--set", "terrain.theta_deg=95"])
+    assert msg.startswith("terrain.theta_deg = 95.0 is invalid")
+
+
+def test_out_must_not_be_a_file(cli_error, no_run, tmp_path):
+    """--out naming an existing file is refused (it is the run's directory)."""
+    f = tmp_path / "f"
+    f.write_text("")
+    assert cli_error(["run", "stand50", "--out", str(f)]).startswith(f"--out {f} is a file")
+
+
+def test_a_missing_com_file_is_named(cli_error, no_run, tmp_path):
+    """--com-file that does not exist: the flag, the path and what is expected."""
+    msg = cli_error(["run", "groove50", "--com-file", str(tmp_path / "com.json")])
+    assert msg == (
+        f"--com-file {tmp_path / 'com.json'}: no such file "
+        "(expected the com.json of `steepwalk identify-com`)"
+    )
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("not json at all", r"is not JSON \(Expecting value: line 1 column 1 \(char 0\)\)"),
+        ("[0.01, 0.0, 0.0]", r"holds a JSON array, not an object"),
+        ('"com"', r"holds a JSON string, not an object"),
+        ("{}", r"needs identified_offset_in_base_m"),
+        ('{"identified_offset_in_base_m": [0.01, 0.0]}', r"is not a list of 3 numbers"),
+        ('{"identified_offset_in_base_m": "x"}', r"= 'x' is not a list of 3 numbers"),
+    ],
+)
+def test_a_com_file_that_is_not_identify_coms_output_is_explained(
+    cli_error, no_run, tmp_path, text, message
+):
+    """Not JSON or the wrong shape: the flag, the file, what is wrong and what is expected."""
+    path = tmp_path / "com.txt"
+    path.write_text(text)
+    msg = cli_error(["run", "groove50", "--com-file", str(path)])
+    assert msg.startswith(f"--com-file {path}")
+    assert re.search(message, msg), msg
+    assert "identify-com" in msg
+
+
+def test_a_good_com_file_becomes_the_controllers_offsets(monkeypatch, tmp_path, capsys):
+    """The identified offset reaches the scenario as controller.com_offset_{x,y}_m."""
+    path = tmp_path / "com.json"
+    path.write_text(json.dumps({"identified_offset_in_base_m": [0.0123, -0.004, 0.0]}))
+    seen = {}
+
+    def fake_run(scenario, **kwargs):
+        seen.update(scenario=scenario, **kwargs)
+        return {
+            "outcome": "completed",
+            "distance_m": 0.0,
+            "max_stance_slip_m": 0.0,
+            "max_tangential_ratio": 0.0,
+            "feedback_ratio": 0.0,
+            "realtime_factor": 1.0,
+        }
+
+    monkeypatch.setattr(runner, "run_scenario", fake_run)
+    argv = ["run", "groove50", "--com-file", str(path), "--out", str(tmp_path / "o"), "-q"]
+    assert main(argv) == 0
+    c = seen["scenario"].controller
+    assert (c.com_offset_x_m, c.com_offset_y_m) == (0.0123, -0.004)
+    assert seen["progress"] is False and seen["viewer"] is False
+    assert "groove50: completed" in capsys.readouterr().out
+
+
+def test_viewer_without_a_display_is_refused(cli_error, no_run, monkeypatch):
+    """--viewer with no DISPLAY says so (and that --video needs none) instead of crashing."""
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert cli_error(["run", "stand50", "--viewer"]).startswith("--viewer needs a display")
