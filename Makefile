@@ -3,8 +3,9 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
-# Headless rendering (videos) needs an EGL or OSMesa OpenGL driver from Debian.
-DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3
+# Headless rendering (videos) needs an EGL or OSMesa OpenGL driver from Debian; the viewer's
+# test runs MuJoCo's GLFW window on a virtual X display (xvfb).
+DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3 xvfb
 export MUJOCO_GL ?= egl
 
 .PHONY: demo test lint format bench system-deps clean clean-cache
@@ -21,7 +22,7 @@ system-deps:
 	done; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = "0" ]; then \
-	    echo "installing Debian packages for headless rendering:$$missing"; \
+	    echo "installing Debian packages for headless rendering and the viewer test:$$missing"; \
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	  else \
 	    echo "warning: missing Debian packages$$missing (videos need them); run as root: apt-get install$$missing"; \

@@ -44,10 +44,14 @@ def check(args: argparse.Namespace) -> None:
     checks.positive("--duration", args.duration, "s")
     checks.output_dir("--out", args.out)
     checks.existing_file("--com-file", args.com_file, "the com.json of `steepwalk identify-com`")
-    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise ConfigError(
-            "--viewer needs a display, and DISPLAY is not set (--video renders an MP4 without one)"
-        )
+    if args.viewer:
+        from steepwalk.sim.viewer import display_problem
+
+        problem = display_problem()
+        if problem is not None:
+            raise ConfigError(
+                f"--viewer needs a display: {problem} (--video renders an MP4 without one)"
+            )
 
 
 def com_file_overrides(path: str | Path) -> list[str]:

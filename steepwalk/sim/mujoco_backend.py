@@ -324,6 +324,27 @@ class MujocoBackend(Backend):
         """Drop the MuJoCo data."""
         self._closed = True
 
+    def launch_viewer(self):
+        """Open MuJoCo's passive viewer on this simulation, following the trunk.
+
+        The ground's force on each foot in contact (as in :meth:`ground_truth`) is drawn as an
+        arrow from the foot's centre.
+
+        Returns:
+            A :class:`~steepwalk.sim.viewer.PassiveViewer`; call its ``sync()`` after steps
+            and ``close()`` at the end.
+
+        Raises:
+            RuntimeError: no display to open the window on.
+        """
+        from steepwalk.sim.viewer import PassiveViewer
+
+        def foot_forces():
+            touching = self._in_contact
+            return self.data.geom_xpos[self._foot_geoms][touching], self._f_feet[touching]
+
+        return PassiveViewer(self.model, self.data, track_body=TRUNK_BODY, forces=foot_forces)
+
     # -- internals --------------------------------------------------------------------------
     def _measure(self) -> None:
         """Fill the observation buffers from d.sensordata (plus noise when configured)."""

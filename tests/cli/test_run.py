@@ -99,3 +99,52 @@ def test_viewer_without_a_display_is_refused(cli_error, no_run, monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     assert cli_error(["run", "stand50", "--viewer"]).startswith("--viewer needs a display")
+
+
+def _screenshot(display: str):
+    """The whole X screen as an (h, w, 3) uint8 array."""
+    import numpy as np
+    from PIL import ImageGrab
+
+    return np.asarray(ImageGrab.grab(xdisplay=display).convert("RGB"))
+
+
+@pytest.mark.slow
+def test_run_with_the_viewer_on_a_virtual_display(xvfb_display, tmp_path):
+    """`run --viewer` under Xvfb and MUJOCO_GL=egl: the scene with force arrows, no crash."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    import numpy as np
+
+    pytest.importorskip("PIL.ImageGrab")
+    out = tmp_path / "run"
+    env = os.environ | {"DISPLAY": xvfb_display, "MUJOCO_GL": "egl"}
+    argv = ["run", "stand50", "--viewer", "--duration", "4", "--out", str(out), "-q"]
+    proc = subprocess.Popen([sys.executable, "-m", "steepwalk.cli", *argv], env=env)
+    blank = _screenshot(xvfb_display)
+    best = None
+    try:
+        deadline = time.monotonic() + 540.0
+        while proc.poll() is None and time.monotonic() < deadline:
+            shot = _screenshot(xvfb_display)
+            if shot.std() > 5.0:  # the window is up and drawn
+                best = shot
+            time.sleep(0.5)
+        assert proc.poll() is not None, "the viewer run did not end within 9 minutes"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait(timeout=60)
+    assert proc.returncode in (0, 1)  # completed or not, but no crash (a signal is negative)
+    assert (out / "summary.json").is_file() and (out / "log.npz").is_file()
+    assert best is not None, "no screenshot showed a window"
+    assert blank.std() < 1.0 and np.abs(best.astype(int) - blank).mean() > 10.0
+    assert len(np.unique(best.reshape(-1, 3), axis=0)) > 200  # a rendered scene, not a fill
+    r, g, b = (best[..., k].astype(int) for k in range(3))
+    assert ((g > 80) & (g > 2 * r) & (g > 2 * b)).sum() > 50  # the green force arrows
+    from PIL import Image
+
+    Image.fromarray(best).save(tmp_path / "viewer.png")
