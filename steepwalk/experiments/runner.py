@@ -233,6 +233,65 @@ def _percentiles(samples_us: list[float]) -> dict:
     return {"median": float(np.median(a)), "p99": float(np.percentile(a, 99))}
 
 
+class RunProgress:
+    """The progress bar of a run, towards what ends it.
+
+    A walk ends at its distance goal (``task.distance_goal_m``, reached long before the time
+    limit: the 2.5 m of groove50 take about 800 of its 1,500 s), so its bar counts metres
+    walked, with the simulated time as a postfix. A stand, the CoM shifts, a walk without a
+    distance goal (it stops after ``gait.n_cycles``) and a walk whose time limit was cut below
+    the task's (``--duration``) end at the time limit, so theirs counts simulated seconds. The
+    time left is tqdm's estimate from the bar's rate.
+
+    Args:
+        scenario: the scenario run.
+        duration_s: the run's simulated time limit, s.
+        enabled: False shows nothing (every method is then a no-op).
+        file: the stream to draw on (stderr if None).
+    """
+
+    def __init__(self, scenario: Scenario, duration_s: float, enabled: bool = True, file=None):
+        from tqdm import tqdm
+
+        task = scenario.task
+        self.duration_s = float(duration_s)
+        self.by_distance = (
+            task.kind == "walk" and task.distance_goal_m > 0 and duration_s >= task.duration_s
+        )
+        if self.by_distance:
+            total, unit, counts = task.distance_goal_m, "m", "{n:.2f}/{total:.2f} m"
+        else:
+            total, unit, counts = duration_s, "sim-s", "{n:.1f}/{total:.1f} sim-s"
+        self.bar = tqdm(
+            total=round(total, 3),
+            unit=unit,
+            disable=not enabled,
+            file=file,
+            bar_format="{l_bar}{bar}| " + counts + " [{elapsed}<{remaining}{postfix}]",
+        )
+
+    def update(self, sim_time_s: float, distance_m: float, wall_s: float) -> None:
+        """Show the state after ``sim_time_s`` of simulation and ``wall_s`` of wall time.
+
+        Args:
+            sim_time_s: simulated time, s.
+            distance_m: forward travel of the trunk since the start, m.
+            wall_s: wall time of the loop so far, s (for the real-time factor).
+        """
+        rtf = sim_time_s / max(wall_s, 1e-9)
+        if self.by_distance:
+            self.bar.n = round(min(max(distance_m, 0.0), self.bar.total), 3)
+            text = f"t {sim_time_s:.0f}/{self.duration_s:.0f} sim-s, RTF {rtf:.2f}"
+        else:
+            self.bar.n = round(sim_time_s, 3)
+            text = f"RTF {rtf:.2f}, x {distance_m:.2f} m"
+        self.bar.set_postfix_str(text, refresh=True)
+
+    def close(self) -> None:
+        """Leave the bar as it is."""
+        self.bar.close()
+
+
 def run_scenario(
     scenario: Scenario,
     out_dir: Path | None = None,
@@ -253,8 +312,6 @@ def run_scenario(
         progress: show a progress bar on stderr.
         plots: write the PNG plots.
     """
-    from tqdm import tqdm
-
     duration = float(duration_s if duration_s is not None else scenario.task.duration_s)
     n_steps = int(round(duration / CONTROL_PERIOD_S))
     log_every = int(round(LOG_PERIOD_S / CONTROL_PERIOD_S))
@@ -287,12 +344,7 @@ def run_scenario(
     previous_sigterm = None
     if threading.current_thread() is threading.main_thread():
         previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
-    bar = tqdm(
-        total=round(duration, 3),
-        unit="sim-s",
-        disable=not progress,
-        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim-s [{elapsed}<{remaining}, {postfix}]",
-    )
+    bar = RunProgress(scenario, duration, enabled=progress)
     loop_wall0 = time.perf_counter()
     try:
         for step in range(n_steps):
@@ -308,12 +360,7 @@ def run_scenario(
                 if view is not None:
                     view.sync()
             if step % 250 == 0 and progress:
-                elapsed = time.perf_counter() - loop_wall0
-                bar.n = round(gt.time_s, 3)
-                bar.set_postfix_str(
-                    f"RTF {gt.time_s / max(elapsed, 1e-9):.2f}, x {metrics.distance_m:.2f} m",
-                    refresh=True,
-                )
+                bar.update(gt.time_s, metrics.distance_m, time.perf_counter() - loop_wall0)
             if outcome is not None:
                 break
             if planner.done:

@@ -149,3 +149,35 @@ def test_sigterm_also_leaves_summary_and_log(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"] == "timeout" and "interrupted" in summary["outcome_reason"]
     assert 0 < summary["sim_time_s"] < 60 and log.exists()
+
+
+def _progress_text(scenario, duration_s, sim_time_s, distance_m):
+    import io
+
+    from steepwalk.experiments.runner import RunProgress
+
+    stream = io.StringIO()
+    bar = RunProgress(scenario, duration_s, enabled=True, file=stream)
+    bar.update(sim_time_s, distance_m, wall_s=100.0)
+    bar.close()
+    return bar, stream.getvalue()
+
+
+def test_a_walks_progress_counts_metres_to_its_distance_goal():
+    """groove50 ends at its 2.5 m goal (near 800 s), not at its 1,500 s limit: the bar is metres."""
+    bar, text = _progress_text(load_scenario("groove50"), 1500.0, 400.0, 1.25)
+    assert bar.by_distance and bar.bar.total == 2.5 and bar.bar.n == 1.25
+    assert "50%" in text and "1.25/2.50 m" in text and "t 400/1500 sim-s" in text
+    bar, _ = _progress_text(load_scenario("groove50"), 1500.0, 1.0, -0.004)  # a sway back
+    assert bar.bar.n == 0.0
+
+
+def test_a_stands_progress_counts_simulated_seconds():
+    """A stand, a walk without a distance goal or with a cut time limit: the bar is sim-s."""
+    bar, text = _progress_text(load_scenario("stand50"), 90.0, 45.0, 0.0)
+    assert not bar.by_distance and bar.bar.total == 90.0 and "45.0/90.0 sim-s" in text
+    cycles = load_scenario("flat", ["task.distance_goal_m=0", "gait.n_cycles=2"])
+    bar, _ = _progress_text(cycles, 60.0, 30.0, 0.5)
+    assert not bar.by_distance and bar.bar.n == 30.0
+    bar, _ = _progress_text(load_scenario("groove50"), 20.0, 10.0, 0.01)  # --duration 20
+    assert not bar.by_distance and bar.bar.total == 20.0
