@@ -174,3 +174,25 @@ def test_overrides_from_file(tmp_path):
     path.write_text("{}")
     with pytest.raises(ValueError, match="identify-com"):
         com_overrides_from_file(path)
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("not json", r"com.json is not JSON \(Expecting value: line 1 column 1"),
+        ("[1, 2, 3]", r"com.json holds a JSON array, not an object"),
+        ("3.5", r"com.json holds a JSON number, not an object"),
+        ('{"identified_offset_in_base_m": [1, "a", 2]}', r"= \[1, 'a', 2\] is not a list of 3"),
+        ('{"com_in_base_m": [0, 0, 0], "urdf_com_in_base_m": [0, 0]}', r"urdf_com_in_base_m ="),
+        ('{"identified_offset_in_base_m": [NaN, 0, 0]}', r"is not 3 finite numbers"),
+    ],
+)
+def test_overrides_from_a_file_that_is_not_identify_coms_output(tmp_path, text, message):
+    """Not JSON, not an object, or numbers of the wrong shape: the file and what is expected."""
+    path = tmp_path / "com.json"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message) as exc:
+        com_overrides_from_file(path)
+    assert str(path) in str(exc.value)
+    if "finite" not in message:
+        assert "expected the com.json that `steepwalk identify-com` writes" in str(exc.value)
