@@ -239,6 +239,66 @@ def _percentiles(samples_us: list[float]) -> dict:
     return {"median": float(np.median(a)), "p99": float(np.percentile(a, 99))}
 
 
+class RunProgress:
+    """The progress bar of a run, towards what ends it.
+
+    A walk ends at its distance goal (``task.distance_goal_m``, reached long before the time
+    limit: the 2.5 m of groove50 take about 800 of its 1,500 s), so its bar counts metres
+    walked, with the simulated time as a postfix. A stand, the CoM shifts, a walk without a
+    distance goal (it stops after ``gait.n_cycles``) and a walk whose time limit was cut below
+    the task's (``--duration``) end at the time limit, so theirs counts simulated seconds. The
+    time left is tqdm's estimate from the bar's rate.
+
+    Args:
+        scenario: the scenario run.
+        duration_s: the run's simulated time limit, s.
+        enabled: False shows nothing (every method is then a no-op).
+        file: the stream to draw on (stderr if None).
+    """
+
+    def __init__(self, scenario: Scenario, duration_s: float, enabled: bool = True, file=None):
+        from tqdm import tqdm
+
+        task = scenario.task
+        self.enabled = enabled
+        self.duration_s = float(duration_s)
+        self.by_distance = (
+            task.kind == "walk" and task.distance_goal_m > 0 and duration_s >= task.duration_s
+        )
+        if self.by_distance:
+            total, unit, counts = task.distance_goal_m, "m", "{n:.2f}/{total:.2f} m"
+        else:
+            total, unit, counts = duration_s, "sim-s", "{n:.1f}/{total:.1f} sim-s"
+        self.bar = tqdm(
+            total=round(total, 3),
+            unit=unit,
+            disable=not enabled,
+            file=file,
+            bar_format="{l_bar}{bar}| " + counts + " [{elapsed}<{remaining}{postfix}]",
+        )
+
+    def update(self, sim_time_s: float, distance_m: float, wall_s: float) -> None:
+        """Show the state after ``sim_time_s`` of simulation and ``wall_s`` of wall time.
+
+        Args:
+            sim_time_s: simulated time, s.
+            distance_m: forward travel of the trunk since the start, m.
+            wall_s: wall time of the loop so far, s (for the real-time factor).
+        """
+        rtf = sim_time_s / max(wall_s, 1e-9)
+        if self.by_distance:
+            self.bar.n = round(min(max(distance_m, 0.0), self.bar.total), 3)
+            text = f"t {sim_time_s:.0f}/{self.duration_s:.0f} sim-s, RTF {rtf:.2f}"
+        else:
+            self.bar.n = round(sim_time_s, 3)
+            text = f"RTF {rtf:.2f}, x {distance_m:.2f} m"
+        self.bar.set_postfix_str(text, refresh=True)
+
+    def close(self) -> None:
+        """Leave the bar as it is."""
+        self.bar.close()
+
+
 def run_scenario(
     scenario: Scenario,
     out_dir: Path | None = None,
@@ -274,7 +334,7 @@ def run_scenario(
         run.recorder = VideoRecorder(stack.backend, out_dir / "video.mp4", speedup=speedup)
     if viewer:
         run.view = stack.backend.launch_viewer()
-    run.execute(_ProgressBar(duration, progress))
+    run.execute(RunProgress(scenario, duration, enabled=progress))
     if run.recorder is not None:
         run.recorder.close()
     if run.view is not None:
@@ -286,33 +346,6 @@ def run_scenario(
     if run.error_text and run.outcome == "error":
         summary["traceback"] = run.error_text
     return summary
-
-
-class _ProgressBar:
-    """The run's progress bar on stderr: simulated seconds towards the time limit."""
-
-    def __init__(self, duration_s: float, enabled: bool) -> None:
-        from tqdm import tqdm
-
-        self.enabled = enabled
-        self.bar = tqdm(
-            total=round(duration_s, 3),
-            unit="sim-s",
-            disable=not enabled,
-            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim-s [{elapsed}<{remaining}, {postfix}]",
-        )
-
-    def update(self, time_s: float, elapsed_s: float, distance_m: float) -> None:
-        """Show the simulated time, the real-time factor and the distance walked."""
-        self.bar.n = round(time_s, 3)
-        self.bar.set_postfix_str(
-            f"RTF {time_s / max(elapsed_s, 1e-9):.2f}, x {distance_m:.2f} m",
-            refresh=True,
-        )
-
-    def close(self) -> None:
-        """Close the bar (its last line stays on stderr)."""
-        self.bar.close()
 
 
 @dataclass
@@ -357,7 +390,7 @@ class _Run:
         """Simulated time run, s."""
         return (self.step + 1) * CONTROL_PERIOD_S
 
-    def execute(self, progress: _ProgressBar) -> None:
+    def execute(self, progress: RunProgress) -> None:
         """Run the loop to its end; an interrupt or a crash still leaves the record."""
         # SIGTERM (a job scheduler, `kill`, a sweep's time limit) ends the run like Ctrl-C does:
         # the summary and the log of what ran are still written.
@@ -379,7 +412,7 @@ class _Run:
                 signal.signal(signal.SIGTERM, previous_sigterm)
         self.loop_wall_s = time.perf_counter() - loop_wall0
 
-    def _loop(self, progress: _ProgressBar, loop_wall0: float) -> None:
+    def _loop(self, progress: RunProgress, loop_wall0: float) -> None:
         stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
         backend, task, ctrl, metrics = stack.backend, stack.task, stack.controller, stack.metrics
         recorder, view, log = self.recorder, self.view, self.log
@@ -398,7 +431,7 @@ class _Run:
                 if view is not None:
                     view.sync()
             if step % 250 == 0 and progress.enabled:
-                progress.update(gt.time_s, time.perf_counter() - loop_wall0, metrics.distance_m)
+                progress.update(gt.time_s, metrics.distance_m, time.perf_counter() - loop_wall0)
             if self.outcome is not None:
                 return
             if task.done:
