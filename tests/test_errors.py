@@ -17,6 +17,7 @@ from steepwalk.errors import (
 )
 from steepwalk.experiments import config as scenario_config
 from steepwalk.experiments import sweep
+from steepwalk.experiments.sweep import ray_pool
 from steepwalk.identification.com import UnobservableComError, identify_com
 from steepwalk.identification.com_fit import TooFewSamplesError, identify_from_samples
 from steepwalk.planning.gait import Event, InvalidTransitionError, State, transition
@@ -105,7 +106,7 @@ def test_too_few_samples_carries_the_count_and_outcome():
 def test_ray_unavailable_is_a_sweep_error_with_the_install_hint(monkeypatch):
     """Without Ray the sweep raises a SweepError (a RuntimeError) whose message is the hint."""
     monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` now raises ImportError
-    err = _raised(sweep._import_ray, sweep.RayUnavailableError)
+    err = _raised(ray_pool.import_ray, sweep.RayUnavailableError)
     assert isinstance(err, SweepError) and isinstance(err, SteepwalkError)
     assert isinstance(err, RuntimeError)
     assert str(err) == sweep.INSTALL_HINT
