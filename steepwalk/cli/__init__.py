@@ -17,7 +17,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from steepwalk.experiments import compare, report, sweep, sweep_plot
+from steepwalk.cli import report
+from steepwalk.experiments import compare, sweep, sweep_plot
 from steepwalk.experiments.config import ConfigError, available_scenarios, load_scenario
 from steepwalk.identification import com_experiment, foot_compliance, friction_experiment
 
