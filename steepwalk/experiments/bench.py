@@ -1,7 +1,7 @@
 """Timing of the GRF QP beside the paper's 6.34 ms and 9.82 ms.
 
 The paper's QP (12 variables, 20 inequalities) took 6.34 ms with OOQP on a 1 GHz PC104, and
-9.82 ms with 12 more rows for joint-torque limits.
+9.82 ms with 12 more rows for joint-torque limits (:mod:`steepwalk.experiments.paper`).
 
 Every row times one call over ``repeats`` repetitions after a warm-up, with
 ``time.perf_counter_ns``, on the 50 deg groove stance of the 86.8 kg example-robot-data HyQ
@@ -22,12 +22,13 @@ import numpy as np
 
 from steepwalk.control.grf_qp import GrfQp, solve_grf
 from steepwalk.control.qp_solvers import DaqpSolver
-
-PAPER_QP_MS = 6.34
-"""Paper: QP with 12 variables and 20 inequalities, OOQP on a 1 GHz PC104, ms."""
-
-PAPER_QP_TORQUE_ROWS_MS = 9.82
-"""Paper: the same QP with 12 more rows for joint-torque limits, ms."""
+from steepwalk.experiments.paper import (
+    PAPER_BUDGET_MS,
+    PAPER_CONTROL_RATE_HZ,
+    PAPER_QP_COMPUTER,
+    PAPER_QP_MS,
+    PAPER_QP_TORQUE_ROWS_MS,
+)
 
 MASS_KG = 86.8
 _S50, _C50 = np.sin(np.radians(50.0)), np.cos(np.radians(50.0))
@@ -137,10 +138,122 @@ def format_table(rows: list[dict]) -> str:
             f"{paper:9.2f} {ratio:9.0f}"
         )
     lines.append(
-        "paper: OOQP on a 1 GHz PC104, 12 variables, 20 inequalities (6.34 ms) and with 12 "
-        "torque-limit rows (9.82 ms)"
+        f"paper: {PAPER_QP_COMPUTER}, 12 variables, 20 inequalities ({PAPER_QP_MS} ms) and "
+        f"with 12 torque-limit rows ({PAPER_QP_TORQUE_ROWS_MS} ms)"
     )
     return "\n".join(lines)
+
+
+class _PlannerBench:
+    """The static-walk planner on the 50 deg groove, with what its timing needs.
+
+    Builds the HyQ model, the analytic leg kinematics, the controller's CoM-in-base callable
+    (Pinocchio ``centerOfMass``, as the walk task builds it) and the nominal stance of
+    :class:`GaitConfig`; :meth:`planner` makes a fresh planner at that stance.
+    """
+
+    window = 50
+    """Cycles of a timing window (kept inside the phase)."""
+    dt_s = 1e-3
+    """Control period, s."""
+    lower_m = 0.01
+    """The searching foot's true wall is this much below the believed one, m."""
+
+    def __init__(self) -> None:
+        """Build the model, the kinematics and the stance (see the class docstring)."""
+        import pinocchio as pin
+
+        from steepwalk.experiments.config import GaitConfig
+        from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+        from steepwalk.robot.model import HyqModel
+        from steepwalk.terrain import TerrainGeometry
+
+        self.hyq = HyqModel()
+        self.kin = LegKinematics(self.hyq.model)
+        self._center_of_mass = pin.centerOfMass
+        self._q_full = self.hyq.neutral()
+        self._data = self.hyq.model.createData()
+        self.gait = GaitConfig()
+        self.terrain = TerrainGeometry.from_degrees("groove", 50.0)
+        self.stance = nominal_stance(
+            self.kin,
+            self.terrain,
+            foot_x_offset_m=self.gait.foot_x_offset_m,
+            stance_width_m=self.gait.stance_width_m,
+            trunk_pitch_rad=np.deg2rad(self.gait.trunk_pitch_deg),
+            height_m=self.gait.height_m,
+            foot_penetration_m=0.002,
+            com_in_base=self.com_in_base,
+        )
+
+    def com_in_base(self, q_joints: np.ndarray) -> np.ndarray:
+        """The CoM in the base frame at joint angles ``q_joints`` (rad), m."""
+        self._q_full[7:] = q_joints
+        return self._center_of_mass(self.hyq.model, self._data, self._q_full, False).copy()
+
+    def planner(self):
+        """A fresh planner, reset at the nominal stance at t = 0."""
+        from steepwalk.planning.static_walk import StaticWalkPlanner
+
+        pl = StaticWalkPlanner(
+            self.gait,
+            self.terrain,
+            self.kin,
+            com_in_base=self.com_in_base,
+            f_max_nominal_n=10 * self.hyq.mass_kg * 9.81,
+            penetration_m=0.002,
+        )
+        st = self.stance
+        pl.reset(0.0, st.p_base_in_world, st.R_base_to_world, st.com_in_world, st.p_feet_in_world)
+        return pl
+
+    @staticmethod
+    def feed(pl, t: float, contact: np.ndarray):
+        """One planner update at ``t`` (s), fed with its own references as the estimate."""
+        r = pl.ref
+        return pl.update(
+            t, r.p_base_in_world, r.R_base_to_world_des, r.com_in_world,
+            r.p_feet_des_in_world, contact,
+        )  # fmt: skip
+
+    def time_phase(self, pl, t0: float, repeats: int, warm: int) -> dict[str, float]:
+        """Time ``update`` at 1 ms steps from ``t0`` (s) over a window inside the phase."""
+        no_contact = np.zeros(4, dtype=bool)
+        window, dt = self.window, self.dt_s
+        return time_call(lambda k: self.feed(pl, t0 + (k % window) * dt, no_contact), repeats, warm)
+
+    def into_phase(self, phase) -> tuple[object, float]:
+        """A planner run open loop into the middle of ``phase`` of the first step (RH).
+
+        Returns:
+            The planner and the time reached, s (the search phase: its start, with the true
+            wall :attr:`lower_m` below the believed one so that no contact is reported).
+        """
+        from steepwalk.planning.gait import State
+        from steepwalk.robot.legs import LEG_INDEX
+
+        durations = {
+            State.MOVE_COM: self.gait.t_move_com_s,
+            State.UNLOAD: self.gait.t_load_s,
+            State.SWING: self.gait.t_swing_s,
+            State.LOAD: self.gait.t_load_s,
+        }
+        pl = self.planner()
+        pl.start(0.0)
+        i = LEG_INDEX[pl.machine.swing_leg]
+        k = 0
+        while True:
+            t = k * self.dt_s
+            s = pl.machine.state
+            tau = t - pl.machine.phase_start_s
+            if s is phase and (phase is State.SEARCH or tau >= 0.5 * durations[phase]):
+                return pl, t
+            contact = np.zeros(4, dtype=bool)
+            p = pl.ref.p_feet_des_in_world[i]
+            threshold = pl.foot_radius_m - pl.penetration_m + 1e-4
+            contact[i] = self.terrain.signed_distance(p) + self.lower_m <= threshold
+            self.feed(pl, t, contact)
+            k += 1
 
 
 def planner_bench_rows(repeats: int = 1000) -> list[dict]:
@@ -159,98 +272,21 @@ def planner_bench_rows(repeats: int = 1000) -> list[dict]:
     Returns:
         Rows ``{name, median_us, p99_us, n}``.
     """
-    import pinocchio as pin
-
-    from steepwalk.experiments.config import GaitConfig
     from steepwalk.planning.gait import State
-    from steepwalk.planning.static_walk import StaticWalkPlanner
-    from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
-    from steepwalk.robot.legs import LEG_INDEX
-    from steepwalk.robot.model import HyqModel
-    from steepwalk.terrain import TerrainGeometry
 
-    hyq = HyqModel()
-    kin = LegKinematics(hyq.model)
-    q_full = hyq.neutral()
-    data = hyq.model.createData()
-
-    def com_in_base(q_joints: np.ndarray) -> np.ndarray:
-        q_full[7:] = q_joints
-        return pin.centerOfMass(hyq.model, data, q_full, False).copy()
-
-    gait = GaitConfig()
-    terrain = TerrainGeometry.from_degrees("groove", 50.0)
-    stance = nominal_stance(
-        kin,
-        terrain,
-        foot_x_offset_m=gait.foot_x_offset_m,
-        stance_width_m=gait.stance_width_m,
-        trunk_pitch_rad=np.deg2rad(gait.trunk_pitch_deg),
-        height_m=gait.height_m,
-        foot_penetration_m=0.002,
-        com_in_base=com_in_base,
-    )
+    bench = _PlannerBench()
     warm = min(200, repeats)
-    dt = 1e-3
-    window = 50  # cycles of the timing window (kept inside the phase)
-
-    def planner():
-        pl = StaticWalkPlanner(
-            gait,
-            terrain,
-            kin,
-            com_in_base=com_in_base,
-            f_max_nominal_n=10 * hyq.mass_kg * 9.81,
-            penetration_m=0.002,
-        )
-        st = stance
-        pl.reset(0.0, st.p_base_in_world, st.R_base_to_world, st.com_in_world, st.p_feet_in_world)
-        return pl
-
-    def feed(pl, t, contact):
-        r = pl.ref
-        return pl.update(
-            t, r.p_base_in_world, r.R_base_to_world_des, r.com_in_world,
-            r.p_feet_des_in_world, contact,
-        )  # fmt: skip
-
-    def time_phase(pl, t0: float) -> dict[str, float]:
-        no_contact = np.zeros(4, dtype=bool)
-        return time_call(lambda k: feed(pl, t0 + (k % window) * dt, no_contact), repeats, warm)
-
     rows = []
-    pl = planner()
-    rows.append({"name": "planner update: stand", **time_phase(pl, 0.0)})
+    pl = bench.planner()
+    rows.append({"name": "planner update: stand", **bench.time_phase(pl, 0.0, repeats, warm)})
     # One walk per phase of the first step (RH): run into the phase's middle, then time.
-    durations = {
-        State.MOVE_COM: gait.t_move_com_s,
-        State.UNLOAD: gait.t_load_s,
-        State.SWING: gait.t_swing_s,
-        State.LOAD: gait.t_load_s,
-    }
-    lower = 0.01  # the searching foot's true wall is this much below the believed one
     for phase in (State.MOVE_COM, State.UNLOAD, State.SWING, State.SEARCH, State.LOAD):
-        pl = planner()
-        pl.start(0.0)
-        i = LEG_INDEX[pl.machine.swing_leg]
-        k = 0
-        while True:
-            t = k * dt
-            s = pl.machine.state
-            tau = t - pl.machine.phase_start_s
-            if s is phase and (phase is State.SEARCH or tau >= 0.5 * durations[phase]):
-                break
-            contact = np.zeros(4, dtype=bool)
-            p = pl.ref.p_feet_des_in_world[i]
-            threshold = pl.foot_radius_m - pl.penetration_m + 1e-4
-            contact[i] = terrain.signed_distance(p) + lower <= threshold
-            feed(pl, t, contact)
-            k += 1
+        pl, t = bench.into_phase(phase)
         name = f"planner update: {phase.name.lower().replace('_', '-')}"
-        rows.append({"name": name, **time_phase(pl, t)})
+        rows.append({"name": name, **bench.time_phase(pl, t, repeats, warm)})
         assert pl.machine.state is phase, (phase, pl.machine.state)
     # The leg kinematics alone, at the stance of the swing phase.
-    q = pl.ref.q_joints_des.copy()
+    kin, q = bench.kin, pl.ref.q_joints_des.copy()
     p_b = kin.forward(q)
     v_b = np.full((4, 3), 0.01)
     calls = {
@@ -258,7 +294,7 @@ def planner_bench_rows(repeats: int = 1000) -> list[dict]:
         "LegKinematics.joint_velocities": lambda k: kin.joint_velocities(q, v_b, 1e-3),
         "LegKinematics.forward": lambda k: kin.forward(q),
         "LegKinematics.foot_jacobians": lambda k: kin.foot_jacobians(q),
-        "com_in_base (pinocchio centerOfMass)": lambda k: com_in_base(q),
+        "com_in_base (pinocchio centerOfMass)": lambda k: bench.com_in_base(q),
     }
     for name, fn in calls.items():
         rows.append({"name": name, **time_call(fn, repeats, warm)})
@@ -341,7 +377,8 @@ def run_bench(repeats: int = 2000) -> str:
         format_table(qp),
         "",
         _plain_table("Closed loop, 50 deg groove stance (stand50), per 1 ms cycle", cycle),
-        f"  paper, whole-body controller budget at 133 Hz: 7.52 ms; ours "
+        f"  paper, whole-body controller budget at {PAPER_CONTROL_RATE_HZ} Hz: "
+        f"{PAPER_BUDGET_MS} ms; ours "
         f"{whole['median_us']:.0f} us median",
         "",
         _plain_table("Static-walk planner, per cycle", planner),
@@ -350,8 +387,6 @@ def run_bench(repeats: int = 2000) -> str:
 
 
 __all__ = [
-    "PAPER_QP_MS",
-    "PAPER_QP_TORQUE_ROWS_MS",
     "cycle_bench_rows",
     "format_table",
     "planner_bench_rows",
