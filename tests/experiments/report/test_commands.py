@@ -17,7 +17,11 @@ from pathlib import Path
 import pytest
 
 from steepwalk.cli import build_parser
+from steepwalk.experiments.report.data import ReportData
+from steepwalk.experiments.report.figures import REPORT_FIGURES
 from steepwalk.experiments.report.plan import make_plan
+from steepwalk.experiments.report.render import render_report
+from tests.experiments.report.synthetic import full_data
 
 REPRODUCTION_MD = Path(__file__).resolve().parents[3] / "docs" / "reproduction.md"
 
@@ -79,6 +83,18 @@ def test_every_command_in_the_committed_report_parses():
     for command in commands:
         kinds.add(parse_command(command).command)
     assert {"run", "sweep", "compare", "identify-com", "estimate-friction", "bench"} <= kinds
+
+
+def test_every_command_in_a_fresh_rendering_parses():
+    """The markdown rendered now (data or none, quick or full) shows only parsing commands."""
+    for quick in (False, True):
+        plan = make_plan(quick)
+        for data in (full_data(quick), ReportData(quick=quick)):
+            md = render_report(data, plan, REPORT_FIGURES, data_dir="runs/report")
+            commands = documented_commands(md)
+            assert len(commands) >= 13
+            for command in commands:
+                parse_command(command)
 
 
 def test_a_renamed_flag_fails_the_check():
