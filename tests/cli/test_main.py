@@ -10,8 +10,8 @@ import steepwalk
 from steepwalk.cli import COMMANDS, build_parser, main
 
 PACKAGE = Path(steepwalk.__file__).parent
-#: Still defines its own command until the report package and its cli/report.py land.
-ARGPARSE_ALLOWED = {"experiments/report.py"}
+#: Modules outside steepwalk/cli/ allowed to import argparse: none.
+ARGPARSE_ALLOWED: set[str] = set()
 
 
 def _subcommands() -> list[str]:
