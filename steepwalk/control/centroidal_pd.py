@@ -25,7 +25,7 @@ GRAVITY_M_S2 = 9.81
 
 @njit(cache=True, error_model="numpy")
 def _so3_log_kernel(R: np.ndarray, out: np.ndarray) -> None:
-    """:func:`so3_log` into ``out`` (compiled; called inside :func:`_wrench_kernel` too)."""
+    """:func:`so3_log` into ``out`` (compiled; called inside :func:`wrench_kernel` too)."""
     cos_t = min(1.0, max(-1.0, (R[0, 0] + R[1, 1] + R[2, 2] - 1.0) * 0.5))
     theta = math.acos(cos_t)
     wx, wy, wz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
@@ -59,12 +59,36 @@ def so3_log(R: np.ndarray) -> np.ndarray:
     return out
 
 
+GAINS_LAYOUT = ("mass_kg", 1), ("kp_com", 3), ("kd_com", 3), ("kp_base", 3), ("kd_base", 3)
+"""The packed gains of :attr:`CentroidalPD.gains` (13,): mass, kg, then the four (3,) gains."""
+
+OUT_LAYOUT = ("wrench", 6), ("com_error_m", 3), ("orientation_error_rad", 3)
+"""The packed outputs of :attr:`CentroidalPD.out` (12,): the wrench ``b`` (N, then Nm), the CoM
+error ``x_d - x`` (m) and the orientation error ``e(R_d R^T)`` (rad), world frame."""
+
+
 @njit(cache=True, error_model="numpy")
-def _wrench_kernel(
-    com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des,
-    mass, kp_com, kd_com, kp_base, kd_base, wrench, com_error, orientation_error,
+def wrench_kernel(
+    com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, gains, out
 ):  # fmt: skip
-    """The wrench ``b`` of the module docstring, written into ``wrench`` (and the errors)."""
+    """The wrench ``b`` of the module docstring, compiled, written into ``out`` (12,).
+
+    Args:
+        com: estimated CoM (3,), m, world frame.
+        com_vel: estimated CoM velocity (3,), m/s, world frame.
+        R: estimated trunk orientation, base to world (3, 3).
+        omega: estimated trunk angular velocity (3,), rad/s, world axes.
+        com_des: desired CoM (3,), m, world frame.
+        com_vel_des: desired CoM velocity (3,), m/s, world frame.
+        com_acc_des: desired CoM acceleration (3,), m/s^2, world frame.
+        R_des: desired trunk orientation, base to world (3, 3).
+        omega_des: desired trunk angular velocity (3,), rad/s, world axes.
+        gains: (13,) packed as :data:`GAINS_LAYOUT`.
+        out: (12,) packed as :data:`OUT_LAYOUT`, written.
+    """
+    mass = gains[0]
+    kp_com, kd_com, kp_base, kd_base = gains[1:4], gains[4:7], gains[7:10], gains[10:13]
+    wrench, com_error, orientation_error = out[0:6], out[6:9], out[9:12]
     E = np.empty((3, 3))  # R_des R^T
     for r in range(3):
         for c in range(3):
@@ -88,6 +112,13 @@ class CentroidalPD:
         mass_kg: total mass of the controller's model, kg.
         kp_com_n_m, kd_com_ns_m: CoM gains (3,), N/m and Ns/m.
         kp_base_nm_rad, kd_base_nms_rad: attitude gains (3,), Nm/rad and Nms/rad.
+
+    Attributes:
+        gains: (13,) the mass and the gains packed as :data:`GAINS_LAYOUT` (the compiled
+            :func:`wrench_kernel`'s argument); ``kp_com``, ``kd_com``, ``kp_base`` and
+            ``kd_base`` are views of it.
+        out: (12,) the outputs packed as :data:`OUT_LAYOUT`; ``wrench``, ``com_error_m`` and
+            ``orientation_error_rad`` are views of it.
     """
 
     def __init__(
@@ -101,13 +132,18 @@ class CentroidalPD:
         if mass_kg <= 0:
             raise ValueError(f"mass_kg={mass_kg}: must be > 0")
         self.mass_kg = float(mass_kg)
-        self.kp_com = np.asarray(kp_com_n_m, dtype=float)
-        self.kd_com = np.asarray(kd_com_ns_m, dtype=float)
-        self.kp_base = np.asarray(kp_base_nm_rad, dtype=float)
-        self.kd_base = np.asarray(kd_base_nms_rad, dtype=float)
-        self.wrench = np.zeros(6)
-        self.com_error_m = np.zeros(3)
-        self.orientation_error_rad = np.zeros(3)
+        self.gains = np.empty(13)
+        self.gains[0] = self.mass_kg
+        self.kp_com, self.kd_com = self.gains[1:4], self.gains[4:7]
+        self.kp_base, self.kd_base = self.gains[7:10], self.gains[10:13]
+        self.kp_com[:] = np.asarray(kp_com_n_m, dtype=float)
+        self.kd_com[:] = np.asarray(kd_com_ns_m, dtype=float)
+        self.kp_base[:] = np.asarray(kp_base_nm_rad, dtype=float)
+        self.kd_base[:] = np.asarray(kd_base_nms_rad, dtype=float)
+        self.out = np.zeros(12)
+        self.wrench = self.out[0:6]
+        self.com_error_m = self.out[6:9]
+        self.orientation_error_rad = self.out[9:12]
 
     def update(
         self,
@@ -126,10 +162,9 @@ class CentroidalPD:
         Returns:
             A view of the internal wrench buffer, valid until the next call.
         """
-        _wrench_kernel(
+        wrench_kernel(
             com_in_world, com_vel_in_world, R_base_to_world, omega_base_in_world,
             com_des_in_world, com_vel_des_in_world, com_acc_des_in_world, R_des_base_to_world,
-            omega_des_in_world, self.mass_kg, self.kp_com, self.kd_com, self.kp_base,
-            self.kd_base, self.wrench, self.com_error_m, self.orientation_error_rad,
+            omega_des_in_world, self.gains, self.out,
         )  # fmt: skip
         return self.wrench

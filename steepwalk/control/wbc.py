@@ -16,22 +16,20 @@ torque loop under a slower whole-body controller would.
 
 from __future__ import annotations
 
-import math
-import time
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from steepwalk.control.centroidal_pd import CentroidalPD, _wrench_kernel
+from steepwalk.control.centroidal_pd import CentroidalPD, wrench_kernel
 from steepwalk.control.controller import Controller
-from steepwalk.control.grf_qp import GrfQp, GrfStatus, _build_kernel, normal_force_lower_bound
+from steepwalk.control.grf_qp import GrfQp, GrfStatus
 from steepwalk.control.regularisers import (
     TORQUE_WEIGHT_EPS,
     _torque_weight_kernel,
-    joint_torque_weight,
     tangential_weight,
 )
-from steepwalk.control.torque_map import _feedforward_kernel, _joint_pd_kernel, feedforward_torques
+from steepwalk.control.torque_map import _feedforward_kernel, _joint_pd_kernel
 from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.legs import N_LEGS
 
@@ -57,87 +55,84 @@ def _joint_gains_kernel(stance, f_max, ramp, kp_stance, kd_stance, kp_swing, kd_
 
 
 @njit(cache=True)
-def _differs(a: float, b: float) -> bool:
-    """True unless ``a`` and ``b`` are the same float to the bit (NaN always differs)."""
-    return not (a == b and math.copysign(1.0, a) == math.copysign(1.0, b))
-
-
-_H_CHANGED, _BOUNDS_CHANGED, _NORMALS_CHANGED, _BAD_W_TAU = 1, 2, 4, 8
-
-
-@njit(cache=True)
-def _pre_qp_kernel(
-    com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, mass, kp_com,
-    kd_com, kp_base, kd_base, wrench, com_error, orientation_error, idx, p_contacts, normals_all,
-    J_all, f_max_all, f_min, w_tau, eps, p, normals, J, W, W_new, NS, Rw, B, alpha, H, g, upper_fn,
-    lower_fn, force,
-):  # fmt: skip
-    """Everything before the QP in one call: the wrench, the stance's data, W, H, g and bounds.
-
-    The wrench ``b`` of eqs. (5)-(6) (:func:`~steepwalk.control.centroidal_pd._wrench_kernel`);
-    the stance feet's ``p = p_contact - com``, normals, Jacobians and ``f_max`` gathered by
-    ``idx``; the torque regulariser ``W`` of section 5.3 (``_torque_weight_kernel``); ``H`` and
-    ``g`` (``_build_kernel``) when ``p`` or ``W`` changed to the bit (or ``force``), otherwise
-    neither (the caller then sets ``g``); the normal bounds ``upper = f_max``,
-    ``lower = min(f_min, f_max)`` rewritten only when they changed.
+def stance_views(buffer, c):
+    """The views of a :class:`StanceData` buffer for ``c`` stance legs (the one layout).
 
     Returns:
-        Flags: ``_H_CHANGED``, ``_BOUNDS_CHANGED``, ``_NORMALS_CHANGED`` (the pyramid rows must be
-        rebuilt), ``_BAD_W_TAU`` (a W_tau entry <= 0, nothing past W written).
+        ``(p_feet_rel_com (c, 3), normals (c, 3), J_legs (c, 3, 3), f_max_n (c,),
+        W_torque (3c, 3c))``, views of ``buffer`` ((16 c + 9 c^2,)).
     """
-    _wrench_kernel(
-        com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, mass,
-        kp_com, kd_com, kp_base, kd_base, wrench, com_error, orientation_error,
-    )  # fmt: skip
-    flags = 0
-    new_p = force
-    new_n = force
-    for i in range(idx.shape[0]):
-        leg = idx[i]
-        for k in range(3):
-            v = p_contacts[leg, k] - com[k]
-            new_p = new_p or _differs(v, p[i, k])
-            p[i, k] = v
-            v = normals_all[leg, k]
-            new_n = new_n or _differs(v, normals[i, k])
-            normals[i, k] = v
-            for j in range(3):
-                J[i, k, j] = J_all[leg, k, j]
-    W_new[...] = 0.0
-    if not _torque_weight_kernel(J, w_tau, eps, W_new):
-        return _BAD_W_TAU
-    new_W = False
-    for r in range(W.shape[0]):
-        for c in range(W.shape[1]):
-            v = W_new[r, c]
-            new_W = new_W or _differs(v, W[r, c])
-            W[r, c] = v
-    if new_p or new_W:
-        _build_kernel(p, NS, Rw, B, W, alpha, H, True, wrench, g)
-        flags |= _H_CHANGED
-    if new_n:
-        flags |= _NORMALS_CHANGED
-    new_b = force
-    for i in range(idx.shape[0]):
-        up = f_max_all[idx[i]]
-        lo = normal_force_lower_bound(f_min, up)
-        new_b = new_b or _differs(up, upper_fn[i]) or _differs(lo, lower_fn[i])
-    if new_b:
-        for i in range(idx.shape[0]):
-            up = f_max_all[idx[i]]
-            upper_fn[i] = up
-            lower_fn[i] = normal_force_lower_bound(f_min, up)
-        flags |= _BOUNDS_CHANGED
-    return flags
+    n = 3 * c
+    return (
+        buffer[0:n].reshape(c, 3),
+        buffer[n : 2 * n].reshape(c, 3),
+        buffer[2 * n : 5 * n].reshape(c, 3, 3),
+        buffer[5 * n : 5 * n + c],
+        buffer[5 * n + c : 5 * n + c + n * n].reshape(n, n),
+    )
 
 
 @njit(cache=True)
-def _post_qp_kernel(idx, forces, J_all, g_joints, f_des, tau_ff) -> None:
+def _stance_kernel(
+    com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, pd_gains,
+    pd_out, legs, p_contacts, normals_all, J_all, f_max_all, w_tau, eps, stance_buffer,
+):  # fmt: skip
+    """Everything before the QP in one call: the desired wrench and the stance feet's QP data.
+
+    Args:
+        com: estimated CoM (3,), m, world frame.
+        com_vel: estimated CoM velocity (3,), m/s, world frame.
+        R: estimated trunk orientation, base to world (3, 3).
+        omega: estimated trunk angular velocity (3,), rad/s, world axes.
+        com_des: desired CoM (3,), m, world frame.
+        com_vel_des: desired CoM velocity (3,), m/s, world frame.
+        com_acc_des: desired CoM acceleration (3,), m/s^2, world frame.
+        R_des: desired trunk orientation, base to world (3, 3).
+        omega_des: desired trunk angular velocity (3,), rad/s, world axes.
+        pd_gains: eqs. (5)-(6)'s packed mass and gains (13,)
+            (:func:`~steepwalk.control.centroidal_pd.wrench_kernel`).
+        pd_out: their packed outputs (12,), written; ``pd_out[:6]`` is the wrench ``b``.
+        legs: (c,) indices of the stance legs, ascending.
+        p_contacts: (4, 3) every leg's contact point, m, world frame.
+        normals_all: (4, 3) every leg's unit contact normal, world frame.
+        J_all: (4, 3, 3) every leg's Jacobian, joint rates to contact-point velocity, world axes.
+        f_max_all: (4,) every leg's upper normal-force bound, N.
+        w_tau: section 5.3's torque weights, (1, 3) or (c, 3), 1/Nm^2; (0, 3) skips ``W``
+            (another regulariser is configured).
+        eps: multiple of the identity added to ``W``.
+        stance_buffer: a :class:`StanceData` buffer for c legs, written: the stance legs'
+            ``p_contact - com`` (m, world frame), normals, Jacobians and bounds gathered, and
+            ``W = blockdiag(J_i W_tau J_i^T) + eps I`` (see :func:`stance_views`).
+
+    Returns:
+        False if a ``W_tau`` entry is <= 0 (``W`` is then not written), else True.
+    """
+    wrench_kernel(
+        com, com_vel, R, omega, com_des, com_vel_des, com_acc_des, R_des, omega_des, pd_gains,
+        pd_out,
+    )  # fmt: skip
+    p, normals, J, f_max, W = stance_views(stance_buffer, legs.shape[0])
+    for i in range(legs.shape[0]):
+        leg = legs[i]
+        f_max[i] = f_max_all[leg]
+        for k in range(3):
+            p[i, k] = p_contacts[leg, k] - com[k]
+            normals[i, k] = normals_all[leg, k]
+            for j in range(3):
+                J[i, k, j] = J_all[leg, k, j]
+    if w_tau.shape[0] == 0:
+        return True
+    W[...] = 0.0
+    return _torque_weight_kernel(J, w_tau, eps, W)
+
+
+@njit(cache=True)
+def _post_qp_kernel(legs, forces, J_all, g_joints, f_des, tau_ff) -> None:
     """Scatter the stance feet's forces into ``f_des`` (zero elsewhere), then eq. (11)."""
     f_des[...] = 0.0
-    for i in range(idx.shape[0]):
+    for i in range(legs.shape[0]):
         for k in range(3):
-            f_des[idx[i], k] = forces[i, k]
+            f_des[legs[i], k] = forces[i, k]
     _feedforward_kernel(J_all, f_des, g_joints, tau_ff)
 
 
@@ -151,19 +146,36 @@ def _joint_torque_kernel(
     _joint_pd_kernel(q, qd, q_des, qd_des, kp, kd, tau_pd)
 
 
-class _FastBuffers:
-    """The fast path's per-contact-count buffers, around the QP's own workspace."""
+class StanceFeet(NamedTuple):
+    """The stance legs of one set of stance flags.
 
-    def __init__(self, qp: GrfQp, c: int) -> None:
-        self.ws = ws = qp.workspace(c, False)
-        ws.use_weights(qp._s_diag, qp._S, qp.alpha)
-        n = 3 * c
-        self.p = np.zeros((c, 3))
-        self.normals = np.zeros((c, 3))
-        self.J = np.zeros((c, 3, 3))
-        self.W = np.zeros((n, n))
-        self.W_new = np.zeros((n, n))
-        self.fresh = True  # the first solve rewrites everything
+    Attributes:
+        legs: (c,) indices of the stance legs in :data:`~steepwalk.robot.legs.LEGS` order.
+        key: a small hashable key of the set, for the QP's last good solution of that stance.
+    """
+
+    legs: np.ndarray
+    key: int
+
+
+class StanceData:
+    """The stance feet's QP inputs for ``c`` contacts, rewritten every QP cycle.
+
+    The arrays are views of one buffer (:func:`stance_views`), the compiled kernel's argument.
+
+    Attributes:
+        buffer: (16 c + 9 c^2,) the storage of the arrays below.
+        p_feet_rel_com: (c, 3) contact point minus CoM, m, world frame.
+        normals: (c, 3) unit contact normals, world frame.
+        J_legs: (c, 3, 3) leg Jacobians, joint rates to contact-point velocity, world axes.
+        f_max_n: (c,) upper bounds of the normal forces, N.
+        W_torque: (3c, 3c) the torque regulariser of section 5.3 (when it is the one used).
+    """
+
+    def __init__(self, c: int) -> None:
+        self.buffer = np.zeros(16 * c + 9 * c * c)
+        (self.p_feet_rel_com, self.normals, self.J_legs, self.f_max_n,
+         self.W_torque) = stance_views(self.buffer, c)  # fmt: skip
 
 
 class WholeBodyController(Controller):
@@ -205,44 +217,47 @@ class WholeBodyController(Controller):
             limit = np.asarray(torque_limit_nm, dtype=float) - cfg.torque_limit_margin_nm
             self.tau_max = np.maximum(limit, 0.0).reshape(N_LEGS, 3)
         self._k = 0
-        self._stance_cache: dict[bytes, tuple[np.ndarray, int, bool]] = {}
+        self._stance_cache: dict[bytes, StanceFeet] = {}
         self._vertical = np.tile(_VERTICAL, (N_LEGS, 1))
         self._w_tau = np.asarray(cfg.w_tau, dtype=float)
+        # The torque regulariser's W is computed with the stance data; (0, 3): another one.
+        self._w_tau_rows = self._w_tau.reshape(-1, 3) if cfg.regulariser == "torque" else (
+            np.zeros((0, 3)))  # fmt: skip
         self._kp = np.empty(3 * N_LEGS)
         self._kd = np.empty(3 * N_LEGS)
+        self._stance_data: dict[int, StanceData] = {}
+        self._no_penalty = not cfg.transition_tangential_weight > 0
         self.last_result = None
-        # The common case (torque regulariser, no transition penalty, no torque rows) has a
-        # compiled fast path; anything else goes through the validated general one.
-        self.fast_path = (
-            cfg.regulariser == "torque"
-            and not cfg.transition_tangential_weight > 0
-            and self.tau_max is None
-        )
-        self._w_tau_rows = self._w_tau.reshape(-1, 3)
-        self._fast: dict[int, _FastBuffers] = {}
 
-    def _stance_index(self, stance: np.ndarray) -> tuple[np.ndarray, int, bool]:
-        """Indices of the stance feet, a small key for the QP's fallback memory, all-four flag."""
+    def _stance_feet(self, stance: np.ndarray) -> StanceFeet:
+        """The stance legs of the planner's flags (cached per set of flags)."""
         raw = stance.tobytes()  # the cheapest hashable view of the flags
         hit = self._stance_cache.get(raw)
         if hit is None:
             key = int(np.packbits(stance, bitorder="little")[0])
-            idx = np.flatnonzero(stance)
-            hit = self._stance_cache[raw] = (idx, key, idx.size == N_LEGS)
+            hit = self._stance_cache[raw] = StanceFeet(np.flatnonzero(stance), key)
         return hit
 
-    def _regulariser(
-        self, J_legs: np.ndarray, normals: np.ndarray, f_max: np.ndarray
-    ) -> np.ndarray | None:
+    def _regulariser(self, data: StanceData) -> np.ndarray | None:
+        """The ``W`` of eq. (8): the configured regulariser, plus eq. (18)'s transition penalty.
+
+        The penalty (``transition_tangential_weight``) acts on the feet being loaded or unloaded
+        (``f_max`` below its nominal value) alone.
+        """
         kind = self.cfg.regulariser
+        if kind == "torque" and self._no_penalty:
+            return data.W_torque
         W = None
         if kind == "torque":
-            W = joint_torque_weight(J_legs, self._w_tau)
+            W = data.W_torque
         elif kind == "tangential":
-            W = tangential_weight(normals, *self.cfg.tangential_weights)
+            W = tangential_weight(data.normals, *self.cfg.tangential_weights)
         k = self.cfg.transition_tangential_weight
-        loading = f_max < self.cfg.f_max_n if k > 0 else None
-        if k > 0 and loading.any():
+        if not k > 0:
+            return W
+        f_max, normals = data.f_max_n, data.normals
+        loading = f_max < self.cfg.f_max_n
+        if loading.any():
             # A foot being loaded or unloaded carries little normal force, so a few newtons of
             # difference between the QP's force and the contact's make a large |f_t|/f_n: keep
             # its force near the normal with eq. (18)'s tangential penalty on that foot alone.
@@ -255,113 +270,44 @@ class WholeBodyController(Controller):
                 W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] += k * (np.eye(3) - np.outer(n, n))
         return W
 
-    def _solve_forces_fast(self, est, ref) -> None:
-        """:meth:`_solve_forces_general` for the common case, in two compiled calls."""
-        t0 = time.perf_counter_ns()
-        idx, key, _ = self._stance_index(ref.stance)
-        c = idx.size
+    def _solve_forces(self, est, ref) -> None:
+        """The desired wrench, the QP over the stance feet, eq. (11)'s feedforward torques."""
+        legs, key = self._stance_feet(ref.stance)
+        c = legs.size
+        data = self._stance_data.get(c) or self._stance_data.setdefault(c, StanceData(c))
+        pd, cfg = self.pd, self.cfg
+        ok = _stance_kernel(
+            est.com_in_world, est.com_vel_in_world, est.R_base_to_world, est.omega_base_in_world,
+            ref.com_in_world, ref.com_vel_in_world, ref.com_acc_in_world, ref.R_base_to_world_des,
+            ref.omega_des_in_world, pd.gains, pd.out, legs, est.p_contacts_in_world,
+            self._vertical if self.vertical_normals else ref.normals_in_world,
+            est.J_legs_in_world, ref.f_max_n, self._w_tau_rows, TORQUE_WEIGHT_EPS, data.buffer,
+        )  # fmt: skip
+        if not ok:
+            raise ValueError(f"w_tau must be > 0 for every joint, got {cfg.w_tau}")
+        forces = self.f_des_in_world  # unused without a stance foot
         if c:
-            buf = self._fast.get(c) or self._fast.setdefault(c, _FastBuffers(self.qp, c))
-            ws, pd, cfg = buf.ws, self.pd, self.cfg
-            normals_all = self._vertical if self.vertical_normals else ref.normals_in_world
-            flags = _pre_qp_kernel(
-                est.com_in_world, est.com_vel_in_world, est.R_base_to_world,
-                est.omega_base_in_world, ref.com_in_world, ref.com_vel_in_world,
-                ref.com_acc_in_world, ref.R_base_to_world_des, ref.omega_des_in_world, pd.mass_kg,
-                pd.kp_com, pd.kd_com, pd.kp_base, pd.kd_base, pd.wrench, pd.com_error_m,
-                pd.orientation_error_rad, idx, est.p_contacts_in_world, normals_all,
-                est.J_legs_in_world, ref.f_max_n, cfg.f_min_n, self._w_tau_rows,
-                TORQUE_WEIGHT_EPS, buf.p, buf.normals, buf.J, buf.W, buf.W_new, ws.NS, ws.Rw,
-                ws.B, self.qp.alpha, ws.H, ws.g, ws.upper_fn, ws.lower_fn, buf.fresh,
-            )  # fmt: skip
-            if flags & _BAD_W_TAU:
-                raise ValueError(f"w_tau must be > 0 for every joint, got {cfg.w_tau}")
-            buf.fresh = False
-            problem = ws.problem
-            if flags & _H_CHANGED:
-                problem.H_revision += 1
-            else:
-                np.dot(pd.wrench, ws.NSA, out=ws.g)  # g = -A^T S b, as GrfQp's build does
-            if flags & _BOUNDS_CHANGED:
-                problem.bounds_revision += 1
-            if flags & _NORMALS_CHANGED:
-                ws._build_rows(buf.normals, cfg.mu)
-                problem.C_revision += 1
-            ws.forget_keys()  # GrfQp.solve must not trust its keys after this build
-            res = self.qp.solve_built(ws, buf.normals, pd.wrench, key, t0)
+            torque_rows = self.tau_max is not None
+            res = self.qp.solve(
+                data.p_feet_rel_com,
+                data.normals,
+                pd.wrench,
+                cfg.mu,  # the QP puts faces (circumscribed) or edges (inscribed) on mu
+                cfg.f_min_n,
+                data.f_max_n,
+                W=self._regulariser(data),
+                J_legs=data.J_legs if torque_rows else None,
+                tau_max=self.tau_max[legs] if torque_rows else None,
+                stance=key,
+            )
             self.last_result = res
             self.last_qp_status_code = _STATUS_CODE.get(res.status, 2)
             self.qp_solve_us.append(res.total_time_s * 1e6)
             forces = res.forces
-        else:
-            pd = self.pd
-            pd.update(
-                est.com_in_world, est.com_vel_in_world, est.R_base_to_world,
-                est.omega_base_in_world, ref.com_in_world, ref.com_vel_in_world,
-                ref.com_acc_in_world, ref.R_base_to_world_des, ref.omega_des_in_world,
-            )  # fmt: skip
-            forces = self.f_des_in_world  # unused: no stance foot
         _post_qp_kernel(
-            idx, forces, est.J_legs_in_world, est.g_joints_nm if self.leg_gravity else None,
+            legs, forces, est.J_legs_in_world, est.g_joints_nm if self.leg_gravity else None,
             self.f_des_in_world, self.tau_ff_nm,
         )  # fmt: skip
-
-    def _solve_forces(self, est, ref) -> None:
-        if self.fast_path:
-            self._solve_forces_fast(est, ref)
-        else:
-            self._solve_forces_general(est, ref)
-
-    def _solve_forces_general(self, est, ref) -> None:
-        R = est.R_base_to_world
-        wrench = self.pd.update(
-            est.com_in_world,
-            est.com_vel_in_world,
-            R,
-            est.omega_base_in_world,
-            ref.com_in_world,
-            ref.com_vel_in_world,
-            ref.com_acc_in_world,
-            ref.R_base_to_world_des,
-            ref.omega_des_in_world,
-        )
-        idx, key, all_feet = self._stance_index(ref.stance)
-        self.f_des_in_world[:] = 0.0
-        if idx.size:
-            if all_feet:  # whole arrays: no fancy-indexing copies
-                p_rel = est.p_contacts_in_world - est.com_in_world
-                normals = ref.normals_in_world
-                J = est.J_legs_in_world
-                f_max = ref.f_max_n
-            else:
-                p_rel = est.p_contacts_in_world[idx] - est.com_in_world
-                normals = np.ascontiguousarray(ref.normals_in_world[idx])
-                J = est.J_legs_in_world[idx]
-                f_max = ref.f_max_n[idx]
-            if self.vertical_normals:
-                normals = self._vertical[: idx.size]
-            res = self.qp.solve(
-                p_rel,
-                normals,
-                wrench,
-                self.cfg.mu,  # the QP puts faces (circumscribed) or edges (inscribed) on mu
-                self.cfg.f_min_n,
-                f_max,
-                W=self._regulariser(J, normals, f_max),
-                J_legs=J if self.tau_max is not None else None,
-                tau_max=self.tau_max[idx] if self.tau_max is not None else None,
-                stance=key,
-            )
-            self.f_des_in_world[idx] = res.forces
-            self.last_result = res
-            self.last_qp_status_code = _STATUS_CODE.get(res.status, 2)
-            self.qp_solve_us.append(res.total_time_s * 1e6)
-        feedforward_torques(
-            est.J_legs_in_world,
-            self.f_des_in_world,
-            est.g_joints_nm if self.leg_gravity else None,
-            out=self.tau_ff_nm,
-        )
 
     def compute(self, est, ref) -> None:
         """QP forces at the WBC rate, joint PD every period."""

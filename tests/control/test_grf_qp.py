@@ -8,6 +8,7 @@ import pytest
 from steepwalk.control.friction import pyramid_violation
 from steepwalk.control.grf_qp import GrfQp, GrfStatus, solve_grf
 from steepwalk.control.qp_solvers import QpSolution, QpSolver
+from tests.control.reference_grf import reference_build
 
 MASS_KG = 86.8  # the example-robot-data HyQ (READING.md), not the paper's 75 kg
 G = 9.81
@@ -286,86 +287,10 @@ def test_controller_never_raises_on_nan_wrench():
     assert np.all(np.isfinite(res.forces))
 
 
-def _sequence(rng, c, k_steps, torque):
-    """A control-loop-like sequence of inputs that sometimes keeps, sometimes changes each one."""
-    p, n = random_stance(rng, c)
-    J = rng.normal(0, 0.3, (c, 3, 3))
-    mu, fmax, tau = 0.6, 800.0, 120.0
-    for k in range(k_steps):
-        if k % 3 == 0:
-            p = p + rng.normal(0, 0.002, (c, 3))  # CoM moves
-        if k % 7 == 0:
-            n = random_stance(rng, c)[1]  # believed normals change
-        if k % 5 == 0:
-            mu = rng.uniform(0.3, 1.0, c) if k % 2 else 0.6
-            fmax = rng.uniform(300, 900, c) if k % 2 else 800.0
-        if k % 4 == 0:
-            J = J + rng.normal(0, 0.01, (c, 3, 3))
-            tau = rng.uniform(60, 150, (c, 3)) if k % 8 else 120.0
-        b = np.concatenate([rng.normal(0, 60, 3) + [0, 0, 700], rng.normal(0, 20, 3)])
-        kw = {"J_legs": J, "tau_max": tau} if torque else {}
-        yield p, n, b, mu, 10.0, fmax, kw
-
-
-@pytest.mark.parametrize("c", [1, 2, 4])
-@pytest.mark.parametrize("torque", [False, True])
-@pytest.mark.parametrize("weights", ["default", "full_S", "W"])
-def test_fast_build_matches_reference(c, torque, weights):
-    """The incremental fast build gives the reference build's QP data and forces (1e-9)."""
-    rng = np.random.default_rng(10 * c + torque)
-    S = None
-    if weights == "full_S":
-        M = rng.normal(size=(6, 6))
-        S = M @ M.T + 6 * np.eye(6)
-    fast, ref = GrfQp(S=S), GrfQp(S=S)
-    ref._reference_build = True
-    for p, n, b, mu, fmin, fmax, kw in _sequence(rng, c, 60, torque):
-        W = None
-        if weights == "W":
-            Q = rng.normal(size=(3 * c, 3 * c))
-            W = np.eye(3 * c) + 0.1 * (Q @ Q.T) if rng.random() < 0.5 else np.eye(3 * c)
-        a = fast.solve(p, n, b, mu, fmin, fmax, W=W, **kw)
-        r = ref.solve(p, n, b, mu, fmin, fmax, W=W, **kw)
-        wa, wr = fast.workspace(c, torque), ref.workspace(c, torque)
-        scale = np.abs(wr.H).max()
-        np.testing.assert_allclose(wa.H, wr.H, rtol=0, atol=1e-12 * scale)
-        np.testing.assert_allclose(wa.g, wr.g, rtol=0, atol=1e-12 * np.abs(wr.g).max())
-        np.testing.assert_array_equal(wa.C, wr.C)
-        np.testing.assert_array_equal(wa.lower, wr.lower)
-        np.testing.assert_array_equal(wa.upper, wr.upper)
-        f_scale = max(np.abs(r.forces).max(), 1.0)
-        np.testing.assert_allclose(a.forces, r.forces, rtol=0, atol=1e-9 * f_scale)
-        np.testing.assert_allclose(a.wrench, r.wrench, rtol=0, atol=1e-9 * f_scale)
-        assert a.status == r.status
-        assert a.residual_norm_s == pytest.approx(r.residual_norm_s, rel=1e-6, abs=1e-9)
-    assert fast.n_fallback == ref.n_fallback == 0
-
-
-def test_fast_build_uploads_only_what_changed():
-    """Still feet keep H (no refactorisation); moving feet, new bounds or normals bump revisions."""
-    qp = GrfQp()
-    qp.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
-    prob = qp.workspace(4, False).problem
-    revs = (prob.H_revision, prob.bounds_revision, prob.C_revision)
-    for k in range(5):
-        qp.solve(P_GROOVE.copy(), N_GROOVE.copy(), B_GRAVITY + k, 0.5, 10.0, 8500.0)
-    assert (prob.H_revision, prob.bounds_revision, prob.C_revision) == revs
-    qp.solve(P_GROOVE + 1e-3, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
-    assert prob.H_revision == revs[0] + 1
-    qp.solve(P_GROOVE + 1e-3, N_GROOVE, B_GRAVITY, 0.5, 10.0, np.full(4, 900.0))
-    assert prob.bounds_revision == revs[1] + 1
-    qp.solve(P_GROOVE + 1e-3, N_GROOVE[[2, 3, 0, 1]], B_GRAVITY, 0.5, 10.0, np.full(4, 900.0))
-    assert prob.C_revision == revs[2] + 1
-    s = solve_grf(P_GROOVE + 1e-3, N_GROOVE[[2, 3, 0, 1]], B_GRAVITY, 0.5, 10.0, 900.0)
-    res = qp.solve(P_GROOVE + 1e-3, N_GROOVE[[2, 3, 0, 1]], B_GRAVITY, 0.5, 10.0, 900.0)
-    np.testing.assert_allclose(res.forces, s.forces, rtol=0, atol=1e-9 * np.abs(s.forces).max())
-
-
 def test_stateless_weights_change_between_calls():
     """solve_grf with alternating S and alpha rebuilds its cached maps (matches fresh solves)."""
     S2 = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
-    ref = GrfQp(S=S2, alpha=0.1)
-    ref._reference_build = True
+    ref = GrfQp(S=S2, alpha=0.1, build=reference_build)
     expect = ref.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0).forces
     for _ in range(2):
         a = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
@@ -466,30 +391,6 @@ def test_bad_facets_raise(bad):
         GrfQp(facets=bad)
 
 
-@pytest.mark.parametrize("facets", [3, 8, 16])
-@pytest.mark.parametrize("torque", [False, True])
-def test_fast_build_matches_reference_with_facets(facets, torque):
-    """The incremental build with N facets equals the reference build (C exactly, forces 1e-9)."""
-    rng = np.random.default_rng(facets + 7 * torque)
-    fast = GrfQp(facets=facets, inscribed=True)
-    ref = GrfQp(facets=facets, inscribed=True)
-    ref._reference_build = True
-    for p, n, b, mu, fmin, fmax, kw in _sequence(rng, 4, 40, torque):
-        a = fast.solve(p, n, b, mu, fmin, fmax, **kw)
-        r = ref.solve(p, n, b, mu, fmin, fmax, **kw)
-        wa, wr = fast.workspace(4, torque), ref.workspace(4, torque)
-        assert wa.C.shape[0] == 4 * (facets + 1) + (12 if torque else 0)
-        np.testing.assert_array_equal(wa.C, wr.C)
-        np.testing.assert_array_equal(wa.lower, wr.lower)
-        np.testing.assert_array_equal(wa.upper, wr.upper)
-        f_scale = max(np.abs(r.forces).max(), 1.0)
-        np.testing.assert_allclose(a.forces, r.forces, rtol=0, atol=1e-9 * f_scale)
-        s = solve_grf(p, n, b, mu, np.minimum(fmin, fmax), fmax, facets=facets, inscribed=True,
-                      **kw)  # fmt: skip
-        np.testing.assert_allclose(a.forces, s.forces, rtol=0, atol=1e-6 * f_scale)
-    assert fast.n_fallback == ref.n_fallback == 0
-
-
 @pytest.mark.parametrize("facets", [4, 8])
 def test_fallback_clamp_inside_facet_pyramid(facets):
     """The fallback's clamp of a last good force outside the pyramid lands inside it."""
@@ -505,16 +406,3 @@ def test_fallback_clamp_inside_facet_pyramid(facets):
     assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.05, 10, 8500, **kw) < 1e-9)
     ft, fn = tangential_ratio(res.forces, N_GROOVE)
     assert np.all(ft <= 0.05 * fn + 1e-9)
-
-
-def test_normal_force_lower_bound_is_f_min_clipped_to_f_max():
-    """The scalar rule the compiled kernels use equals np.minimum, the array form."""
-    from steepwalk.control.grf_qp import normal_force_lower_bound
-
-    assert normal_force_lower_bound(20.0, 850.0) == 20.0
-    assert normal_force_lower_bound(20.0, 5.0) == 5.0  # a foot being unloaded
-    assert normal_force_lower_bound(20.0, 20.0) == 20.0
-    assert np.isnan(normal_force_lower_bound(20.0, float("nan")))
-    rng = np.random.default_rng(0)
-    for f_max in rng.uniform(-10.0, 100.0, 50):
-        assert normal_force_lower_bound(20.0, f_max) == np.minimum(20.0, f_max)

@@ -3,6 +3,7 @@
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from steepwalk.control.wbc import WholeBodyController
 from steepwalk.estimation.state_estimator import StateEstimator
@@ -10,6 +11,7 @@ from steepwalk.experiments.config import ControllerConfig
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
 from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import TerrainGeometry
+from tests.control.reference_wbc import ReferenceWbc
 
 GROOVE = TerrainGeometry.from_degrees("groove", 50)
 
@@ -170,61 +172,43 @@ def _random_stance_data(rng, c_legs):
     )
 
 
-def test_pre_qp_kernel_matches_the_numpy_formulas():
-    """Gathered p, normals, J; W = blockdiag(J W_tau J^T) + eps I; H, g of eq. (8); bounds."""
-    from steepwalk.control.grf_qp import DEFAULT_S, GrfQp
-    from steepwalk.control.wbc import (
-        _BOUNDS_CHANGED,
-        _H_CHANGED,
-        _NORMALS_CHANGED,
-        _FastBuffers,
-        _pre_qp_kernel,
-    )
+def test_stance_kernel_matches_the_numpy_formulas():
+    """Gathered p, normals, J, f_max; W = blockdiag(J W_tau J^T) + eps I; the wrench of eq. (5)."""
+    from steepwalk.control.centroidal_pd import CentroidalPD
+    from steepwalk.control.wbc import StanceData, _stance_kernel
 
     rng = np.random.default_rng(7)
     w_tau = np.array([[5e-3, 50e-3, 2e-3]])
-    eps, alpha, f_min = 1e-9, 0.01, 10.0
-    for c in (1, 2, 3, 4):
-        qp = GrfQp(alpha=alpha)
-        buf = _FastBuffers(qp, c)
-        ws = buf.ws
-        for _ in range(10):
+    eps = 1e-9
+    for c in (0, 1, 2, 3, 4):
+        data = StanceData(c)
+        for skip_w in (False, True):
             d = _random_stance_data(rng, c)
             v = [rng.normal(size=3) for _ in range(6)]
-            R, R_des = np.eye(3), np.eye(3)
             gains = [rng.uniform(1, 100, 3) for _ in range(4)]
-            wrench, e_com, e_rot = np.empty(6), np.empty(3), np.empty(3)
-
-            def run(force, d=d, v=v, R=R, R_des=R_des, gains=gains, wrench=wrench, e_com=e_com,
-                    e_rot=e_rot, buf=buf, ws=ws):  # fmt: skip
-                return _pre_qp_kernel(
-                    d.com, v[0], R, v[1], v[2], v[3], v[4], R_des, v[5], 80.0, *gains, wrench,
-                    e_com, e_rot, d.idx, d.p, d.normals, d.J, d.f_max, f_min, w_tau, eps, buf.p,
-                    buf.normals, buf.J, buf.W, buf.W_new, ws.NS, ws.Rw, ws.B, alpha, ws.H, ws.g,
-                    ws.upper_fn, ws.lower_fn, force,
-                )  # fmt: skip
-
-            flags = run(True)
-            assert flags == _H_CHANGED | _BOUNDS_CHANGED | _NORMALS_CHANGED
-            p = d.p[d.idx] - d.com
-            np.testing.assert_array_equal(buf.p, p)
-            np.testing.assert_array_equal(buf.normals, d.normals[d.idx])
-            np.testing.assert_array_equal(buf.J, d.J[d.idx])
+            pd, ref_pd = CentroidalPD(80.0, *gains), CentroidalPD(80.0, *gains)
+            args = (d.com, v[0], np.eye(3), v[1], v[2], v[3], v[4], np.eye(3), v[5])
+            data.W_torque[...] = 7.0
+            ok = _stance_kernel(
+                *args, pd.gains, pd.out, d.idx, d.p, d.normals, d.J, d.f_max,
+                np.zeros((0, 3)) if skip_w else w_tau, eps, data.buffer,
+            )  # fmt: skip
+            assert ok
+            np.testing.assert_array_equal(pd.wrench, ref_pd.update(*args))
+            np.testing.assert_array_equal(data.p_feet_rel_com, d.p[d.idx] - d.com)
+            np.testing.assert_array_equal(data.normals, d.normals[d.idx])
+            np.testing.assert_array_equal(data.J_legs, d.J[d.idx])
+            np.testing.assert_array_equal(data.f_max_n, d.f_max[d.idx])
             W = np.zeros((3 * c, 3 * c))
             for i, Ji in enumerate(d.J[d.idx]):
                 W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = Ji @ np.diag(w_tau[0]) @ Ji.T
             W += eps * np.eye(3 * c)
-            np.testing.assert_allclose(buf.W, W, rtol=1e-12, atol=1e-15)
-            skews = [[[0, -pi[2], pi[1]], [pi[2], 0, -pi[0]], [-pi[1], pi[0], 0]] for pi in p]
-            A = np.vstack([np.tile(np.eye(3), c), np.hstack(skews)])  # eq. (7)
-            S = np.diag(DEFAULT_S)
-            np.testing.assert_allclose(ws.H, A.T @ S @ A + alpha * W, rtol=1e-10, atol=1e-10)
-            np.testing.assert_allclose(ws.g, -A.T @ S @ wrench, rtol=1e-10, atol=1e-9)
-            np.testing.assert_array_equal(ws.upper_fn, d.f_max[d.idx])
-            np.testing.assert_array_equal(ws.lower_fn, np.minimum(f_min, d.f_max[d.idx]))
-            assert run(False) == 0  # nothing changed to the bit: nothing to upload
-            d.f_max[d.idx[0]] += 1.0
-            assert run(False) == _BOUNDS_CHANGED
+            if skip_w:  # another regulariser: W untouched
+                np.testing.assert_array_equal(data.W_torque, 7.0)
+            else:
+                np.testing.assert_allclose(data.W_torque, W, rtol=1e-12, atol=1e-15)
+    assert not _stance_kernel(*args, pd.gains, pd.out, d.idx, d.p, d.normals, d.J, d.f_max,
+                              -w_tau, eps, data.buffer)  # fmt: skip
 
 
 def test_post_qp_kernel_matches_the_numpy_formula():
@@ -264,21 +248,36 @@ def test_joint_torque_kernel_matches_the_numpy_formula():
         np.testing.assert_allclose(tau, kp_ref * (q_des - q) + kd_ref * (qd_des - qd), atol=1e-12)
 
 
-def test_fast_path_equals_the_general_path_to_the_bit():
-    """The compiled fast path gives the general path's forces and torques exactly."""
-    outs = []
-    for fast in (True, False):
-        wbc, est, ref, _ = _setup()
-        assert wbc.fast_path
-        wbc.fast_path = fast
-        rng = np.random.default_rng(3)
-        taus = []
-        for k in range(6):
-            ref.stance = np.array([True, True, True, k % 3 != 2])
-            ref.f_max_n = np.full(4, 8500.0) - 100.0 * k
-            ref.com_in_world = est.com_in_world + 0.01 * rng.normal(size=3)
-            taus.append((wbc.update(est, ref).copy(), wbc.f_des_in_world.copy()))
-        outs.append(taus)
-    for (tau_a, f_a), (tau_b, f_b) in zip(*outs, strict=True):
-        np.testing.assert_array_equal(tau_a, tau_b)
-        np.testing.assert_array_equal(f_a, f_b)
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {},
+        {"regulariser": "force"},
+        {"regulariser": "tangential"},
+        {"transition_tangential_weight": 100.0},
+        {"regulariser": "force", "transition_tangential_weight": 100.0},
+        {"torque_limit_rows": True},
+        {"friction_facets": 4, "friction_pyramid": "circumscribed"},
+        {"solver": "quadprog"},
+        {"vertical_normals": True},
+    ],
+)
+def test_controller_equals_the_numpy_reference_to_the_bit(overrides):
+    """The compiled QP cycle gives the plain NumPy cycle's forces and torques exactly."""
+    overrides = dict(overrides)
+    vertical = overrides.pop("vertical_normals", False)
+    wbc, est, ref, model = _setup(ControllerConfig(**overrides))
+    wbc.vertical_normals = vertical
+    reference = ReferenceWbc(wbc.cfg, model.mass_kg, wbc.tau_max, vertical_normals=vertical)
+    rng = np.random.default_rng(3)
+    for k in range(8):
+        ref.stance = np.array([True, k % 4 != 1, True, k % 3 != 2])
+        ref.f_max_n = np.full(4, 8500.0) - 1000.0 * k
+        ref.com_in_world = est.com_in_world + 0.01 * rng.normal(size=3)
+        tau = wbc.update(est, ref).copy()
+        f_ref, tau_ff_ref, res_ref = reference.forces_and_torques(est, ref)
+        np.testing.assert_array_equal(wbc.f_des_in_world, f_ref)
+        np.testing.assert_array_equal(wbc.tau_ff_nm, tau_ff_ref)
+        np.testing.assert_array_equal(tau, wbc.tau_cmd_nm)
+        assert wbc.last_result.status == res_ref.status
+    assert wbc.qp.n_fallback == 0
