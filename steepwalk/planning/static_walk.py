@@ -47,18 +47,18 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from steepwalk.experiments.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
+from steepwalk.planning.motion_reference import MotionReference, bind_buffers
 from steepwalk.planning.spline import QuinticSpline, min_jerk
-from steepwalk.planning.support import CoMTarget, com_target, project_xy, support_triangle
+from steepwalk.planning.support import com_target, project_xy, support_triangle
 from steepwalk.planning.swing import (
     SwingTrajectory,
     foothold,
-    workspace_limit_reached,
     workspace_limit_reached_xyz,
 )
 from steepwalk.robot.leg_kinematics import (
@@ -71,21 +71,6 @@ from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.terrain import TerrainGeometry
 
 N_LEGS = len(LEGS)
-_FLOAT_FIELDS = (
-    "com_in_world",
-    "com_vel_in_world",
-    "com_acc_in_world",
-    "p_base_in_world",
-    "R_base_to_world_des",
-    "omega_des_in_world",
-    "f_max_n",
-    "p_feet_des_in_world",
-    "v_feet_des_in_world",
-    "p_feet_des_in_base",
-    "q_joints_des",
-    "qd_joints_des",
-    "normals_in_world",
-)  # the order of the planner's output buffer
 _LAM2 = 1e-3**2  # damping of the joint-rate inverse, (min singular value 1e-3 m)^2
 
 
@@ -98,55 +83,36 @@ def _level(R: np.ndarray) -> np.ndarray:
 
 
 @dataclass
-class MotionReference:
-    """What the planner asks of the controller at one cycle (world frame unless named).
+class PhasePlan:
+    """The plan of the current phase, from which every cycle's references are evaluated.
+
+    Written when a phase starts (and by the search, which may stop at the workspace limit);
+    read by the planner's ``fill`` every cycle.
 
     Attributes:
-        t_s: time, s.
-        state: the walk's phase.
-        swing_leg: the leg of the current step (None before the start and when done).
-        com_in_world, com_vel_in_world, com_acc_in_world: desired CoM (3,), m, m/s, m/s^2.
-        p_base_in_world: desired base position (3,), m (from the CoM and ``com_in_base``).
-        R_base_to_world_des: desired trunk orientation (3, 3).
-        omega_des_in_world: desired trunk angular velocity (3,), rad/s.
-        stance: (4,) bool per :data:`LEGS`: the planner's stance intent (c_st).
-        f_max_n: (4,) upper bounds of the normal forces, N (sec. 3.2).
-        p_feet_des_in_world, v_feet_des_in_world: (4, 3) desired foot centres, m, m/s.
-        p_feet_des_in_base: (4, 3) the same positions in the desired base frame, m.
-        q_joints_des, qd_joints_des: (12,) joint references, rad, rad/s (eq. 12).
-        ik_ok: (4,) bool: the IK reached each foot reference inside the joint limits.
-        normals_in_world: (4, 3) unit contact normals of the believed terrain at each foot.
-        com_target: the Fig. 5 target of the current/last move-CoM (None before the first).
-        height_correction_m: Delta of eq. (14) of the last load phase, m.
-        search_stopped: the searching foot hit the workspace limit in this step.
+        phase_start_s: start of the current phase (or of a CoM shift), s.
+        com_spline: the desired CoM's minimum-jerk spline, world frame, m (None: hold the CoM).
+        f_spline: the swing leg's ``f_max`` spline, N (None: the nominal bound).
+        swing: the swing foot's trajectory (None outside a swing).
+        swing_start_s: start of the swing, s.
+        hold_from_s: swing time from which the foot reference is held (the touchdown or the
+            workspace limit), s, or None.
+        last_valid_t_sw_s: the last swing time whose reference was inside the workspace, s.
+        workspace_hit: the searching foot has reached the workspace limit in this step.
+        R_des: desired trunk orientation, base to world (3, 3).
+        feet_stance_in_world: (4, 3) where each stance foot is held, m, world frame.
     """
 
-    t_s: float = 0.0
-    state: State = State.STAND
-    swing_leg: str | None = None
-    com_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    com_vel_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    com_acc_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    p_base_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    R_base_to_world_des: np.ndarray = field(default_factory=lambda: np.eye(3))
-    omega_des_in_world: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    stance: np.ndarray = field(default_factory=lambda: np.ones(N_LEGS, dtype=bool))
-    f_max_n: np.ndarray = field(default_factory=lambda: np.zeros(N_LEGS))
-    p_feet_des_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
-    v_feet_des_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
-    p_feet_des_in_base: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
-    q_joints_des: np.ndarray = field(default_factory=lambda: np.zeros(N_JOINTS))
-    qd_joints_des: np.ndarray = field(default_factory=lambda: np.zeros(N_JOINTS))
-    ik_ok: np.ndarray = field(default_factory=lambda: np.ones(N_LEGS, dtype=bool))
-    normals_in_world: np.ndarray = field(default_factory=lambda: np.tile([0, 0, 1.0], (4, 1)))
-    com_target: CoMTarget | None = None
-    height_correction_m: float = 0.0
-    search_stopped: bool = False
-
-    def copy(self) -> MotionReference:
-        """A deep copy (the planner updates its reference in place)."""
-        arrays = {k: v.copy() for k, v in self.__dict__.items() if isinstance(v, np.ndarray)}
-        return replace(self, **arrays)
+    phase_start_s: float = 0.0
+    com_spline: QuinticSpline | None = None
+    f_spline: QuinticSpline | None = None
+    swing: SwingTrajectory | None = None
+    swing_start_s: float = 0.0
+    hold_from_s: float | None = None
+    last_valid_t_sw_s: float = 0.0
+    workspace_hit: bool = False
+    R_des: np.ndarray = field(default_factory=lambda: np.eye(3))
+    feet_stance_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
 
 
 class StaticWalkPlanner:
@@ -172,6 +138,16 @@ class StaticWalkPlanner:
         normals_terrain: where the contact normals of the reference come from, face by face of
             ``terrain`` (same kind, so the same faces), e.g. ``terrain`` tilted by an error;
             None: ``terrain``'s own normals.
+        fill: how each cycle's references are evaluated from :attr:`plan` into :attr:`ref`,
+            ``fill(planner, t_s)``; default the scalar per-leg evaluation the controller runs.
+            The tests inject a plain NumPy reference here.
+
+    Attributes:
+        plan: the current phase's :class:`PhasePlan`.
+        ref: the :class:`MotionReference`, updated in place every cycle.
+        machine: the gait's state machine.
+        com_in_base: the CoM in the base frame, ``q_joints -> (3,)``, m.
+        com_varies: ``com_in_base`` depends on the joint angles.
     """
 
     def __init__(
@@ -186,6 +162,7 @@ class StaticWalkPlanner:
         keep_stance_width: bool = True,
         com_with_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
         normals_terrain: TerrainGeometry | None = None,
+        fill: Callable[[StaticWalkPlanner, float], None] | None = None,
     ) -> None:
         if not f_max_nominal_n > 0.0:
             raise ValueError(f"f_max_nominal_n = {f_max_nominal_n}: must be > 0")
@@ -197,18 +174,18 @@ class StaticWalkPlanner:
         self.gait = gait
         self.terrain = terrain
         self.kin = kinematics
-        self._com_varies = callable(com_in_base)
+        self.com_varies = callable(com_in_base)
         if callable(com_in_base):
-            self._com_in_base = com_in_base
+            self.com_in_base = com_in_base
         else:
             c = np.array(com_in_base, dtype=float)
-            self._com_in_base = lambda _q: c
+            self.com_in_base = lambda _q: c
         if com_with_jacobian is None and callable(com_in_base):
             com_with_jacobian = getattr(com_in_base, "with_jacobian", None)
-        self._com_with_jacobian = com_with_jacobian if self._com_varies else None
+        self._com_with_jacobian = com_with_jacobian if self.com_varies else None
         self._cb_key: list[float] | None = None  # joint angles of the cached CoM in the base
-        self._cb_val = tuple(np.asarray(self._com_in_base(None), dtype=float).tolist()) if (
-            not self._com_varies) else (0.0, 0.0, 0.0)  # fmt: skip
+        self._cb_val = tuple(np.asarray(self.com_in_base(None), dtype=float).tolist()) if (
+            not self.com_varies) else (0.0, 0.0, 0.0)  # fmt: skip
         default = type(terrain)
         self._normals_from = normals_terrain
         self._normals_f = (
@@ -226,20 +203,12 @@ class StaticWalkPlanner:
         self.keep_stance_width = keep_stance_width
         self.machine = GaitStateMachine(gait)
         self.ref = MotionReference()
-        self._bind_buffers()
+        self._fbuf, self._bbuf = bind_buffers(self.ref)
         self._q_scratch = np.zeros(N_JOINTS)
         self._qd_scratch = np.zeros(N_JOINTS)
-        self._feet_stance = np.zeros((N_LEGS, 3))
-        self._com_spline: QuinticSpline | None = None
-        self._f_spline: QuinticSpline | None = None
-        self._swing: SwingTrajectory | None = None
-        self._hold_from: float | None = None
-        self._workspace_hit = False
-        self._R_des = np.eye(3)
-        self._R_f = tuple(self._R_des.reshape(-1).tolist())
-        self._swing_start = 0.0
-        self._phase_start = 0.0
-        self._last_valid_t_sw = 0.0
+        self.plan = PhasePlan()
+        self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
+        self._fill = fill if fill is not None else StaticWalkPlanner._scalar_fill
         self._initialised = False
         self._blend = None
         self._blend_leg = 0
@@ -247,7 +216,7 @@ class StaticWalkPlanner:
         self._blend_start = 0.0
 
     # -- set-up ---------------------------------------------------------------------------------
-    def _normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
+    def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
         """The contact normal at a point of the terrain (from ``normals_terrain`` if given)."""
         if self._normals_from is None:
             return self.terrain.normal_at(p_in_world)
@@ -264,12 +233,12 @@ class StaticWalkPlanner:
         """Start planning from a four-foot stance (state STAND); returns the first reference."""
         self.machine = GaitStateMachine(self.gait)
         self.machine.phase_start_s = t_s
-        self._phase_start = t_s
-        self._R_des = _level(R_base_to_world) @ pitch_rotation(
+        self.plan.phase_start_s = t_s
+        self.plan.R_des = _level(R_base_to_world) @ pitch_rotation(
             np.deg2rad(self.gait.trunk_pitch_deg)
         )
-        self._R_f = tuple(self._R_des.reshape(-1).tolist())
-        self._feet_stance[:] = p_feet_in_world
+        self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
+        self.plan.feet_stance_in_world[:] = p_feet_in_world
         r = self.ref
         r.com_in_world[:] = com_in_world
         r.com_vel_in_world[:] = 0.0
@@ -281,10 +250,10 @@ class StaticWalkPlanner:
         r.q_joints_des[:] = self.kin.inverse(
             (np.asarray(p_feet_in_world) - p_base_in_world) @ np.asarray(R_base_to_world)
         ).q_joints_rad
-        self._com_spline = self._f_spline = self._swing = None
+        self.plan.com_spline = self.plan.f_spline = self.plan.swing = None
         self._blend = None
         self._initialised = True
-        self._fill(t_s)
+        self._fill(self, t_s)
         return r
 
     def start(self, t_s: float) -> None:
@@ -307,8 +276,8 @@ class StaticWalkPlanner:
             raise RuntimeError(f"shift_com needs the STAND state, not {self.machine.state}")
         if duration_s <= 0:
             raise ValueError(f"duration_s={duration_s}: must be > 0 s")
-        self._com_spline = min_jerk(duration_s, self.ref.com_in_world.copy(), goal_in_world)
-        self._phase_start = t_s
+        self.plan.com_spline = min_jerk(duration_s, self.ref.com_in_world.copy(), goal_in_world)
+        self.plan.phase_start_s = t_s
 
     def stop(self, t_s: float) -> None:
         """Stop the walk at the next four-foot stance."""
@@ -345,13 +314,13 @@ class StaticWalkPlanner:
         changed = m.update(
             t_s,
             swing_foot_contact=bool(contact[swing_i]),
-            workspace_limit=self._workspace_hit,
+            workspace_limit=self.plan.workspace_hit,
         )
         if changed:
             est = (np.asarray(p_base_in_world), np.asarray(R_base_to_world))
             self._leave(t_s, before, swing_i, p_feet_in_world, est)
             self._enter(t_s, est, p_feet_in_world)
-        self._fill(t_s)
+        self._fill(self, t_s)
         self._apply_blend(t_s)
         return self.ref
 
@@ -359,8 +328,8 @@ class StaticWalkPlanner:
     def _leave(self, t_s: float, state: State, swing_i: int, p_feet_in_world, est) -> None:
         if state in (State.SWING, State.SEARCH) and self.machine.state is State.LOAD:
             # Touchdown (or stop at the workspace limit): keep the foot where it is.
-            self._feet_stance[swing_i] = p_feet_in_world[swing_i]
-            self._hold_from = t_s - self._swing_start
+            self.plan.feet_stance_in_world[swing_i] = p_feet_in_world[swing_i]
+            self.plan.hold_from_s = t_s - self.plan.swing_start_s
             # Bumpless transfer: the stance reference of the landed foot is placed from the
             # *desired* trunk pose, so its joint reference differs from the measured angles by
             # the trunk's tracking error (1-2 cm, several degrees at the knee), which a stiff
@@ -392,41 +361,41 @@ class StaticWalkPlanner:
             self._blend = None
 
     def _enter(self, t_s: float, est, p_feet_in_world) -> None:
-        g, r, m = self.gait, self.ref, self.machine
+        g, r, m, plan = self.gait, self.ref, self.machine, self.plan
         s = m.state
         leg = m.swing_leg
         i = LEG_INDEX[leg]
         if s is State.MOVE_COM:
-            tri = support_triangle(self._feet_stance, leg)
+            tri = support_triangle(plan.feet_stance_in_world, leg)
             target = com_target(project_xy(tri), g.stability_margin_m)
             x, y = target.point_xy
-            z = self.terrain.footing_height_at(self._feet_stance, x, y) + g.height_m
+            z = self.terrain.footing_height_at(plan.feet_stance_in_world, x, y) + g.height_m
             goal = np.array([x, y, z])
-            self._com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
+            plan.com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
             r.com_target = target
-            self._f_spline = None
-            self._workspace_hit = False
-            self._hold_from = None
+            plan.f_spline = None
+            plan.workspace_hit = False
+            plan.hold_from_s = None
         elif s is State.UNLOAD:
-            self._com_spline = None
-            self._f_spline = min_jerk(g.t_load_s, r.f_max_n[i], 0.0)
+            plan.com_spline = None
+            plan.f_spline = min_jerk(g.t_load_s, r.f_max_n[i], 0.0)
         elif s is State.SWING:
-            self._f_spline = None
-            p_base, R = est if est is not None else (r.p_base_in_world, self._R_des)
+            plan.f_spline = None
+            p_base, R = est if est is not None else (r.p_base_in_world, plan.R_des)
             hip = p_base + R @ self.kin.hip_in_base[i]
             target, _, normal = foothold(
                 hip,
                 self.terrain,
                 g.step_length_offset_m,
                 heading_in_world=R[:, 0],
-                p_lift_in_world=self._feet_stance[i] if self.keep_stance_width else None,
+                p_lift_in_world=plan.feet_stance_in_world[i] if self.keep_stance_width else None,
                 foot_radius_m=self.foot_radius_m,
                 penetration_m=self.penetration_m,
                 hip_projection=g.foothold_hip_projection,
                 plane=g.foothold_plane if self.keep_stance_width else "terrain",
             )
-            self._swing = SwingTrajectory(
-                self._feet_stance[i],
+            plan.swing = SwingTrajectory(
+                plan.feet_stance_in_world[i],
                 target,
                 normal,
                 g.t_swing_s,
@@ -434,80 +403,114 @@ class StaticWalkPlanner:
                 g.swing_touchdown_fraction,
                 g.search_speed_m_s,
             )
-            self._swing_start = t_s
-            self._hold_from = None
+            plan.swing_start_s = t_s
+            plan.hold_from_s = None
         elif s is State.LOAD:
-            self._swing = None
-            self._f_spline = min_jerk(g.t_load_s, 0.0, self.f_max_nominal_n)
+            plan.swing = None
+            plan.f_spline = min_jerk(g.t_load_s, 0.0, self.f_max_nominal_n)
             x, y, z_now = r.com_in_world
-            z_goal = self.terrain.footing_height_at(self._feet_stance, x, y) + g.height_m
+            z_goal = self.terrain.footing_height_at(plan.feet_stance_in_world, x, y) + g.height_m
             r.height_correction_m = float(z_goal - z_now)
             goal = r.com_in_world.copy()
             goal[2] = z_goal
-            self._com_spline = min_jerk(g.t_load_s, r.com_in_world.copy(), goal)
+            plan.com_spline = min_jerk(g.t_load_s, r.com_in_world.copy(), goal)
         elif s is State.DONE:
-            self._com_spline = self._f_spline = self._swing = None
-        self._phase_start = t_s
+            plan.com_spline = plan.f_spline = plan.swing = None
+        plan.phase_start_s = t_s
 
     # -- references -----------------------------------------------------------------------------
-    def _fill(self, t_s: float) -> None:
+    def _scalar_fill(self, t_s: float) -> None:
         """The per-cycle references: scalar Python per leg, one NumPy write of the outputs.
 
-        The same numbers as :meth:`_reference_fill` (to rounding). The reference's float arrays
-        are views into one buffer (see :meth:`_bind_buffers`), written once per cycle.
-        ``com_in_base`` is called once per cycle with a ``com_with_jacobian`` companion, twice
-        without (its value at the previous joint references is cached from the last cycle).
+        The same numbers, to rounding, as the plain NumPy evaluation of the tests
+        (``tests/planning/reference_fill.py``). The reference's float arrays are views into one
+        buffer (:func:`~steepwalk.planning.motion_reference.bind_buffers`), written once
+        per cycle. ``com_in_base`` is called
+        once per cycle with a ``com_with_jacobian`` companion, twice without (its value at the
+        previous joint references is cached from the last cycle).
         """
-        r, m, kin = self.ref, self.machine, self.kin
+        r, m, plan = self.ref, self.machine, self.plan
         s = m.state
         r.t_s = t_s
         r.state = s
         leg = m.swing_leg
         r.swing_leg = None if s is State.STAND or s is State.DONE else leg
         i = LEG_INDEX[leg]
-        tau = t_s - self._phase_start
-        r.search_stopped = self._workspace_hit
-        if self._com_spline is not None:
-            com, com_v, com_a = self._com_spline.evaluate_floats(tau)
+        tau = t_s - plan.phase_start_s
+        r.search_stopped = plan.workspace_hit
+        if plan.com_spline is not None:
+            com, com_v, com_a = plan.com_spline.evaluate_floats(tau)
         else:
             com, com_v, com_a = r.com_in_world.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         airborne = s is State.SWING or s is State.SEARCH
         f_nom = self.f_max_nominal_n
         f_max = [f_nom, f_nom, f_nom, f_nom]
         stance = [True, True, True, True]
-        if self._f_spline is not None:
-            f_max[i] = self._f_spline.evaluate_floats(tau)[0][0]
+        if plan.f_spline is not None:
+            f_max[i] = plan.f_spline.evaluate_floats(tau)[0][0]
         if airborne:
             stance[i] = False
             f_max[i] = 0.0
         R_f = self._R_f
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
         cb0, cb1, cb2 = self._com_b(r.q_joints_des)
-        bx = com[0] - (r00 * cb0 + r01 * cb1 + r02 * cb2)
-        by = com[1] - (r10 * cb0 + r11 * cb1 + r12 * cb2)
-        bz = com[2] - (r20 * cb0 + r21 * cb1 + r22 * cb2)
-        feet = self._feet_stance.tolist()
+        base = [
+            com[0] - (r00 * cb0 + r01 * cb1 + r02 * cb2),
+            com[1] - (r10 * cb0 + r11 * cb1 + r12 * cb2),
+            com[2] - (r20 * cb0 + r21 * cb1 + r22 * cb2),
+        ]
+        feet = plan.feet_stance_in_world.tolist()
         v_sw = None
-        if airborne and self._swing is not None:
-            t_sw = t_s - self._swing_start
-            p, v, _ = self._swing.evaluate_floats(t_sw, self._hold_from)
-            if s is State.SEARCH and self._hold_from is None:
-                d0, d1, d2 = p[0] - bx, p[1] - by, p[2] - bz
-                x = d0 * r00 + d1 * r10 + d2 * r20
-                y = d0 * r01 + d1 * r11 + d2 * r21
-                z = d0 * r02 + d1 * r12 + d2 * r22
-                if workspace_limit_reached_xyz(kin, i, x, y, z, self.gait.min_singular_value):
-                    # Stop at the last reference that was still valid.
-                    self._workspace_hit = True
-                    self._hold_from = min(self._last_valid_t_sw, t_sw)
-                    p, v, _ = self._swing.evaluate_floats(t_sw, self._hold_from)
-                else:
-                    self._last_valid_t_sw = t_sw
+        if airborne and plan.swing is not None:
+            feet[i], v_sw = self._swing_reference(t_s, s is State.SEARCH, i, base)
+        in_base, q, ok, jac = self._legs_ik(feet, base)
+        qd = self._joint_rates(jac, v_sw, i, com_v, q)
+        v_feet = [0.0] * 12
+        if v_sw is not None:
+            v_feet[3 * i : 3 * i + 3] = v_sw
+        flat_feet = [c for p in feet for c in p]
+        self._fbuf[:] = (
+            com + com_v + com_a + base + list(R_f) + [0.0, 0.0, 0.0] + f_max
+            + flat_feet + v_feet + in_base + q + qd + self._feet_normals(feet)
+        )  # fmt: skip
+        self._bbuf[:] = stance + ok
+
+    def _swing_reference(self, t_s: float, searching: bool, i: int, base: list[float]):
+        """The swing foot's ``(p, v)`` (3 floats each, world frame, m and m/s) at ``t_s``.
+
+        A searching foot whose reference leaves the workspace (IK, joint limits or
+        ``min_singular_value``) is held from the last valid swing time on.
+        """
+        plan = self.plan
+        t_sw = t_s - plan.swing_start_s
+        p, v, _ = plan.swing.evaluate_floats(t_sw, plan.hold_from_s)
+        if searching and plan.hold_from_s is None:
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
+            d0, d1, d2 = p[0] - base[0], p[1] - base[1], p[2] - base[2]
+            x = d0 * r00 + d1 * r10 + d2 * r20
+            y = d0 * r01 + d1 * r11 + d2 * r21
+            z = d0 * r02 + d1 * r12 + d2 * r22
+            if workspace_limit_reached_xyz(self.kin, i, x, y, z, self.gait.min_singular_value):
+                # Stop at the last reference that was still valid.
+                plan.workspace_hit = True
+                plan.hold_from_s = min(plan.last_valid_t_sw_s, t_sw)
+                p, v, _ = plan.swing.evaluate_floats(t_sw, plan.hold_from_s)
             else:
-                self._last_valid_t_sw = t_sw
-            feet[i] = p
-            v_sw = v
-        # Feet in the desired base frame, IK, Jacobians and their damped inverses, per leg.
+                plan.last_valid_t_sw_s = t_sw
+        else:
+            plan.last_valid_t_sw_s = t_sw
+        return p, v
+
+    def _legs_ik(self, feet: list, base: list[float]) -> tuple[list, list, list, list]:
+        """Feet in the desired base frame, IK, Jacobians and their damped inverses, per leg.
+
+        Returns:
+            ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), [(J, M)] * 4)`` with
+            ``J`` the foot Jacobian (9 floats, row-major) and ``M = (J J^T + lambda^2 I)^-1``.
+        """
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
+        bx, by, bz = base
+        kin = self.kin
         in_base, q, ok, jac = [], [], [], []
         for k in range(N_LEGS):
             px, py, pz = feet[k]
@@ -521,70 +524,54 @@ class StaticWalkPlanner:
             ok.append(reach and within)
             J = kin.leg_jacobian(k, q0, q1, q2)
             jac.append((J, damped_inverse_3x3(J, _LAM2)))
-        # Eq. (13), integrated: feet velocities relative to the desired base frame (omega_des is
-        # zero). The base moves with the CoM minus the drift of the CoM in the base as the legs
-        # move: v_base = v_com - R dc_b/dq qd, one fixed-point correction.
-        qd = self._rates(jac, v_sw, i, com_v[0], com_v[1], com_v[2])
-        if self._com_varies:
-            q_arr = self._q_scratch
-            q_arr[:] = q
-            if self._com_with_jacobian is not None:
-                c_now, J_com = self._com_with_jacobian(q_arr)
-                qd_arr = self._qd_scratch
-                qd_arr[:] = qd
-                dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
-                c_now = np.asarray(c_now, dtype=float).tolist()
-            else:
-                eps = 1e-6
-                qd_arr = self._qd_scratch
-                qd_arr[:] = [q[j] + eps * qd[j] for j in range(N_JOINTS)]
-                c_plus = np.asarray(self._com_in_base(qd_arr), dtype=float).tolist()
-                c_now = np.asarray(self._com_in_base(q_arr), dtype=float).tolist()
-                dc = [(c_plus[j] - c_now[j]) / eps for j in range(3)]
-            self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
-            d0, d1, d2 = dc
-            qd = self._rates(
-                jac,
-                v_sw,
-                i,
-                com_v[0] - (r00 * d0 + r01 * d1 + r02 * d2),
-                com_v[1] - (r10 * d0 + r11 * d1 + r12 * d2),
-                com_v[2] - (r20 * d0 + r21 * d1 + r22 * d2),
-            )
-        normals = self._normals_f
-        if normals is not None:
-            face_index = self.terrain.face_index
-            nrm = []
-            for p in feet:
-                nrm += normals[face_index(p)]
-        else:
-            nrm = [c for p in feet for c in self.terrain.normal_at(np.asarray(p)).tolist()]
-        v_feet = [0.0] * 12
-        if v_sw is not None:
-            v_feet[3 * i : 3 * i + 3] = v_sw
-        flat_feet = [c for p in feet for c in p]
-        self._fbuf[:] = (
-            com + com_v + com_a + [bx, by, bz] + list(R_f) + [0.0, 0.0, 0.0] + f_max
-            + flat_feet + v_feet + in_base + q + qd + nrm
-        )  # fmt: skip
-        self._bbuf[:] = stance + ok
+        return in_base, q, ok, jac
 
-    def _bind_buffers(self) -> None:
-        """Make the reference's float (bool) arrays views into one float (bool) buffer."""
-        r = self.ref
-        fields = [(name, getattr(r, name)) for name in _FLOAT_FIELDS]
-        self._fbuf = np.empty(sum(a.size for _, a in fields))
-        k = 0
-        for name, a in fields:
-            view = self._fbuf[k : k + a.size].reshape(a.shape)
-            view[...] = a
-            setattr(r, name, view)
-            k += a.size
-        self._bbuf = np.empty(2 * N_LEGS, dtype=bool)
-        for j, name in enumerate(("stance", "ik_ok")):
-            view = self._bbuf[j * N_LEGS : (j + 1) * N_LEGS]
-            view[:] = getattr(r, name)
-            setattr(r, name, view)
+    def _joint_rates(self, jac, v_sw, i: int, com_v: list[float], q: list[float]) -> list[float]:
+        """Eq. (13), integrated: the joint rates (12 floats) for the feet at rest in world.
+
+        The feet's velocities are taken relative to the desired base frame (``omega_des`` is
+        zero). The base moves with the CoM minus the drift of the CoM in the base as the legs
+        move: ``v_base = v_com - R dc_b/dq qd``, one fixed-point correction.
+        """
+        qd = self._rates(jac, v_sw, i, com_v[0], com_v[1], com_v[2])
+        if not self.com_varies:
+            return qd
+        q_arr = self._q_scratch
+        q_arr[:] = q
+        qd_arr = self._qd_scratch
+        if self._com_with_jacobian is not None:
+            c_now, J_com = self._com_with_jacobian(q_arr)
+            qd_arr[:] = qd
+            dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
+            c_now = np.asarray(c_now, dtype=float).tolist()
+        else:
+            eps = 1e-6
+            qd_arr[:] = [q[j] + eps * qd[j] for j in range(N_JOINTS)]
+            c_plus = np.asarray(self.com_in_base(qd_arr), dtype=float).tolist()
+            c_now = np.asarray(self.com_in_base(q_arr), dtype=float).tolist()
+            dc = [(c_plus[j] - c_now[j]) / eps for j in range(3)]
+        self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
+        d0, d1, d2 = dc
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
+        return self._rates(
+            jac,
+            v_sw,
+            i,
+            com_v[0] - (r00 * d0 + r01 * d1 + r02 * d2),
+            com_v[1] - (r10 * d0 + r11 * d1 + r12 * d2),
+            com_v[2] - (r20 * d0 + r21 * d1 + r22 * d2),
+        )
+
+    def _feet_normals(self, feet: list) -> list[float]:
+        """The believed terrain's unit normal under each foot (12 floats, world frame)."""
+        normals = self._normals_f
+        if normals is None:
+            return [c for p in feet for c in self.terrain.normal_at(np.asarray(p)).tolist()]
+        face_index = self.terrain.face_index
+        nrm = []
+        for p in feet:
+            nrm += normals[face_index(p)]
+        return nrm
 
     def _rates(self, jac, v_sw, i: int, vbx: float, vby: float, vbz: float) -> list[float]:
         """Damped joint rates (12,) for feet at rest in world (the swing foot at ``v_sw``)."""
@@ -607,83 +594,13 @@ class StaticWalkPlanner:
 
     def _com_b(self, q_joints: np.ndarray) -> tuple[float, float, float]:
         """CoM in the base at ``q_joints`` (3 floats), from the cache when ``q`` is unchanged."""
-        if not self._com_varies:
+        if not self.com_varies:
             return self._cb_val
         key = q_joints.tolist()
         if key != self._cb_key:
-            self._cb_val = tuple(np.asarray(self._com_in_base(q_joints), dtype=float).tolist())
+            self._cb_val = tuple(np.asarray(self.com_in_base(q_joints), dtype=float).tolist())
             self._cb_key = key
         return self._cb_val
-
-    def _reference_fill(self, t_s: float) -> None:
-        """The straightforward NumPy version of :meth:`_fill` (the fast path's test reference)."""
-        r, m, kin = self.ref, self.machine, self.kin
-        s = m.state
-        r.t_s = t_s
-        r.state = s
-        r.swing_leg = None if s in (State.STAND, State.DONE) else m.swing_leg
-        i = LEG_INDEX[m.swing_leg]
-        tau = t_s - self._phase_start
-        r.search_stopped = self._workspace_hit
-        if self._com_spline is not None:
-            p, v, a = self._com_spline.evaluate(tau)
-            r.com_in_world[:], r.com_vel_in_world[:], r.com_acc_in_world[:] = p, v, a
-        else:
-            r.com_vel_in_world[:] = 0.0
-            r.com_acc_in_world[:] = 0.0
-        r.R_base_to_world_des[:] = self._R_des
-        r.omega_des_in_world[:] = 0.0
-        r.stance[:] = True
-        r.f_max_n[:] = self.f_max_nominal_n
-        if self._f_spline is not None:
-            r.f_max_n[i] = self._f_spline.position(tau)
-        r.p_feet_des_in_world[:] = self._feet_stance
-        r.v_feet_des_in_world[:] = 0.0
-        if s in (State.SWING, State.SEARCH):
-            r.stance[i] = False
-            r.f_max_n[i] = 0.0
-        R = self._R_des
-        c_b = np.asarray(self._com_in_base(r.q_joints_des), dtype=float)
-        r.p_base_in_world[:] = r.com_in_world - R @ c_b
-        if s in (State.SWING, State.SEARCH) and self._swing is not None:
-            t_sw = t_s - self._swing_start
-            p, v, _ = self._swing.evaluate(t_sw, hold_from_s=self._hold_from)
-            if s is State.SEARCH and self._hold_from is None:
-                p_b = R.T @ (p - r.p_base_in_world)
-                if workspace_limit_reached(kin, m.swing_leg, p_b, self.gait.min_singular_value):
-                    # Stop at the last reference that was still valid.
-                    self._workspace_hit = True
-                    self._hold_from = min(self._last_valid_t_sw, t_sw)
-                    p, v, _ = self._swing.evaluate(t_sw, hold_from_s=self._hold_from)
-                else:
-                    self._last_valid_t_sw = t_sw
-            else:
-                self._last_valid_t_sw = t_sw
-            r.p_feet_des_in_world[i] = p
-            r.v_feet_des_in_world[i] = v
-        rel = r.p_feet_des_in_world - r.p_base_in_world
-        r.p_feet_des_in_base[:] = rel @ R
-        ik = kin.inverse(r.p_feet_des_in_base)
-        r.q_joints_des[:] = ik.q_joints_rad
-        r.ik_ok[:] = ik.reachable & ik.within_limits
-        # Eq. (13), integrated: feet velocities relative to the desired base frame. The base
-        # moves with the CoM minus the drift of the CoM in the base as the legs move:
-        # v_base = v_com - R dc_b/dq qd, one fixed-point correction (directional derivative).
-        v_base = r.com_vel_in_world.copy()
-        for it in range(2):
-            v_rel = r.v_feet_des_in_world - v_base - np.cross(r.omega_des_in_world, rel)
-            r.qd_joints_des[:] = kin.joint_velocities(
-                r.q_joints_des, v_rel @ R, min_singular_value=1e-3
-            )
-            if it == 0 and self._com_varies:
-                eps = 1e-6
-                c_plus = np.asarray(self._com_in_base(r.q_joints_des + eps * r.qd_joints_des))
-                c_now = np.asarray(self._com_in_base(r.q_joints_des))
-                v_base = r.com_vel_in_world - R @ ((c_plus - c_now) / eps)
-            else:
-                break
-        for k in range(N_LEGS):
-            r.normals_in_world[k] = self._normal_at(r.p_feet_des_in_world[k])
 
 
 def run_open_loop(
@@ -726,4 +643,4 @@ def run_open_loop(
     return out
 
 
-__all__ = ["Event", "MotionReference", "StaticWalkPlanner", "run_open_loop"]
+__all__ = ["Event", "MotionReference", "PhasePlan", "StaticWalkPlanner", "run_open_loop"]

@@ -15,6 +15,7 @@ from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_
 from steepwalk.robot.legs import LEG_INDEX, LEGS
 from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import Face, TerrainGeometry
+from tests.planning.reference_fill import reference_fill
 
 DT = 0.01
 GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
@@ -32,7 +33,7 @@ def setup():
     return hyq, kin, com_in_base
 
 
-def _planner(setup, gait: GaitConfig, terrain=GROOVE):
+def _planner(setup, gait: GaitConfig, terrain=GROOVE, **kwargs):
     hyq, kin, cib = setup
     st = nominal_stance(
         kin,
@@ -51,6 +52,7 @@ def _planner(setup, gait: GaitConfig, terrain=GROOVE):
         com_in_base=cib,
         f_max_nominal_n=10 * hyq.mass_kg * 9.81,
         penetration_m=0.002,
+        **kwargs,
     )
     pl.reset(0.0, st.p_base_in_world, st.R_base_to_world, st.com_in_world, st.p_feet_in_world)
     return pl, st
@@ -233,11 +235,10 @@ def test_update_before_reset_raises(setup):
         pl.start(0.0)
 
 
-def test_fast_fill_equals_reference_fill(setup):
-    """The scalar per-cycle path equals the straightforward NumPy one (1e-9) over a walk."""
+def test_scalar_fill_equals_reference_fill(setup):
+    """The scalar per-cycle references equal the plain NumPy ones (1e-9) over a walk."""
     fast, _ = _planner(setup, GaitConfig(n_cycles=1))
-    ref, _ = _planner(setup, GaitConfig(n_cycles=1))
-    ref._fill = ref._reference_fill
+    ref, _ = _planner(setup, GaitConfig(n_cycles=1), fill=reference_fill)
     a, b = run_open_loop(fast, 30.0, 0.02), run_open_loop(ref, 30.0, 0.02)
     assert len(a) == len(b)
     for x, y in zip(a, b, strict=True):
