@@ -5,21 +5,20 @@ orientation and angular velocity) and the planner's stance intent; nothing comes
 simulator's ground truth. The controller's model (its Pinocchio kinematic tree and inertias,
 with their mass and CoM errors) evaluated with the base at the identity gives the feet, their
 Jacobians and the CoM in the base frame; the IMU orientation and leg odometry place them in the
-world. All of it is one compiled kernel per cycle (Pinocchio's own formulas, tested against it),
-which calls the compiled formulas of :mod:`~steepwalk.estimation.foot_force`,
-:mod:`~steepwalk.estimation.contact` and :mod:`~steepwalk.estimation.leg_odometry` (each formula
-exists once).
+world. All of it is one compiled kernel per cycle, which calls the compiled formulas of
+:mod:`~steepwalk.robot.leg_chain` (the model's chains: Pinocchio's own formulas, tested against
+it), :mod:`~steepwalk.estimation.foot_force`, :mod:`~steepwalk.estimation.contact` and
+:mod:`~steepwalk.estimation.leg_odometry` (each formula exists once).
 
 Development note: numba's on-disk cache (``cache=True``) of a function is invalidated only by
 edits to the file that defines it, not by edits to the compiled functions it calls from other
-files. After editing a compiled function in ``foot_force.py``, ``contact.py`` or
-``leg_odometry.py``, run ``make clean-cache`` (``make test`` does it first), or the kernel here
-keeps running the old machine code.
+files. After editing a compiled function in ``robot/leg_chain.py``, ``foot_force.py``,
+``contact.py`` or ``leg_odometry.py``, run ``make clean-cache`` (``make test`` does it first), or
+the kernel here keeps running the old machine code.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +31,7 @@ from steepwalk.estimation.leg_odometry import (
     foot_contact_motion,
     update_leg_odometry,
 )
+from steepwalk.robot.leg_chain import leg_chain_kinematics
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
 from steepwalk.robot.model import HyqModel
 
@@ -122,142 +122,43 @@ class EstimatedState:
     stance: np.ndarray = field(default_factory=lambda: np.zeros(N_LEGS, dtype=bool))
 
 
-@njit(cache=True, error_model="numpy")
-def _leg_chain(
-    chain: np.ndarray,
-    inertias: np.ndarray,
-    q_joints: np.ndarray,
-    p_feet: np.ndarray,
-    J_v: np.ndarray,
-    J_w: np.ndarray,
-    com: np.ndarray,
-    mJ_com: np.ndarray,
-) -> float:
-    """Pinocchio's forward kinematics and CoM with the base at the identity, compiled.
-
-    ``chain`` and ``inertias`` are :attr:`HyqModel.leg_chain` and :attr:`HyqModel.body_inertias`.
-    As Pinocchio: ``oMi = oMparent * placement * Rz(q)``; the columns of the foot Jacobians are
-    ``z_k x (p_foot - o_k)`` (linear, at the foot centre) and ``z_k`` (angular), with ``o_k``,
-    ``z_k`` the joint's origin and axis, base axes. The CoM is ``sum_b m_b c_b / m`` over the
-    trunk and the 12 leg bodies (``c_b`` = body frame applied to its lever) and ``mJ_com`` (3, 12)
-    is ``m`` times its Jacobian: column k is ``z_k x sum_{b after k} m_b (c_b - o_k)``.
-
-    Returns:
-        The total mass ``m``, kg.
-    """
-    R = np.empty((3, 3))
-    L = np.empty((3, 3))
-    z = np.empty((3, 3))  # column k: joint k's axis
-    o = np.empty((3, 3))  # column k: joint k's origin
-    mc = np.empty((3, 3))  # column k: m_k c_k of body k
-    m_total = inertias[0, 0]
-    for r in range(3):
-        com[r] = inertias[0, 0] * inertias[0, 1 + r]  # the trunk: lever in the base frame
-    for i in range(chain.shape[0]):
-        for r in range(3):
-            for c in range(3):
-                R[r, c] = 1.0 if r == c else 0.0
-        px, py, pz = 0.0, 0.0, 0.0
-        for k in range(3):
-            P = chain[i, k]
-            px += R[0, 0] * P[0, 3] + R[0, 1] * P[1, 3] + R[0, 2] * P[2, 3]
-            py += R[1, 0] * P[0, 3] + R[1, 1] * P[1, 3] + R[1, 2] * P[2, 3]
-            pz += R[2, 0] * P[0, 3] + R[2, 1] * P[1, 3] + R[2, 2] * P[2, 3]
-            cq, sq = math.cos(q_joints[3 * i + k]), math.sin(q_joints[3 * i + k])
-            for r in range(3):  # L = placement rotation @ Rz(q)
-                L[r, 0] = cq * P[r, 0] + sq * P[r, 1]
-                L[r, 1] = cq * P[r, 1] - sq * P[r, 0]
-                L[r, 2] = P[r, 2]
-            for r in range(3):  # R = R @ L, row by row
-                a0, a1, a2 = R[r, 0], R[r, 1], R[r, 2]
-                for c in range(3):
-                    R[r, c] = a0 * L[0, c] + a1 * L[1, c] + a2 * L[2, c]
-            o[0, k], o[1, k], o[2, k] = px, py, pz
-            z[0, k], z[1, k], z[2, k] = R[0, 2], R[1, 2], R[2, 2]
-            body = inertias[1 + 3 * i + k]
-            m_total += body[0]
-            for r in range(3):
-                c_r = (px, py, pz)[r] + R[r, 0] * body[1] + R[r, 1] * body[2] + R[r, 2] * body[3]
-                mc[r, k] = body[0] * c_r
-                com[r] += mc[r, k]
-        # m J_com, joint k: z_k x sum over the bodies from k down the leg of m_b (c_b - o_k).
-        sx, sy, sz, s_m = 0.0, 0.0, 0.0, 0.0
-        for k in range(2, -1, -1):
-            s_m += inertias[1 + 3 * i + k, 0]
-            sx, sy, sz = sx + mc[0, k], sy + mc[1, k], sz + mc[2, k]
-            dx, dy, dz = sx - s_m * o[0, k], sy - s_m * o[1, k], sz - s_m * o[2, k]
-            zx, zy, zz = z[0, k], z[1, k], z[2, k]
-            mJ_com[0, 3 * i + k] = zy * dz - zz * dy
-            mJ_com[1, 3 * i + k] = zz * dx - zx * dz
-            mJ_com[2, 3 * i + k] = zx * dy - zy * dx
-        F = chain[i, 3]
-        fx = px + R[0, 0] * F[0, 3] + R[0, 1] * F[1, 3] + R[0, 2] * F[2, 3]
-        fy = py + R[1, 0] * F[0, 3] + R[1, 1] * F[1, 3] + R[1, 2] * F[2, 3]
-        fz = pz + R[2, 0] * F[0, 3] + R[2, 1] * F[1, 3] + R[2, 2] * F[2, 3]
-        p_feet[i, 0], p_feet[i, 1], p_feet[i, 2] = fx, fy, fz
-        for k in range(3):
-            zx, zy, zz = z[0, k], z[1, k], z[2, k]
-            dx, dy, dz = fx - o[0, k], fy - o[1, k], fz - o[2, k]
-            J_v[i, 0, k] = zy * dz - zz * dy
-            J_v[i, 1, k] = zz * dx - zx * dz
-            J_v[i, 2, k] = zx * dy - zy * dx
-            J_w[i, 0, k], J_w[i, 1, k], J_w[i, 2, k] = zx, zy, zz
-    for r in range(3):
-        com[r] /= m_total
-    return m_total
+@njit(cache=True)
+def _packed_views(packed, n_legs):
+    """The arrays of the estimator's packed buffer (:data:`_PACKED`), as views."""
+    return (
+        packed[_O_Q : _O_Q + 12],
+        packed[_O_QD : _O_QD + 12],
+        packed[_O_TAU : _O_TAU + 12],
+        packed[_O_R : _O_R + 9].reshape(3, 3),
+        packed[_O_OMEGA : _O_OMEGA + 3],
+        packed[_O_COM_B : _O_COM_B + 3],
+        packed[_O_COM_W : _O_COM_W + 3],
+        packed[_O_COM_V : _O_COM_V + 3],
+        packed[_O_P_BASE : _O_P_BASE + 3],
+        packed[_O_V_BASE : _O_V_BASE + 3],
+        packed[_O_FEET_B : _O_FEET_B + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_FEET_W : _O_FEET_W + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_CONTACTS_W : _O_CONTACTS_W + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_J_LEGS : _O_J_LEGS + 9 * n_legs].reshape(n_legs, 3, 3),
+        packed[_O_G : _O_G + 12],
+        packed[_O_F : _O_F + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3),
+        packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3),
+        packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_SINK : _O_SINK + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_ROLL : _O_ROLL + 3 * n_legs].reshape(n_legs, 3),
+    )
 
 
 @njit(cache=True, error_model="numpy")
-def _estimate_kernel(
-    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, chain, inertias,
-    anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
-    compliance, rolling, dt,
-):  # fmt: skip
-    """Everything :meth:`StateEstimator.update` does, in one call.
+def _contact_jacobians(R, radius, normals, J_v_b, J_w_b, qd, v_feet_b, J_legs_w) -> None:
+    """Contact-point Jacobians ``R (J_v - [d]x J_w)``, ``d = -r R^T n``, and their velocities.
 
-    In this order: the feet and the leg Jacobians (:func:`_leg_chain`, equal to Pinocchio's
-    frame placements and frame Jacobians); contact-point Jacobians ``R (J_v - [d]x J_w)`` with
-    ``d = -r R^T n``; gravity torques ``g = -m J_com^T (R^T g0)`` (the potential energy's
-    gradient, exact for the joint coordinates); then the formulas owned by their modules,
-    compiled there and called here: the foot forces ``f = -J^{-T} (tau - g)``
-    (:func:`~steepwalk.estimation.foot_force.estimate_foot_forces`), the contact threshold on
-    ``f . n`` and the stance (:func:`~steepwalk.estimation.contact.detect_contacts`,
-    :func:`~steepwalk.estimation.contact.odometry_stance`), the feet's sink and rolling
-    (:func:`~steepwalk.estimation.leg_odometry.foot_contact_motion`), leg odometry
-    (:func:`~steepwalk.estimation.leg_odometry.update_leg_odometry`, on the state ``anchors``,
-    ``p_base_odo``, ``v_base_odo`` of the :class:`LegOdometry`); last the feet and the CoM in
-    the world.
+    ``v_feet_b`` (4, 3) is the contact points' velocity relative to the base, base axes, m/s;
+    ``J_legs_w`` (4, 3, 3) the Jacobians in world axes.
     """
-    n_legs = normals.shape[0]  # N_LEGS: the offsets above are this file's constants
-    q_s, qd_s = packed[_O_Q : _O_Q + 12], packed[_O_QD : _O_QD + 12]
-    tau_s, R_s = packed[_O_TAU : _O_TAU + 12], packed[_O_R : _O_R + 9].reshape(3, 3)
-    omega_w, com_b = packed[_O_OMEGA : _O_OMEGA + 3], packed[_O_COM_B : _O_COM_B + 3]
-    com_w, com_vel_w = packed[_O_COM_W : _O_COM_W + 3], packed[_O_COM_V : _O_COM_V + 3]
-    p_base, v_base = packed[_O_P_BASE : _O_P_BASE + 3], packed[_O_V_BASE : _O_V_BASE + 3]
-    p_feet_b = packed[_O_FEET_B : _O_FEET_B + 3 * n_legs].reshape(n_legs, 3)
-    p_feet_w = packed[_O_FEET_W : _O_FEET_W + 3 * n_legs].reshape(n_legs, 3)
-    p_contacts_w = packed[_O_CONTACTS_W : _O_CONTACTS_W + 3 * n_legs].reshape(n_legs, 3)
-    J_legs_w = packed[_O_J_LEGS : _O_J_LEGS + 9 * n_legs].reshape(n_legs, 3, 3)
-    g_joints, f_feet = packed[_O_G : _O_G + 12], packed[_O_F : _O_F + 3 * n_legs].reshape(n_legs, 3)
-    J_v_b = packed[_O_JV : _O_JV + 9 * n_legs].reshape(n_legs, 3, 3)
-    J_w_b = packed[_O_JW : _O_JW + 9 * n_legs].reshape(n_legs, 3, 3)
-    v_feet_b = packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3)
-    sink = packed[_O_SINK : _O_SINK + 3 * n_legs].reshape(n_legs, 3)
-    roll = packed[_O_ROLL : _O_ROLL + 3 * n_legs].reshape(n_legs, 3)
-    mJ_com = np.empty((3, q.shape[0]))  # m times the CoM Jacobian (joint columns)
-    mass = _leg_chain(chain, inertias, q, p_feet_b, J_v_b, J_w_b, com_b, mJ_com)
-    for k in range(q.shape[0]):
-        q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
-    for r in range(3):
-        for c in range(3):
-            R_s[r, c] = R[r, c]
-        omega_w[r] = R[r, 0] * omega_b[0] + R[r, 1] * omega_b[1] + R[r, 2] * omega_b[2]
-    # Gravity in base axes is R^T g0 with g0 = (0, 0, -g0_z): g_joints = -m J_com^T R^T g0.
-    gx, gy, gz = -g0_z * R[2, 0], -g0_z * R[2, 1], -g0_z * R[2, 2]
-    for j in range(g_joints.shape[0]):
-        g_joints[j] = -(mJ_com[0, j] * gx + mJ_com[1, j] * gy + mJ_com[2, j] * gz)
     Jc = np.empty((3, 3))
-    for i in range(n_legs):
+    for i in range(normals.shape[0]):
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
         # d = -r R^T n, the contact point below the foot centre, base axes.
         dx = -radius * (nx * R[0, 0] + ny * R[1, 0] + nz * R[2, 0])
@@ -274,37 +175,11 @@ def _estimate_kernel(
             )
             for c in range(3):
                 J_legs_w[i, r, c] = R[r, 0] * Jc[0, c] + R[r, 1] * Jc[1, c] + R[r, 2] * Jc[2, c]
-    estimate_foot_forces(J_legs_w, tau, g_joints, f_feet)
-    detect_contacts(f_feet, normals, threshold, normal_force, contact_det)
-    for i in range(n_legs):
-        contact[i] = contact_det[i]
-    odometry_stance(planned, contact, stance)
-    if compliance > 0.0 or rolling:  # else sink and roll stay the zeros they start as
-        foot_contact_motion(
-            R,
-            omega_w,
-            J_w_b,
-            qd,
-            normals,
-            normal_force,
-            radius,
-            compliance,
-            rolling,
-            dt,
-            sink,
-            roll,
-        )
-    pw = np.empty((n_legs, 3))  # R p_i, the feet relative to the base, world axes
-    update_leg_odometry(
-        R, omega_w, p_feet_b, v_feet_b, stance, sink, roll, anchors, p_base_odo, v_base_odo, pw
-    )
-    for r in range(3):
-        p_base[r], v_base[r] = p_base_odo[r], v_base_odo[r]
-    for i in range(n_legs):
-        for r in range(3):
-            p_feet_w[i, r] = pw[i, r] + p_base[r]
-            p_contacts_w[i, r] = -radius * normals[i, r] + p_feet_w[i, r]
-    # CoM: p_base + R c, velocity v_base + omega x (R c) + R (J_com qd).
+
+
+@njit(cache=True, error_model="numpy")
+def _com_in_world(R, com_b, p_base, v_base, omega_w, mJ_com, mass, qd, com_w, com_vel_w) -> None:
+    """CoM ``p_base + R c`` and its velocity ``v_base + omega x (R c) + R (J_com qd)``, world."""
     cr = np.empty(3)
     for r in range(3):
         cr[r] = R[r, 0] * com_b[0] + R[r, 1] * com_b[1] + R[r, 2] * com_b[2]
@@ -321,6 +196,68 @@ def _estimate_kernel(
     com_vel_w[0] = v_base[0] + (wy * cr[2] - wz * cr[1]) + rx
     com_vel_w[1] = v_base[1] + (wz * cr[0] - wx * cr[2]) + ry
     com_vel_w[2] = v_base[2] + (wx * cr[1] - wy * cr[0]) + rz
+
+
+@njit(cache=True, error_model="numpy")
+def _estimate_kernel(
+    q, qd, tau, R, omega_b, planned, normals, radius, threshold, g0_z, chain, inertias,
+    anchors, p_base_odo, v_base_odo, normal_force, contact_det, packed, contact, stance,
+    compliance, rolling, dt,
+):  # fmt: skip
+    """Everything :meth:`StateEstimator.update` does, in one call.
+
+    In this order: the feet and the leg Jacobians
+    (:func:`~steepwalk.robot.leg_chain.leg_chain_kinematics`, equal to Pinocchio's frame
+    placements and frame Jacobians); contact-point Jacobians ``R (J_v - [d]x J_w)`` with
+    ``d = -r R^T n`` (:func:`_contact_jacobians`); gravity torques ``g = -m J_com^T (R^T g0)``
+    (the potential energy's gradient, exact for the joint coordinates); then the formulas owned
+    by their modules, compiled there and called here: the foot forces ``f = -J^{-T} (tau - g)``
+    (:func:`~steepwalk.estimation.foot_force.estimate_foot_forces`), the contact threshold on
+    ``f . n`` and the stance (:func:`~steepwalk.estimation.contact.detect_contacts`,
+    :func:`~steepwalk.estimation.contact.odometry_stance`), the feet's sink and rolling
+    (:func:`~steepwalk.estimation.leg_odometry.foot_contact_motion`), leg odometry
+    (:func:`~steepwalk.estimation.leg_odometry.update_leg_odometry`, on the state ``anchors``,
+    ``p_base_odo``, ``v_base_odo`` of the :class:`LegOdometry`); last the feet and the CoM in
+    the world (:func:`_com_in_world`).
+    """
+    n_legs = normals.shape[0]  # N_LEGS: the offsets above are this file's constants
+    (q_s, qd_s, tau_s, R_s, omega_w, com_b, com_w, com_vel_w, p_base, v_base, p_feet_b, p_feet_w,
+     p_contacts_w, J_legs_w, g_joints, f_feet, J_v_b, J_w_b, v_feet_b, sink,
+     roll) = _packed_views(packed, n_legs)  # fmt: skip
+    mJ_com = np.empty((3, q.shape[0]))  # m times the CoM Jacobian (joint columns)
+    mass = leg_chain_kinematics(chain, inertias, q, p_feet_b, J_v_b, J_w_b, com_b, mJ_com)
+    for k in range(q.shape[0]):
+        q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
+    for r in range(3):
+        for c in range(3):
+            R_s[r, c] = R[r, c]
+        omega_w[r] = R[r, 0] * omega_b[0] + R[r, 1] * omega_b[1] + R[r, 2] * omega_b[2]
+    # Gravity in base axes is R^T g0 with g0 = (0, 0, -g0_z): g_joints = -m J_com^T R^T g0.
+    gx, gy, gz = -g0_z * R[2, 0], -g0_z * R[2, 1], -g0_z * R[2, 2]
+    for j in range(g_joints.shape[0]):
+        g_joints[j] = -(mJ_com[0, j] * gx + mJ_com[1, j] * gy + mJ_com[2, j] * gz)
+    _contact_jacobians(R, radius, normals, J_v_b, J_w_b, qd, v_feet_b, J_legs_w)
+    estimate_foot_forces(J_legs_w, tau, g_joints, f_feet)
+    detect_contacts(f_feet, normals, threshold, normal_force, contact_det)
+    for i in range(n_legs):
+        contact[i] = contact_det[i]
+    odometry_stance(planned, contact, stance)
+    if compliance > 0.0 or rolling:  # else sink and roll stay the zeros they start as
+        foot_contact_motion(
+            R, omega_w, J_w_b, qd, normals, normal_force, radius, compliance, rolling, dt, sink,
+            roll,
+        )  # fmt: skip
+    pw = np.empty((n_legs, 3))  # R p_i, the feet relative to the base, world axes
+    update_leg_odometry(
+        R, omega_w, p_feet_b, v_feet_b, stance, sink, roll, anchors, p_base_odo, v_base_odo, pw
+    )
+    for r in range(3):
+        p_base[r], v_base[r] = p_base_odo[r], v_base_odo[r]
+    for i in range(n_legs):
+        for r in range(3):
+            p_feet_w[i, r] = pw[i, r] + p_base[r]
+            p_contacts_w[i, r] = -radius * normals[i, r] + p_feet_w[i, r]
+    _com_in_world(R, com_b, p_base, v_base, omega_w, mJ_com, mass, qd, com_w, com_vel_w)
 
 
 class StateEstimator:
@@ -369,7 +306,7 @@ class StateEstimator:
         self.state.R_base_to_world[:] = np.eye(3)
         self._g0_z = -float(model.model.gravity.linear[2])  # 9.81: gravity is (0, 0, -g0_z)
         mJ_com = np.empty((3, 12))
-        _leg_chain(
+        leg_chain_kinematics(
             model.leg_chain, model.body_inertias, np.asarray(q_joints0_rad, dtype=float),
             self.state.p_feet_in_base, self._J_base, self._Jw_base, self.state.com_in_base, mJ_com,
         )  # fmt: skip

@@ -8,7 +8,8 @@ import pinocchio as pin
 import pytest
 
 from steepwalk.estimation import contact, foot_force, leg_odometry, state_estimator
-from steepwalk.estimation.state_estimator import StateEstimator, _leg_chain
+from steepwalk.estimation.state_estimator import StateEstimator
+from steepwalk.robot import leg_chain
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
 
@@ -187,28 +188,6 @@ def test_compiled_update_matches_the_numpy_reference(compliance, rolling):
     assert n_contact_changes > 20  # the threshold and the stance fallback were exercised
 
 
-def test_compiled_leg_chain_equals_pinocchio_frames_and_com():
-    """_leg_chain gives Pinocchio's feet, frame Jacobians, CoM and CoM Jacobian (1e-14)."""
-    rng = np.random.default_rng(5)
-    m = HyqModel(extra_trunk_mass_kg=3.0, com_offset_in_base_m=(0.02, 0.01, 0.0))
-    p, Jv, Jw = np.empty((4, 3)), np.empty((4, 3, 3)), np.empty((4, 3, 3))
-    com, mJ = np.empty(3), np.empty((3, 12))
-    for _ in range(20):
-        q = m.neutral()
-        q[7:] = rng.uniform(-np.pi, np.pi, 12)
-        m.update(q)
-        mass = _leg_chain(m.leg_chain, m.body_inertias, q[7:].copy(), p, Jv, Jw, com, mJ)
-        assert mass == pytest.approx(m.mass_kg, rel=1e-15)
-        for i, fid in enumerate(m.foot_frame_ids):
-            J = pin.getFrameJacobian(m.model, m.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            np.testing.assert_allclose(p[i], m.data.oMf[fid].translation, rtol=0, atol=1e-14)
-            np.testing.assert_allclose(Jv[i], J[:3, 6 + 3 * i : 9 + 3 * i], rtol=0, atol=1e-14)
-            np.testing.assert_allclose(Jw[i], J[3:, 6 + 3 * i : 9 + 3 * i], rtol=0, atol=1e-14)
-        J_com = pin.jacobianCenterOfMass(m.model, m.data, q, False)[:, 6:]
-        np.testing.assert_allclose(com, m.data.com[0], rtol=0, atol=1e-14)
-        np.testing.assert_allclose(mJ / mass, J_com, rtol=0, atol=1e-14)
-
-
 def test_kernel_cache_is_not_older_than_its_compiled_callees():
     """The kernel's numba cache postdates the callees' sources (else: `make clean-cache`)."""
     _estimate(Q0)  # compiles the kernel, or loads it from the cache
@@ -218,7 +197,7 @@ def test_kernel_cache_is_not_older_than_its_compiled_callees():
     if not index:
         pytest.skip("no numba cache next to the sources (NUMBA_CACHE_DIR?)")
     callees = {Path(m.__file__): Path(m.__file__).stat().st_mtime
-               for m in (foot_force, contact, leg_odometry)}  # fmt: skip
+               for m in (foot_force, contact, leg_odometry, leg_chain)}  # fmt: skip
     cached = max(p.stat().st_mtime for p in index)
     newer = [str(p) for p, t in callees.items() if t > cached]
     assert not newer, f"{newer} changed after the estimator kernel was cached: make clean-cache"
