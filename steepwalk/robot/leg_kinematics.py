@@ -497,8 +497,15 @@ class LegKinematics:
         return np.einsum("lij,lj->li", J, np.asarray(qd_joints, dtype=float).reshape(-1, 3))
 
     def min_singular_values(self, q_joints: np.ndarray) -> np.ndarray:
-        """Lowest singular value (4,) of each leg's foot Jacobian, m/rad (0 at a singularity)."""
-        return np.linalg.svd(self.foot_jacobians(q_joints), compute_uv=False)[:, -1]
+        """Lowest singular value (4,) of each leg's foot Jacobian, m/rad (0 at a singularity).
+
+        The closed form of :meth:`leg_min_singular_value` for every leg (the tests check it
+        against an SVD).
+        """
+        q = np.asarray(q_joints, dtype=float).reshape(-1).tolist()
+        return np.array(
+            [_min_singular_value(_jac_leg(k, *q[3 * i : 3 * i + 3])) for i, k in enumerate(self._k)]
+        )
 
 
 @dataclass

@@ -292,7 +292,8 @@ def test_min_singular_value_matches_svd(kin):
     qs = _qs(kin)
     qs[:20, 2::3] = 1e-4 * np.sign(qs[:20, 2::3])  # nearly stretched knees
     for q in qs:
-        ref = kin.min_singular_values(q)
+        ref = np.linalg.svd(kin.foot_jacobians(q), compute_uv=False)[:, -1]
+        np.testing.assert_allclose(kin.min_singular_values(q), ref, rtol=0, atol=1e-9)
         for i in range(4):
             got = kin.leg_min_singular_value(i, *q[3 * i : 3 * i + 3])
             assert got == pytest.approx(ref[i], abs=1e-9)
