@@ -266,7 +266,7 @@ def test_controller_equals_the_numpy_reference_to_the_bit(overrides):
     """The compiled QP cycle gives the plain NumPy cycle's forces and torques exactly."""
     overrides = dict(overrides)
     vertical = overrides.pop("vertical_normals", False)
-    wbc, est, ref, model = _setup(ControllerConfig(**overrides))
+    wbc, est, ref, model = _setup(WbcConfig(**overrides))
     wbc.vertical_normals = vertical
     reference = ReferenceWbc(wbc.cfg, model.mass_kg, wbc.tau_max, vertical_normals=vertical)
     rng = np.random.default_rng(3)
