@@ -18,7 +18,7 @@ from steepwalk.control.torque_map import feedforward_torques
 
 
 class ReferenceWbc:
-    """The QP cycle of the whole-body controller for ``cfg`` (a ``ControllerConfig``).
+    """The QP cycle of the whole-body controller for ``cfg`` (a ``WbcConfig``).
 
     Args:
         cfg: the controller configuration.
