@@ -119,8 +119,8 @@ def decimation_note(scene: ReplayScene) -> str:
     if scene.stride == 1:
         return f"every log row ({period_ms:.0f} ms), {scene.n_frames} frames"
     return (
-        f"decimated in time: every {scene.stride}th log row ({scene.stride * period_ms:.0f} ms "
-        f"instead of {period_ms:.0f} ms), {scene.n_frames} frames"
+        f"decimated in time: 1 log row in {scene.stride} (a frame every "
+        f"{scene.stride * period_ms:.0f} ms instead of {period_ms:.0f} ms), {scene.n_frames} frames"
     )
 
 

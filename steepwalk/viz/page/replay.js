@@ -286,12 +286,12 @@ window.addEventListener('keydown', (e) => {
 });
 
 resize();
-const c0 = v3(A.com, 0);
+if (params.has('t')) simTime = Number(params.get('t'));
+const first = frameAt(simTime), c0 = v3(A.com, first);
 camera.position.set(c0.x - 2.4, c0.y - 1.2, c0.z + 1.0);
 controls.target.copy(c0);
 controls.update();
-if (params.has('t')) simTime = Number(params.get('t'));
-show(frameAt(simTime));
+show(first);
 renderer.render(scene, camera);
 setPlaying(playing);
 const status = $('sw-status');
