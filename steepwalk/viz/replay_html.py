@@ -28,8 +28,10 @@ import numpy as np
 
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.viz.scene import (
+    FORCE_SCALE_M_PER_N,
     GAIT_STATE_NAMES,
     MESH_CELL_M,
+    PYRAMID_HEIGHT_M,
     TRUE_CONE_FACETS,
     ReplayScene,
     load_scene,
@@ -39,12 +41,6 @@ PAGE_FILE = "replay.html"
 
 MAX_FRAMES = 30_000
 """Most frames a page holds (about 21 MB of page); longer logs are decimated in time."""
-
-FORCE_SCALE_M_PER_N = 1e-3
-"""Length of a force arrow per newton, m (1 mm per N: HyQ's 852 N weight is 0.85 m)."""
-
-PYRAMID_HEIGHT_M = 0.18
-"""Height of a drawn friction pyramid along its contact normal, m."""
 
 _DTYPES = {np.dtype(np.float32): "f4", np.dtype(np.uint32): "u4", np.dtype(np.uint8): "u1"}
 

@@ -48,6 +48,12 @@ TRUE_CONE_FACETS = 32
 MESH_CELL_M = 0.004
 """Grid cell of the vertex clustering that decimates the robot's meshes, m (docs/replay.md)."""
 
+FORCE_SCALE_M_PER_N = 1e-3
+"""Length of a drawn force arrow per newton, m (1 mm per N: HyQ's 852 N weight is 0.85 m)."""
+
+PYRAMID_HEIGHT_M = 0.18
+"""Height of a drawn friction pyramid along its contact normal, m."""
+
 GRID_SPACING_M = 0.25
 """Spacing of the lines drawn on the terrain, m (along x and along each face's slope)."""
 
@@ -479,7 +485,10 @@ def time_stride(n_rows: int, max_frames: int | None) -> int:
 
 
 def load_scene(
-    run_dir: str | Path, max_frames: int | None = None, mesh_cell_m: float = MESH_CELL_M
+    run_dir: str | Path,
+    max_frames: int | None = None,
+    mesh_cell_m: float = MESH_CELL_M,
+    run: tuple[dict, dict[str, np.ndarray]] | None = None,
 ) -> ReplayScene:
     """Rebuild the scene of a run from its ``summary.json`` and ``log.npz``.
 
@@ -488,13 +497,14 @@ def load_scene(
         max_frames: most frames to keep: every k-th log row, the smallest k that fits
             (:func:`time_stride`); None keeps every row.
         mesh_cell_m: vertex-clustering cell of the robot meshes, m.
+        run: the directory's ``(summary, log)`` when already read (:func:`read_run`).
 
     Raises:
         FileNotFoundError: when the directory lacks ``summary.json`` or ``log.npz``.
         ValueError: when the log is empty or ``max_frames`` is not an integer >= 1.
     """
     run_dir = Path(run_dir)
-    summary, log = read_run(run_dir)
+    summary, log = read_run(run_dir) if run is None else run
     if len(log["time_s"]) == 0:
         raise ValueError(f"{run_dir / LOG_FILE} has no rows: the run logged nothing to replay")
     stride = time_stride(len(log["time_s"]), max_frames)
@@ -537,3 +547,26 @@ def load_scene(
         com_des_in_world=sel["com_des_in_world"],
         gait_state=np.rint(sel["gait_state"]).astype(int),
     )
+
+
+def contact_changes(scene: ReplayScene) -> np.ndarray:
+    """Frames where a foot's stance or face changes (frame 0 included), sorted.
+
+    Between two of them every foot's friction pyramid and the support polygon stay put (a
+    stance foot does not move, up to its slip), so recordings log them only there.
+    """
+    key = scene.stance.astype(int) * (1 + scene.face)  # 0 in swing, 1 + face in stance
+    changed = np.any(key[1:] != key[:-1], axis=1)
+    return np.concatenate([[0], 1 + np.flatnonzero(changed)])
+
+
+def pyramid_polylines(edges: np.ndarray, height_m: float) -> list[np.ndarray]:
+    """Polylines that draw a pyramid of ``edges`` (N, 3) with its apex at the origin.
+
+    Returns:
+        ``N`` two-point lines from the apex along each edge, then the closed rim (N + 1 points),
+        each scaled to ``height_m`` along the normal, m.
+    """
+    ends = height_m * np.asarray(edges, dtype=float)
+    apex = np.zeros(3)
+    return [np.array([apex, e]) for e in ends] + [np.vstack([ends, ends[:1]])]
