@@ -17,6 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from steepwalk import cli_export, cli_replay
 from steepwalk.experiments import compare, report, sweep, sweep_plot
 from steepwalk.experiments.config import ConfigError, available_scenarios, load_scenario
 from steepwalk.identification import com_experiment, foot_compliance, friction_experiment
@@ -46,6 +47,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.duration is not None and args.duration <= 0:
         raise ConfigError(f"--duration {args.duration} is invalid: must be > 0 s")
     out = Path(args.out) if args.out else default_out_dir(scenario.name)
+    if args.record:  # a missing extra fails before the run, not after it
+        from steepwalk.viz.rerun_recording import require_rerun
+
+        require_rerun()
     summary = run_scenario(
         scenario,
         out_dir=out,
@@ -64,6 +69,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(
         f"outputs in {out}/ (summary.json, log.npz, plots" + (", video.mp4)" if args.video else ")")
     )
+    if args.record:
+        from steepwalk.viz.rerun_recording import write_rrd
+
+        print(f"rerun recording: {write_rrd(out)}")
     return 0 if summary["outcome"] in ("completed",) else 1
 
 
@@ -97,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--viewer", action="store_true", help="open MuJoCo's viewer (needs a display)")
     s.add_argument("--com-file", help="identified CoM (from `steepwalk identify-com`) to use")
     s.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    s.add_argument("--record", action="store_true", help="also write run.rrd for rerun ([viz])")
     s.set_defaults(func=_cmd_run)
 
     s = sub.add_parser("bench", help="time the QP and the controller cycle")
@@ -105,6 +115,8 @@ def build_parser() -> argparse.ArgumentParser:
     modules = (sweep, sweep_plot, com_experiment, foot_compliance, friction_experiment, compare)
     for module in (*modules, report):
         module.register(sub)
+    cli_replay.register(sub)
+    cli_export.register(sub)
     return p
 
 

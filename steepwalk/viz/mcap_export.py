@@ -369,7 +369,7 @@ def write_mcap(run_dir: str | Path, out: str | Path | None = None) -> Path:
     summary, log = read_run(run_dir)
     scene = load_scene(run_dir, run=(summary, log))
     out = run_dir / MCAP_FILE if out is None else Path(out)
-    tmp = out.with_suffix(".tmp.mcap")
+    tmp = out.with_name(out.name + ".tmp")
     context = fg.Context()
     writer = fg.open_mcap(tmp, allow_overwrite=True, context=context)
     try:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import base64
 import json
 import math
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
@@ -195,9 +196,28 @@ def render_page(scene: ReplayScene) -> str:
     return html
 
 
+@dataclass(frozen=True)
+class ReplayPage:
+    """A written replay page.
+
+    Attributes:
+        path: the HTML file.
+        size_bytes: its size, bytes.
+        n_frames: frames it holds.
+        stride: log rows per frame (1: every row).
+        note: what it keeps of the log, in words (as the page says it).
+    """
+
+    path: Path
+    size_bytes: int
+    n_frames: int
+    stride: int
+    note: str
+
+
 def write_replay(
     run_dir: str | Path, out: str | Path | None = None, max_frames: int = MAX_FRAMES
-) -> Path:
+) -> ReplayPage:
     """Write the replay page of a run directory.
 
     Args:
@@ -206,15 +226,16 @@ def write_replay(
         max_frames: most frames kept (the log is decimated in time beyond it).
 
     Returns:
-        The page's path.
+        The page written.
 
     Raises:
         FileNotFoundError: when ``run_dir`` is not a run directory.
+        ValueError: when its log is empty or ``max_frames`` is not an integer >= 1.
     """
     run_dir = Path(run_dir)
     scene = load_scene(run_dir, max_frames=max_frames)
     out = run_dir / PAGE_FILE if out is None else Path(out)
-    tmp = out.with_suffix(".tmp.html")
+    tmp = out.with_name(out.name + ".tmp")
     tmp.write_text(render_page(scene), encoding="utf-8")
     tmp.replace(out)
-    return out
+    return ReplayPage(out, out.stat().st_size, scene.n_frames, scene.stride, decimation_note(scene))

@@ -57,6 +57,14 @@ def import_rerun():
     return rerun
 
 
+def require_rerun() -> None:
+    """Check that ``rerun-sdk`` imports; ValueError with the install hint if not (for the CLI)."""
+    try:
+        import_rerun()
+    except ImportError as exc:
+        raise ValueError(f"--record: {exc}") from exc
+
+
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Unit vertex normals (n, 3): the area-weighted mean of the adjacent faces' normals."""
     v = np.asarray(vertices, dtype=float)
@@ -209,7 +217,7 @@ def write_rrd(run_dir: str | Path, out: str | Path | None = None) -> Path:
     summary, log = read_run(run_dir)
     scene = load_scene(run_dir, run=(summary, log))
     out = run_dir / RRD_FILE if out is None else Path(out)
-    tmp = out.with_suffix(".tmp.rrd")
+    tmp = out.with_name(out.name + ".tmp")
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=f"{scene.scenario}:{run_dir.name}")
     rec.save(tmp)
     _log_static(rr, rec, scene, summary)
