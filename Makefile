@@ -3,8 +3,10 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
-# Headless rendering (videos) needs an EGL or OSMesa OpenGL driver from Debian.
-DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3
+# Headless rendering (videos) needs an EGL or OSMesa OpenGL driver from Debian; the replay
+# page's tests load it in headless Chromium.
+DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3 chromium
+DEMO_DIR ?= runs/demo-groove50
 export MUJOCO_GL ?= egl
 
 .PHONY: demo test lint format bench system-deps clean clean-cache
@@ -12,7 +14,7 @@ export MUJOCO_GL ?= egl
 $(STAMP): pyproject.toml
 	@test -d $(VENV) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[dev,cluster]"
+	$(PY) -m pip install --quiet -e ".[dev,cluster,viz]"
 	@touch $(STAMP)
 
 system-deps:
@@ -24,12 +26,16 @@ system-deps:
 	    echo "installing Debian packages for headless rendering:$$missing"; \
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	  else \
-	    echo "warning: missing Debian packages$$missing (videos need them); run as root: apt-get install$$missing"; \
+	    echo "warning: missing Debian packages$$missing (videos and the replay tests need them); run as root: apt-get install$$missing"; \
 	  fi; \
 	fi
 
+# The walk, then its replay page (written even when the walk fails: that is when it helps).
 demo: system-deps $(STAMP)
-	$(VENV)/bin/steepwalk run groove50 --video
+	$(VENV)/bin/steepwalk run groove50 --video --out $(DEMO_DIR); status=$$?; \
+	$(VENV)/bin/steepwalk replay $(DEMO_DIR) && \
+	echo "open $(DEMO_DIR)/replay.html in a browser (it works offline, from disk), e.g." \
+	  "xdg-open $(DEMO_DIR)/replay.html"; exit $$status
 
 # numba's cache misses edits to compiled callees in other files: tests start from a clean one.
 test: system-deps $(STAMP) clean-cache
