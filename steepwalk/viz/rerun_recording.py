@@ -12,7 +12,8 @@ plots' time series (:mod:`steepwalk.viz.series`). Entities, world frame (z up), 
   ``force_measured`` and ``force_qp`` (arrows, 1 mm per N) and ``pyramid_controller`` and
   ``cone_true`` (line strips, logged when the foot's stance or face changes);
 * ``world/support_polygon`` (logged when a stance changes), ``gait`` (a text log entry per state);
-* ``plots/<series>``: scalars, e.g. ``plots/force_n/LF/z/measured``; ``run/summary``: the summary.
+* ``plots/<group>``: the series of a group as named scalars (:func:`grouped_series`), e.g.
+  ``plots/force_n/LF/z`` holds ``qp`` and ``measured``; ``run/summary``: the summary.
 
 Writing after the run costs the control loop nothing: with or without ``--record`` the loop is
 the same code (docs/replay.md). Needs the optional extra ``[viz]`` (``rerun-sdk``).
@@ -75,6 +76,20 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
         np.add.at(normals, t[:, k], face)
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     return normals / np.where(length > 0.0, length, 1.0)
+
+
+def grouped_series(series: dict[str, np.ndarray]) -> dict[str, dict[str, np.ndarray]]:
+    """Series grouped by their name without its last part: one rerun plot entity per group.
+
+    ``force_n/LF/z/qp`` and ``force_n/LF/z/measured`` share the entity ``force_n/LF/z`` (as
+    they share an axes of the PNG plot); ``slip_mm/LF`` ... ``slip_mm/RH`` share ``slip_mm``.
+    One entity with k scalars per row stores its time and row ids once instead of k times.
+    """
+    groups: dict[str, dict[str, np.ndarray]] = {}
+    for name, values in series.items():
+        parent, _, leaf = name.rpartition("/")
+        groups.setdefault(parent, {})[leaf] = values
+    return groups
 
 
 def _rgba8(rgba) -> list[int]:
@@ -168,9 +183,15 @@ def _log_frames(rr, rec, scene: ReplayScene, log: dict[str, np.ndarray]) -> None
                 indexes=[times],
                 columns=rr.Arrows3D.columns(vectors=FORCE_SCALE_M_PER_N * forces[:, k]),
             )
-    for name, values in plot_series(log).items():
+    for parent, series in grouped_series(plot_series(log)).items():
+        rec.log(f"plots/{parent}", rr.SeriesLines(names=list(series)), static=True)
+        values = np.column_stack(list(series.values()))
         rec.send_columns(
-            f"plots/{name}", indexes=[times], columns=rr.Scalars.columns(scalars=values)
+            f"plots/{parent}",
+            indexes=[times],
+            columns=rr.Scalars.columns(scalars=values.reshape(-1)).partition(
+                np.full(n, values.shape[1])
+            ),
         )
 
 

@@ -12,7 +12,7 @@ from steepwalk.experiments.run_log import load_log
 rr = pytest.importorskip("rerun", reason="rerun-sdk is the optional extra [viz]")
 from rerun.chunk import RrdReader  # noqa: E402
 
-from steepwalk.viz.rerun_recording import vertex_normals  # noqa: E402
+from steepwalk.viz.rerun_recording import grouped_series, vertex_normals  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -24,16 +24,18 @@ def recorded(tmp_path_factory):
 
 
 def _rows_and_values(path, entity):
-    rows, values = collections.Counter(), []
+    """Rows of every temporal entity, and the scalar rows (n, k) and series names of one."""
+    rows, values, names = collections.Counter(), [], None
     for chunk in RrdReader(path).stream():
+        batch = chunk.to_record_batch()
+        if chunk.entity_path == entity and chunk.is_static:
+            names = batch.column(batch.schema.get_field_index("SeriesLines:names")).to_pylist()
         if chunk.is_static:
             continue
         rows[chunk.entity_path] += chunk.num_rows
         if chunk.entity_path == entity:
-            batch = chunk.to_record_batch()
-            column = batch.column(batch.schema.get_field_index("Scalars:scalars"))
-            values += [v[0] for v in column.to_pylist()]
-    return rows, np.array(values)
+            values += batch.column(batch.schema.get_field_index("Scalars:scalars")).to_pylist()
+    return rows, np.array(values), names[0]
 
 
 def test_record_writes_run_rrd_next_to_the_log(recorded):
@@ -46,12 +48,21 @@ def test_recording_has_every_log_row_and_the_measured_forces(recorded):
     """Each robot link has one transform per log row; LF's f_z series is log.npz's."""
     _, out = recorded
     log, _ = load_log(out / "log.npz")
-    rows, fz = _rows_and_values(out / "run.rrd", "/plots/force_n/LF/z/measured")
+    rows, fz, names = _rows_and_values(out / "run.rrd", "/plots/force_n/LF/z")
     n = len(log["time_s"])
     assert n == 150
     assert rows["/world/robot/trunk"] == rows["/world/robot/rh_lowerleg"] == n
-    assert rows["/world/contacts/LF/force_measured"] == n
-    np.testing.assert_allclose(fz, log["f_meas_in_world"][:, 0, 2], rtol=1e-6)
+    assert rows["/world/contacts/LF/force_measured"] == rows["/plots/force_n/LF/z"] == n
+    assert names == ["qp", "measured"]
+    np.testing.assert_allclose(fz[:, 1], log["f_meas_in_world"][:, 0, 2], rtol=1e-6)
+    np.testing.assert_allclose(fz[:, 0], log["f_des_in_world"][:, 0, 2], rtol=1e-6)
+
+
+def test_series_are_grouped_by_their_parent_name():
+    """Series sharing all but the last name part share a plot entity, in order."""
+    series = {"a/x/qp": np.zeros(2), "a/x/measured": np.ones(2), "slip/LF": np.zeros(2)}
+    groups = grouped_series(series)
+    assert list(groups) == ["a/x", "slip"] and list(groups["a/x"]) == ["qp", "measured"]
 
 
 def test_record_without_rerun_fails_before_the_run(tmp_path, monkeypatch, capsys):
