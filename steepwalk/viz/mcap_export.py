@@ -34,6 +34,7 @@ from steepwalk.viz.scene import (
     FORCE_SCALE_M_PER_N,
     GAIT_STATE_NAMES,
     PYRAMID_HEIGHT_M,
+    TRUE_CONE_EVERY,
     ReplayScene,
     contact_changes,
     load_scene,
@@ -305,7 +306,10 @@ class _Writer:
                 lines = []
                 if s.stance[i, k]:
                     face = int(s.face[i, k])
-                    for edges, rgba in ((p.controller_edges, _BLUE), (p.true_edges, _GREY)):
+                    for edges, every, rgba in (
+                        (p.controller_edges, 1, _BLUE),
+                        (p.true_edges, TRUE_CONE_EVERY, _GREY),
+                    ):
                         lines += [
                             m.LinePrimitive(
                                 type=m.LinePrimitiveLineType.LineStrip,
@@ -314,7 +318,7 @@ class _Writer:
                                 points=[self.point(q) for q in strip],
                                 color=self.color(rgba),
                             )
-                            for strip in pyramid_polylines(edges[face], PYRAMID_HEIGHT_M)
+                            for strip in pyramid_polylines(edges[face], PYRAMID_HEIGHT_M, every)
                         ]
                 entities.append(self.entity(t, f"{leg}_contact", leg, locked=True, lines=lines))
             self.pyramids.log(m.SceneUpdate(entities=entities), log_time=ns)

@@ -31,6 +31,7 @@ from steepwalk.viz.scene import (
     FORCE_SCALE_M_PER_N,
     GAIT_STATE_NAMES,
     PYRAMID_HEIGHT_M,
+    TRUE_CONE_EVERY,
     ReplayScene,
     contact_changes,
     load_scene,
@@ -94,6 +95,38 @@ def grouped_series(series: dict[str, np.ndarray]) -> dict[str, dict[str, np.ndar
 
 def _rgba8(rgba) -> list[int]:
     return [round(255 * c) for c in rgba]
+
+
+def default_blueprint(scene: ReplayScene):
+    """The viewer's layout: the 3D scene beside the paper's plots (Figs. 6, 8, 9) and the slip.
+
+    The camera starts behind the robot, above the right wall, and follows the CoM (as the
+    replay page's does).
+    """
+    import rerun.blueprint as rrb
+
+    com0 = scene.com_in_world[0]
+    eye = rrb.EyeControls3D(
+        position=com0 + np.array([-2.4, -1.2, 1.0]),
+        look_target=com0,
+        eye_up=[0.0, 0.0, 1.0],
+        tracking_entity="world/com",
+    )
+
+    plots = [
+        ("plots/com_m/x", "CoM x, m (Fig. 6)"),
+        ("plots/com_m/y", "CoM y, m (Fig. 6)"),
+        ("plots/force_n/LF", "LF force, N (Fig. 8)"),
+        ("plots/contact_force_n", "normal and tangential force, N (Fig. 9)"),
+    ]
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="world", name="scene", eye_controls=eye, line_grid=False),
+            rrb.Vertical(*(rrb.TimeSeriesView(origin=o, name=n) for o, n in plots)),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=True,
+    )
 
 
 def _log_static(rr, rec, scene: ReplayScene, summary: dict) -> None:
@@ -201,11 +234,11 @@ def _log_events(rr, rec, scene: ReplayScene) -> None:
         rec.set_time(TIMELINE, duration=float(scene.time_s[i]))
         for k, leg in enumerate(scene.legs):
             on, face = bool(scene.stance[i, k]), int(scene.face[i, k])
-            for name, edges, color in (
-                ("pyramid_controller", p.controller_edges, _BLUE),
-                ("cone_true", p.true_edges, _GREY),
+            for name, edges, every, color in (
+                ("pyramid_controller", p.controller_edges, 1, _BLUE),
+                ("cone_true", p.true_edges, TRUE_CONE_EVERY, _GREY),
             ):
-                strips = pyramid_polylines(edges[face], PYRAMID_HEIGHT_M) if on else []
+                strips = pyramid_polylines(edges[face], PYRAMID_HEIGHT_M, every) if on else []
                 rec.log(
                     f"world/contacts/{leg}/{name}",
                     rr.LineStrips3D(strips, colors=color, radii=0.0015),
@@ -240,7 +273,7 @@ def write_rrd(run_dir: str | Path, out: str | Path | None = None) -> Path:
     out = run_dir / RRD_FILE if out is None else Path(out)
     tmp = out.with_name(out.name + ".tmp")
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=f"{scene.scenario}:{run_dir.name}")
-    rec.save(tmp)
+    rec.save(tmp, default_blueprint=default_blueprint(scene))
     _log_static(rr, rec, scene, summary)
     _log_frames(rr, rec, scene, log)
     _log_events(rr, rec, scene)

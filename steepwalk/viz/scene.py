@@ -560,13 +560,23 @@ def contact_changes(scene: ReplayScene) -> np.ndarray:
     return np.concatenate([[0], 1 + np.flatnonzero(changed)])
 
 
-def pyramid_polylines(edges: np.ndarray, height_m: float) -> list[np.ndarray]:
+def pyramid_polylines(edges: np.ndarray, height_m: float, every: int = 1) -> list[np.ndarray]:
     """Polylines that draw a pyramid of ``edges`` (N, 3) with its apex at the origin.
 
+    Args:
+        edges: from :func:`pyramid_edges`.
+        height_m: height of the drawing along the normal, m.
+        every: draw every ``every``-th edge from the apex (a cone of many edges reads better
+            with a few), the rim always whole.
+
     Returns:
-        ``N`` two-point lines from the apex along each edge, then the closed rim (N + 1 points),
-        each scaled to ``height_m`` along the normal, m.
+        Two-point lines from the apex along the drawn edges, then the closed rim (N + 1 points),
+        scaled to ``height_m`` along the normal, m.
     """
     ends = height_m * np.asarray(edges, dtype=float)
     apex = np.zeros(3)
-    return [np.array([apex, e]) for e in ends] + [np.vstack([ends, ends[:1]])]
+    return [np.array([apex, e]) for e in ends[::every]] + [np.vstack([ends, ends[:1]])]
+
+
+TRUE_CONE_EVERY = TRUE_CONE_FACETS // 8
+"""The true cone is drawn with the rim and every 4th of its edges (8 lines from the apex)."""

@@ -185,3 +185,4 @@ def test_pyramid_polylines_close_the_rim():
     assert len(lines) == 5
     np.testing.assert_allclose(lines[-1][0], lines[-1][-1])
     np.testing.assert_allclose([line[-1][2] for line in lines[:4]], 0.2)
+    assert len(sc.pyramid_polylines(np.tile(edges, (8, 1)), 0.2, every=4)) == 8 + 1
