@@ -65,6 +65,8 @@ PART_RGBA: dict[str, tuple[float, float, float, float]] = {
 }
 """Colour of each part of the robot (those of the MuJoCo model's visual geoms)."""
 
+_GREY = (0.7, 0.7, 0.7, 1.0)
+
 GAIT_STATE_NAMES: tuple[str, ...] = tuple(s.value for s in State)
 """Name of each ``gait_state`` index of the log (the order of :class:`State`)."""
 
@@ -423,9 +425,6 @@ def robot_meshes(cell_m: float = MESH_CELL_M) -> tuple[tuple[MeshAsset, ...], tu
             pose[:3, :3], pose[:3, 3] = shape.pose.R, shape.pose.pos
             visuals.append(Visual(link.name, name, pose))
     return tuple(assets.values()), tuple(visuals)
-
-
-_GREY = (0.7, 0.7, 0.7, 1.0)
 
 
 def visual_poses(

@@ -91,7 +91,7 @@ def test_pyramid_edges_lie_on_two_faces_of_the_pyramid(facets, inscribed):
 
 
 def test_terrain_quads_lie_on_the_terrain():
-    """Every terrain vertex and grid point is on the surface; a groove wall is 2 m wide."""
+    """Terrain vertices and grid points are on the surface, triangles face up, walls 2 m wide."""
     for kind, theta in (("flat", 0.0), ("slope", 20.0), ("groove", 50.0)):
         terrain = TerrainGeometry.from_degrees(kind, theta, 2.5)
         vertices, triangles, segments = sc.terrain_mesh(terrain)
@@ -99,6 +99,8 @@ def test_terrain_quads_lie_on_the_terrain():
         z = [terrain.height_at(x, y) for x, y, _ in points]
         np.testing.assert_allclose(points[:, 2], z, atol=1e-12)
         assert triangles.max() < len(vertices)
+        c = vertices[triangles]
+        assert np.all(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])[:, 2] > 0)
     groove = TerrainGeometry.from_degrees("groove", 50.0, 2.5)
     vertices, _, _ = sc.terrain_mesh(groove)
     np.testing.assert_allclose(np.linalg.norm(vertices[2] - vertices[1]), 2.0, atol=1e-12)
