@@ -4,8 +4,10 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 # Headless rendering (videos) needs an EGL or OSMesa OpenGL driver from Debian; the viewer's
-# test runs MuJoCo's GLFW window on a virtual X display (xvfb).
-DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3 xvfb
+# test runs MuJoCo's GLFW window on a virtual X display (xvfb); the replay page's tests load it
+# in headless Chromium.
+DEB_PACKAGES := libegl1 libgl1 libgles2 libosmesa6 libglfw3 xvfb chromium
+DEMO_DIR ?= runs/demo-groove50
 export MUJOCO_GL ?= egl
 
 .PHONY: demo test lint format bench system-deps clean clean-cache
@@ -13,7 +15,7 @@ export MUJOCO_GL ?= egl
 $(STAMP): pyproject.toml
 	@test -d $(VENV) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[dev,cluster]"
+	$(PY) -m pip install --quiet -e ".[dev,cluster,viz]"
 	@touch $(STAMP)
 
 system-deps:
@@ -25,12 +27,16 @@ system-deps:
 	    echo "installing Debian packages for headless rendering and the viewer test:$$missing"; \
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	  else \
-	    echo "warning: missing Debian packages$$missing (videos need them); run as root: apt-get install$$missing"; \
+	    echo "warning: missing Debian packages$$missing (videos and the replay tests need them); run as root: apt-get install$$missing"; \
 	  fi; \
 	fi
 
+# The walk, then its replay page (written even when the walk fails: that is when it helps).
 demo: system-deps $(STAMP)
-	$(VENV)/bin/steepwalk run groove50 --video
+	$(VENV)/bin/steepwalk run groove50 --video --out $(DEMO_DIR); status=$$?; \
+	$(VENV)/bin/steepwalk replay $(DEMO_DIR) && \
+	echo "open $(DEMO_DIR)/replay.html in a browser (it works offline, from disk), e.g." \
+	  "xdg-open $(DEMO_DIR)/replay.html"; exit $$status
 
 # numba's cache misses edits to compiled callees in other files: tests start from a clean one.
 test: system-deps $(STAMP) clean-cache

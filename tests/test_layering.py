@@ -2,8 +2,8 @@
 
 The order, lowest first: the shared basics (``steepwalk/*.py`` but the CLI: terrain geometry,
 small maths, errors, validation helpers, physical constants) -> ``robot`` -> ``sim`` ->
-``estimation`` -> ``planning`` -> ``control`` -> ``identification`` -> ``experiments`` -> the
-CLI. A module may import its own layer and any layer below it, never one above.
+``estimation`` -> ``planning`` -> ``control`` -> ``identification`` -> ``experiments`` ->
+``viz`` -> the CLI. A module may import its own layer and any layer below it, never one above.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ LAYERS: tuple[str, ...] = (
     "control",
     "identification",
     "experiments",
+    "viz",
     "cli",
 )
 """The layers, lowest first."""

@@ -12,6 +12,8 @@ Commands (module):
                          (estimate_friction)
     compare SCENARIO     the QP controller against the paper's three baselines (compare)
     report               the paper's experiments and docs/reproduction.md (report)
+    replay RUN           a self-contained 3D replay page of a run, replay.html (replay)
+    export RUN           a run as run.mcap (Foxglove) and/or run.rrd (rerun) (export)
 
 Each module's ``register`` adds its subparser with ``func=<handler>``; a handler first checks
 every argument (:mod:`steepwalk.cli.checks`: a message naming the flag, before anything runs),
@@ -37,6 +39,8 @@ from steepwalk.cli import (
     sweep,
     sweep_plot,
 )
+from steepwalk.cli import export as export_cli
+from steepwalk.cli import replay as replay_cli
 from steepwalk.cli import report as report_cli
 
 #: The command modules, in the order ``steepwalk --help`` lists them.
@@ -51,6 +55,8 @@ COMMANDS = (
     estimate_friction,
     compare,
     report_cli,
+    replay_cli,
+    export_cli,
 )
 
 

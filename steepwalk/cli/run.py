@@ -29,6 +29,7 @@ def register(subparsers) -> None:
     s.add_argument("--viewer", action="store_true", help="open MuJoCo's viewer (needs a display)")
     s.add_argument("--com-file", help="identified CoM (from `steepwalk identify-com`) to use")
     s.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    s.add_argument("--record", action="store_true", help="also write run.rrd for rerun ([viz])")
     s.set_defaults(func=handle)
 
 
@@ -39,7 +40,8 @@ def check(args: argparse.Namespace) -> None:
 
     Raises:
         ConfigError: a ``--duration`` that is not > 0, an ``--out`` that is a file, a
-            ``--com-file`` that does not exist, or ``--viewer`` without a display.
+            ``--com-file`` that does not exist, ``--viewer`` without a display, or
+            ``--record`` without the extra ``[viz]`` (before the run, not after it).
     """
     checks.positive("--duration", args.duration, "s")
     checks.output_dir("--out", args.out)
@@ -52,6 +54,13 @@ def check(args: argparse.Namespace) -> None:
             raise ConfigError(
                 f"--viewer needs a display: {problem} (--video renders an MP4 without one)"
             )
+    if args.record:
+        from steepwalk.viz.rerun_recording import require_rerun
+
+        try:
+            require_rerun()
+        except ValueError as exc:  # the install hint, already naming --record
+            raise ConfigError(str(exc)) from exc
 
 
 def com_file_overrides(path: str | Path) -> list[str]:
@@ -99,4 +108,8 @@ def handle(args: argparse.Namespace) -> int:
     print(
         f"outputs in {out}/ (summary.json, log.npz, plots" + (", video.mp4)" if args.video else ")")
     )
+    if args.record:
+        from steepwalk.viz.rerun_recording import write_rrd
+
+        print(f"rerun recording: {write_rrd(out)}")
     return 0 if summary["outcome"] in ("completed",) else 1

@@ -20,7 +20,7 @@ def _subcommands() -> list[str]:
 
 
 def test_the_commands_in_their_order():
-    """`steepwalk --help` lists the ten commands in the order of the README."""
+    """`steepwalk --help` lists the twelve commands in the order of the README."""
     assert _subcommands() == [
         "list",
         "run",
@@ -32,6 +32,8 @@ def test_the_commands_in_their_order():
         "estimate-friction",
         "compare",
         "report",
+        "replay",
+        "export",
     ]
 
 
