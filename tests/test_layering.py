@@ -3,7 +3,8 @@
 The order, lowest first: the shared basics (``steepwalk/*.py`` but the CLI: terrain geometry,
 small maths, errors, validation helpers, physical constants) -> ``robot`` -> ``sim`` ->
 ``estimation`` -> ``planning`` -> ``control`` -> ``identification`` -> ``experiments`` ->
-``viz`` -> the CLI. A module may import its own layer and any layer below it, never one above.
+``viz`` -> the CLI (with ``steepwalk/api.py``, the public Python API). A module may import
+its own layer and any layer below it, never one above.
 """
 
 from __future__ import annotations
@@ -34,6 +35,9 @@ BASICS: frozenset[str] = frozenset(
 )
 """Top-level modules of the shared-basics layer (``steepwalk/<name>.py``)."""
 
+CLI_LEVEL: frozenset[str] = frozenset({"api"})
+"""Top-level modules at the CLI's level, which may import any layer (the public Python API)."""
+
 
 def layer_of(module: str) -> str:
     """The layer of a dotted ``steepwalk...`` module name.
@@ -45,6 +49,8 @@ def layer_of(module: str) -> str:
     assert parts[0] == "steepwalk", module
     if len(parts) == 1 or parts[1] in BASICS:
         return "basics"
+    if parts[1] in CLI_LEVEL:
+        return "cli"
     if parts[1] in LAYERS:
         return parts[1]
     raise ValueError(f"steepwalk.{parts[1]} is in no layer: place it in tests/test_layering.py")
@@ -126,6 +132,8 @@ def test_every_module_has_a_layer():
         ("from steepwalk.robot.legs import LEGS", "steepwalk.control.wbc", 0),
         ("from . import gait", "steepwalk.planning.static_walk", 0),
         ("import numpy", "steepwalk.terrain", 0),
+        ("from steepwalk.api import solve_grf", "steepwalk.control.wbc", 1),
+        ("from steepwalk.experiments.runner import run_scenario", "steepwalk.api", 0),
     ],
 )
 def test_the_check_finds_upward_imports(source, module, expected):
