@@ -40,16 +40,16 @@ demo: system-deps $(STAMP)
 
 # numba's cache misses edits to compiled callees in other files: tests start from a clean one.
 test: system-deps $(STAMP) clean-cache
-	$(VENV)/bin/ruff check steepwalk tests
-	$(VENV)/bin/ruff format --check steepwalk tests
+	$(VENV)/bin/ruff check steepwalk tests examples
+	$(VENV)/bin/ruff format --check steepwalk tests examples
 	$(PY) -m pytest -q
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check steepwalk tests
+	$(VENV)/bin/ruff check steepwalk tests examples
 
 format: $(STAMP)
-	$(VENV)/bin/ruff format steepwalk tests
-	$(VENV)/bin/ruff check --fix steepwalk tests
+	$(VENV)/bin/ruff format steepwalk tests examples
+	$(VENV)/bin/ruff check --fix steepwalk tests examples
 
 bench: $(STAMP)
 	$(VENV)/bin/steepwalk bench
