@@ -15,6 +15,30 @@ def test_every_public_name_resolves():
     assert not missing
 
 
+CONTRACT = (
+    "load_scenario", "apply_overrides", "run_scenario", "load_log", "solve_grf", "GrfResult",
+    "GrfStatus", "Backend", "Observation", "GroundTruth", "MujocoBackend", "make_spec",
+    "run_sweep", "ConfigError",
+)  # fmt: skip
+
+
+def test_the_contract_names_are_exported():
+    """The entry points docs/api.md calls a contract are all in ``api.__all__``."""
+    assert set(CONTRACT) <= set(api.__all__)
+
+
+def test_the_backend_boundary_is_the_documented_one():
+    """Backend has the five documented methods; Observation carries sensor fields only."""
+    for method in ("reset", "observe", "step", "ground_truth", "close"):
+        assert callable(getattr(api.Backend, method))
+    fields = set(api.Observation.__dataclass_fields__)
+    assert fields == {
+        "time_s", "q_joints_rad", "qd_joints_rad_s", "tau_joints_measured_nm",
+        "R_base_to_world", "omega_base_in_base_rad_s", "acc_base_in_base_m_s2",
+    }  # fmt: skip
+    assert not fields & {"p_base_in_world", "f_feet_in_world", "com_in_world"}
+
+
 @pytest.fixture(scope="module")
 def stand50():
     return api.load_scenario("stand50")
