@@ -78,7 +78,7 @@ class HoldStance:
         return (
             self.tau_ff
             + KP_NM_RAD * (self.q_des - obs.q_joints_rad)
-            - (KD_NMS_RAD * obs.qd_joints_rad_s)
+            - KD_NMS_RAD * obs.qd_joints_rad_s
         )
 
 
@@ -86,7 +86,7 @@ def main(duration_s: float = 3.0) -> int:
     """Hold the stance for ``duration_s`` simulated seconds; print what was measured."""
     scenario = load_scenario("stand50")
     t = scenario.terrain
-    believed = TerrainGeometry.from_degrees(t.kind, t.theta_deg, t.length_m)
+    believed = TerrainGeometry.from_degrees(t.kind, t.theta_deg, t.length_m)  # told the truth
     backend, start = make_backend(scenario)
     ctrl = HoldStance(
         HyqModel(),
