@@ -3,7 +3,7 @@
 Commands (module):
     list                 the scenarios under configs/ with their descriptions (list_scenarios)
     run SCENARIO         one simulation: summary.json, log.npz, plots, optionally a video (run)
-    bench                timing of the GRF QP and of the whole controller cycle (bench)
+    bench                timing of the GRF QP and the controller cycle; --loop: the loop (bench)
     sweep SCENARIO       parameter sweeps on Ray (or in-process), resumable (sweep)
     sweep-plot DIR       feasibility map and success rates of a sweep (sweep_plot)
     identify-com         CoM identification from static poses, section 5.2 (identify_com)

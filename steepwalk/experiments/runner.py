@@ -55,6 +55,11 @@ from steepwalk.terrain import TerrainGeometry
 
 LOG_PERIOD_S = 0.01
 
+LOOP_PHASES = ("physics", "observation", "estimation", "planning", "control", "metrics", "logging")
+"""The phases of one control period that ``steepwalk bench --loop`` times, in the columns of
+:meth:`_Run.execute`'s ``phase_ns``: ``backend.step``, ``backend.observe``, the estimator, the
+task's planner, the controller, ground truth with ``metrics.update``, and the log row."""
+
 
 def default_out_dir(scenario_name: str) -> Path:
     """``runs/<scenario>-<timestamp>/`` under the current directory."""
@@ -348,6 +353,24 @@ def run_scenario(
     return summary
 
 
+def run_timed(scenario: Scenario, duration_s: float) -> tuple[_Run, np.ndarray]:
+    """The loop of :func:`run_scenario` with its phases timed; nothing written, no progress bar.
+
+    Args:
+        scenario: a validated scenario.
+        duration_s: simulated time limit, s.
+
+    Returns:
+        ``(run, phase_ns)``: the finished run (its stack, log, outcome and ``loop_wall_s``;
+        the backend still open) and the wall time of each period's phases, ns, an int64
+        array (periods run, len(:data:`LOOP_PHASES`)).
+    """
+    run = _Run(build_stack(scenario), float(duration_s))
+    phase_ns = np.zeros((run.n_steps, len(LOOP_PHASES)), dtype=np.int64)
+    run.execute(RunProgress(scenario, run.duration_s, enabled=False), phase_ns=phase_ns)
+    return run, phase_ns[: run.step + 1]
+
+
 @dataclass
 class _Run:
     """One run's closed loop and what it leaves: the log, the cycle times, the outcome.
@@ -390,8 +413,15 @@ class _Run:
         """Simulated time run, s."""
         return (self.step + 1) * CONTROL_PERIOD_S
 
-    def execute(self, progress: RunProgress) -> None:
-        """Run the loop to its end; an interrupt or a crash still leaves the record."""
+    def execute(self, progress: RunProgress, phase_ns: np.ndarray | None = None) -> None:
+        """Run the loop to its end; an interrupt or a crash still leaves the record.
+
+        Args:
+            progress: the progress bar.
+            phase_ns: None runs the plain loop; an int64 array (n_steps, len(LOOP_PHASES))
+                runs the timed variant (:meth:`_timed_loop`, for ``steepwalk bench --loop``),
+                which fills it with each period's wall time per phase, ns.
+        """
         # SIGTERM (a job scheduler, `kill`, a sweep's time limit) ends the run like Ctrl-C does:
         # the summary and the log of what ran are still written.
         previous_sigterm = None
@@ -399,7 +429,10 @@ class _Run:
             previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
         loop_wall0 = time.perf_counter()
         try:
-            self._loop(progress, loop_wall0)
+            if phase_ns is None:
+                self._loop(progress, loop_wall0)
+            else:
+                self._timed_loop(progress, loop_wall0, phase_ns)
         except KeyboardInterrupt as exc:
             self.outcome = self.outcome or "timeout"
             self.error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
@@ -430,6 +463,52 @@ class _Run:
                     recorder.capture(gt.time_s)
                 if view is not None:
                     view.sync()
+            if step % 250 == 0 and progress.enabled:
+                progress.update(gt.time_s, metrics.distance_m, time.perf_counter() - loop_wall0)
+            if self.outcome is not None:
+                return
+            if task.done:
+                self.outcome = "completed"
+                return
+        self.outcome = task.outcome_at_time_limit()
+
+    def _timed_loop(self, progress: RunProgress, loop_wall0: float, phase_ns: np.ndarray) -> None:
+        """:meth:`_loop` with a clock read between its phases (the benchmark's variant).
+
+        The same calls in the same order as :meth:`_loop` (``Stack.control`` spelled out), so
+        the run is the same; the plain loop stays free of the timers. Fills ``phase_ns[step]``
+        with the wall time of each of :data:`LOOP_PHASES`, ns.
+        """
+        stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
+        backend, task, ctrl, metrics = stack.backend, stack.task, stack.controller, stack.metrics
+        recorder, view, log = self.recorder, self.view, self.log
+        clock = time.perf_counter_ns
+        for step in range(self.n_steps):
+            self.step = step
+            t0 = clock()
+            obs = backend.observe()
+            t1 = clock()
+            est = stack.estimate(obs)
+            t2 = clock()
+            ref = task.update(obs.time_s, est)
+            t3 = clock()
+            tau = ctrl.update(est, ref)
+            t4 = clock()
+            cycle_us[step] = (t4 - t0) * 1e-3
+            backend.step(tau)
+            t5 = clock()
+            gt, self.outcome = stack.judge(ref)
+            t6 = clock()
+            if step % log_every == 0:
+                _append_log(log, gt, est, ref, ctrl, metrics)
+                if recorder is not None:
+                    recorder.capture(gt.time_s)
+                if view is not None:
+                    view.sync()
+            t7 = clock()
+            row = phase_ns[step]
+            row[0], row[1], row[2], row[3] = t5 - t4, t1 - t0, t2 - t1, t3 - t2
+            row[4], row[5], row[6] = t4 - t3, t6 - t5, t7 - t6
             if step % 250 == 0 and progress.enabled:
                 progress.update(gt.time_s, metrics.distance_m, time.perf_counter() - loop_wall0)
             if self.outcome is not None:

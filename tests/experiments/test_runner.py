@@ -181,3 +181,21 @@ def test_a_stands_progress_counts_simulated_seconds():
     assert not bar.by_distance and bar.bar.n == 30.0
     bar, _ = _progress_text(load_scenario("groove50"), 20.0, 10.0, 0.01)  # --duration 20
     assert not bar.by_distance and bar.bar.total == 20.0
+
+
+def test_the_timed_loop_runs_the_same_run_as_the_plain_one(tmp_path):
+    """bench --loop's timed variant of the loop leaves the log and summary of the plain loop."""
+    from steepwalk.experiments.runner import LOOP_PHASES, run_timed
+
+    s = load_scenario("groove50", ["task.stand_s=0.3"])
+    plain = run_scenario(s, out_dir=tmp_path, duration_s=0.8, progress=False, plots=False)
+    run, phase_ns = run_timed(s, 0.8)
+    assert phase_ns.shape == (800, len(LOOP_PHASES)) and (phase_ns > 0).all()
+    assert run.outcome == plain["outcome"] and run.stack.metrics.distance_m == plain["distance_m"]
+    assert run.stack.metrics.max_stance_slip_m == plain["max_stance_slip_m"]
+    assert run.stack.controller.feedback_ratio == plain["feedback_ratio"]
+    log, _ = load_log(tmp_path / "log.npz")
+    timed = run.log.arrays()
+    assert set(log) == set(timed)
+    for name, values in log.items():
+        np.testing.assert_array_equal(values, timed[name].astype(np.float32), err_msg=name)
