@@ -4,11 +4,22 @@
 here, against 13 us for this closed form); the loop calls it several times per 1 ms cycle. (A
 closed-form batched 3x3 solve was tried too and lost to ``np.linalg.solve``, 54 vs 13 us.)
 Each function is tested against its NumPy counterpart.
+
+For compiled kernels (numba), :func:`fma`, :func:`dot3` and :func:`dot3_einsum` are the 3-vector
+dot products of the bookkeeping kernels (the backend's ground truth, the run metrics), rounded as
+the NumPy calls they replaced round them here, so that a run's summary and log stayed
+bit-identical when they moved into kernels: ``np.dot``/``@`` (OpenBLAS, on this machine's
+AVX-512 kernels) accumulates fused multiply-adds in index order, and ``np.einsum``'s row sum adds
+the first and last products before the middle one. On another CPU NumPy may round differently;
+the formulas then agree with it to an ulp.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
 
 def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -28,3 +39,31 @@ def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.nda
     out[..., 1] = a2 * b0 - a0 * b2
     out[..., 2] = a0 * b1 - a1 * b0
     return out
+
+
+@intrinsic
+def fma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (LLVM's ``llvm.fma.f64``; one instruction with FMA3).
+
+    Only callable from compiled (numba) code; the arguments are float64.
+    """
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        f64 = ir.DoubleType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [f64], ir.FunctionType(f64, [f64] * 3))
+        return builder.call(fn, args)
+
+    return sig, codegen
+
+
+@njit(cache=True)
+def dot3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
+    """``a . b`` of 3-vectors as ``np.dot`` and ``@`` round it: fused multiply-adds in order."""
+    return fma(a2, b2, fma(a1, b1, fma(a0, b0, 0.0)))
+
+
+@njit(cache=True)
+def dot3_einsum(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
+    """``a . b`` of 3-vectors as ``np.einsum("ij,ij->i", ...)`` rounds one row of it."""
+    return (a0 * b0 + a2 * b2) + a1 * b1

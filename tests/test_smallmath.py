@@ -1,8 +1,10 @@
 """The closed-form helpers agree with NumPy."""
 
 import numpy as np
+import pytest
+from numba import njit
 
-from steepwalk.smallmath import cross
+from steepwalk.smallmath import cross, dot3, dot3_einsum, fma
 
 
 def test_cross_matches_numpy_with_broadcasting():
@@ -12,3 +14,28 @@ def test_cross_matches_numpy_with_broadcasting():
     np.testing.assert_allclose(cross(a, b), np.cross(a, b), atol=1e-14)
     np.testing.assert_allclose(cross(b, a), np.cross(b, a), atol=1e-14)
     np.testing.assert_allclose(cross(a, a[::-1]), np.cross(a, a[::-1]), atol=1e-14)
+
+
+@njit(cache=False)
+def _fma(a, b, c):
+    return fma(a, b, c)
+
+
+def test_fma_rounds_once():
+    """fma(a, b, c) keeps the low bits a separate product would round away."""
+    e = 2.0**-30
+    a = 1.0 + e
+    assert _fma(a, a, -(a * a)) == e * e  # the exact residual of the rounded square
+    assert _fma(3.0, 4.0, 5.0) == 17.0
+
+
+def test_dot3_agrees_with_numpy_dot_and_einsum():
+    """dot3 and dot3_einsum equal np.dot and np.einsum's row sums to an ulp (here: exactly)."""
+    rng = np.random.default_rng(1)
+    for _ in range(2000):
+        a = rng.normal(size=(4, 3)) * 10.0 ** rng.integers(-3, 4)
+        b = rng.normal(size=(4, 3))
+        rows = np.einsum("ij,ij->i", a, b)
+        for i in range(4):
+            assert dot3(*a[i], *b[i]) == pytest.approx(float(a[i] @ b[i]), rel=1e-15, abs=1e-300)
+            assert dot3_einsum(*a[i], *b[i]) == pytest.approx(rows[i], rel=1e-15, abs=1e-300)

@@ -30,6 +30,11 @@ Conventions, converted here and nowhere else:
   new state.)
 * **Divergence.** When MuJoCo meets a bad acceleration it silently resets the data to
   ``qpos0``; :meth:`MujocoBackend.step` turns that warning into :class:`SimulationDivergedError`.
+* **Cost.** The backend runs every 1 ms beside a step of about 15-20 us, so it reads MuJoCo's
+  arrays through views kept from construction (MjData's buffers never move), sums the contact
+  forces and computes the ground truth in compiled kernels, and writes into preallocated
+  buffers: :meth:`MujocoBackend.observe` and :meth:`MujocoBackend.ground_truth` return views
+  that the next step overwrites (the :mod:`steepwalk.sim.backend` contract).
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ import math
 
 import mujoco
 import numpy as np
+from numba import njit
 
 from steepwalk.errors import BackendError
 from steepwalk.robot.config import RobotConfig
@@ -46,6 +52,7 @@ from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.sim.config import NuisanceConfig, SimConfig
 from steepwalk.sim.world import build_mjcf
+from steepwalk.smallmath import dot3
 from steepwalk.terrain import TerrainGeometry
 
 
@@ -136,6 +143,138 @@ def _exp_so3(w: np.ndarray) -> np.ndarray:
     return np.eye(3) + math.sin(theta) / theta * K + (1 - math.cos(theta)) / theta**2 * (K @ K)
 
 
+# -- compiled bookkeeping (ground truth for the metrics and the log) ----------------------------
+@njit(cache=True)
+def _all_finite(x: np.ndarray) -> bool:
+    """True when every entry of ``x`` is finite."""
+    for k in range(x.shape[0]):
+        if not np.isfinite(x[k]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _foot_forces_kernel(
+    geom: np.ndarray,
+    frame: np.ndarray,
+    force_address: np.ndarray,
+    force_dim: np.ndarray,
+    force_source: np.ndarray,
+    leg_of_geom: np.ndarray,
+    is_robot_geom: np.ndarray,
+    f_feet_in_world: np.ndarray,
+    foot_in_contact: np.ndarray,
+) -> int:
+    """Sum the ground's force on each foot over its contacts; return the non-foot contacts.
+
+    Args:
+        geom: (ncon, 2) the geoms of each contact (MuJoCo's ``contact.geom``).
+        frame: (ncon, 9) each contact's frame, rows normal, tangent, tangent (``contact.frame``).
+        force_address: (ncon,) where each contact's force (contact frame, normal first) starts
+            in ``force_source``; negative for a contact without force (excluded).
+        force_dim: (ncon,) how many of its components are there (1, 3, 4 or 6).
+        force_source: the forces (MuJoCo's ``efc_force`` for elliptic cones, which is what
+            ``mj_contactForce`` copies; ``mj_contactForce``'s decoded rows for pyramidal ones).
+        leg_of_geom: (ngeom,) the leg of each foot geom, -1 for any other geom.
+        is_robot_geom: (ngeom,) True for the robot's geoms.
+        f_feet_in_world: (4, 3) filled: the force of the ground on each foot, N, world axes
+            (``+frame^T f`` when the foot is geom2, ``-frame^T f`` when it is geom1).
+        foot_in_contact: (4,) filled: True where a contact of the foot pushes (f_n > 0).
+
+    Returns:
+        The number of contacts between the terrain and robot geoms that are not feet.
+    """
+    f_feet_in_world[:] = 0.0
+    foot_in_contact[:] = False
+    n_other = 0
+    for i in range(geom.shape[0]):
+        g1, g2 = geom[i, 0], geom[i, 1]
+        leg = leg_of_geom[g2]
+        sign = 1.0
+        if leg < 0:
+            leg = leg_of_geom[g1]
+            sign = -1.0
+        if leg < 0:
+            if is_robot_geom[g1] or is_robot_geom[g2]:
+                n_other += 1
+            continue
+        f0 = f1 = f2 = 0.0
+        adr = force_address[i]
+        if adr >= 0:
+            f0 = force_source[adr]
+            if force_dim[i] >= 3:
+                f1, f2 = force_source[adr + 1], force_source[adr + 2]
+        F = frame[i]
+        for j in range(3):
+            f_feet_in_world[leg, j] += sign * dot3(F[j], F[3 + j], F[6 + j], f0, f1, f2)
+        if f0 > 0.0:
+            foot_in_contact[leg] = True
+    return n_other
+
+
+@njit(cache=True)
+def _ground_truth_kernel(
+    qvel: np.ndarray,
+    R_base_to_world: np.ndarray,
+    geom_xpos: np.ndarray,
+    cvel: np.ndarray,
+    subtree_com: np.ndarray,
+    foot_ids: np.ndarray,
+    foot_radius_m: np.ndarray,
+    normals_in_world: np.ndarray,
+    foot_in_contact: np.ndarray,
+    omega_base_in_world: np.ndarray,
+    v_feet_slip_in_world: np.ndarray,
+) -> None:
+    """The base's angular velocity in world axes, and each touching foot's sliding velocity.
+
+    The sliding velocity is the tangential part of the velocity of the foot sphere's material
+    point at the contact: with the sphere's centre velocity ``v`` and angular velocity ``w``
+    (``mj_objectVelocity`` of the geom, world axes: the body's ``cvel`` moved from its
+    subtree CoM to the centre), ``v_c = v + w x (-r n)``, and ``v_c - (v_c . n) n``.
+
+    Args:
+        qvel: MuJoCo's ``qvel`` (its ``[3:6]`` the base's angular velocity, base axes).
+        R_base_to_world: (3, 3) the base orientation.
+        geom_xpos: MuJoCo's ``geom_xpos``.
+        cvel: MuJoCo's ``cvel`` (each body's 6D velocity at its subtree CoM, world axes).
+        subtree_com: MuJoCo's ``subtree_com``.
+        foot_ids: (4, 3) each foot's geom, body and that body's root body.
+        foot_radius_m: (4,) radius of each foot sphere, m.
+        normals_in_world: (4, 3) the terrain's unit normal under each foot.
+        foot_in_contact: (4,) which feet touch (the others slide at zero).
+        omega_base_in_world: (3,) filled, rad/s.
+        v_feet_slip_in_world: (4, 3) filled, m/s.
+    """
+    for i in range(3):
+        omega_base_in_world[i] = (
+            R_base_to_world[i, 0] * qvel[3]
+            + R_base_to_world[i, 1] * qvel[4]
+            + R_base_to_world[i, 2] * qvel[5]
+        )
+    for i in range(foot_ids.shape[0]):
+        if not foot_in_contact[i]:
+            v_feet_slip_in_world[i, :] = 0.0
+            continue
+        g, body, root = foot_ids[i, 0], foot_ids[i, 1], foot_ids[i, 2]
+        w0, w1, w2 = cvel[body, 0], cvel[body, 1], cvel[body, 2]
+        d0 = geom_xpos[g, 0] - subtree_com[root, 0]
+        d1 = geom_xpos[g, 1] - subtree_com[root, 1]
+        d2 = geom_xpos[g, 2] - subtree_com[root, 2]
+        v0 = cvel[body, 3] - (d1 * w2 - d2 * w1)
+        v1 = cvel[body, 4] - (d2 * w0 - d0 * w2)
+        v2 = cvel[body, 5] - (d0 * w1 - d1 * w0)
+        n0, n1, n2 = normals_in_world[i, 0], normals_in_world[i, 1], normals_in_world[i, 2]
+        r = foot_radius_m[i]
+        c0 = v0 - r * (w1 * n2 - w2 * n1)
+        c1 = v1 - r * (w2 * n0 - w0 * n2)
+        c2 = v2 - r * (w0 * n1 - w1 * n0)
+        vn = dot3(c0, c1, c2, n0, n1, n2)
+        v_feet_slip_in_world[i, 0] = c0 - vn * n0
+        v_feet_slip_in_world[i, 1] = c1 - vn * n1
+        v_feet_slip_in_world[i, 2] = c2 - vn * n2
+
+
 class MujocoBackend(Backend):
     """HyQ in its terrain, simulated by MuJoCo; see the module docstring for conventions.
 
@@ -164,7 +303,6 @@ class MujocoBackend(Backend):
         visual_meshes: bool = True,
     ) -> None:
         self.terrain = terrain
-        self._vel6 = np.zeros(6)
         self.sim = sim
         self.robot = robot
         self.nuisance = nuisance or NuisanceConfig()
@@ -226,9 +364,40 @@ class MujocoBackend(Backend):
         self._obs: Observation | None = None
         self._split = sim.integrator != "RK4"
         self._n_other = 0
+        self._views(m)
         mujoco.mj_forward(m, self.data)
         self._contact_forces()
         self._measure()
+
+    def _views(self, m: mujoco.MjModel) -> None:
+        """Views of MjData's arrays (kept: each attribute read builds a new view), and buffers."""
+        d = self.data
+        self._ctrl = d.ctrl
+        self._warnings = d.warning.number
+        self._qpos, self._qvel = d.qpos, d.qvel
+        self._xmat_trunk = d.xmat[self._trunk].reshape(3, 3)
+        self._com_trunk = d.subtree_com[self._trunk]
+        self._geom_xpos, self._cvel, self._subtree_com = d.geom_xpos, d.cvel, d.subtree_com
+        s = d.sensordata
+        self._sensor_q, self._sensor_qd = s[self._s_q], s[self._s_qd]
+        self._sensor_tau, self._sensor_quat = s[self._s_tau], s[self._s_quat]
+        self._sensor_gyro, self._sensor_acc = s[self._s_gyro], s[self._s_acc]
+        self._R_imu33 = self._R_imu.reshape(3, 3)
+        self._R_ib_T = self._R_imu_in_base.T
+        bodies = m.geom_bodyid[self._foot_geoms]
+        self._foot_ids = np.stack([self._foot_geoms, bodies, m.body_rootid[bodies]], axis=1)
+        self._foot_radius_m = np.array(m.geom_size[self._foot_geoms, 0], dtype=float)
+        self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+        self._decoded = np.zeros((0, 6))  # pyramidal cones: mj_contactForce's rows, grown
+        # The ground truth's arrays (views of these, overwritten by the next step).
+        self._gt_p_base = np.zeros(3)
+        self._gt_R = np.zeros((3, 3))
+        self._gt_v_base = np.zeros(3)
+        self._gt_omega = np.zeros(3)
+        self._gt_com = np.zeros(3)
+        self._gt_p_feet = np.zeros((N_LEGS, 3))
+        self._gt_normals = np.zeros((N_LEGS, 3))
+        self._gt_v_slip = np.zeros((N_LEGS, 3))
 
     # -- Backend API ------------------------------------------------------------------------
     @property
@@ -264,15 +433,17 @@ class MujocoBackend(Backend):
             SimulationDivergedError: if MuJoCo reported a bad acceleration (and reset itself).
         """
         d = self.data
-        d.ctrl[:] = tau_joints_nm
-        if not np.isfinite(d.ctrl).all():
+        ctrl = self._ctrl
+        ctrl[:] = tau_joints_nm
+        if not _all_finite(ctrl):
             raise ValueError(f"tau_joints_nm must be finite, got {tau_joints_nm}")
         if self._push_on:
             t0 = self.nuisance.push_time_s
             active = t0 <= d.time < t0 + self.nuisance.push_duration_s
             d.xfrc_applied[self._trunk, :3] = self._push if active else 0.0
         m = self.model
-        before = d.warning[self._warn_badqacc].number
+        warnings = self._warnings
+        before = int(warnings[self._warn_badqacc])
         if self._split:
             # State invariant between calls: mj_step1 has run on the current state, so
             # kinematics, contacts and position/velocity sensors describe (qpos, qvel).
@@ -286,48 +457,45 @@ class MujocoBackend(Backend):
             mujoco.mj_step(m, d, nstep=self.n_substeps)
             mujoco.mj_forward(m, d)
             self._contact_forces()
-        if d.warning[self._warn_badqacc].number != before:
+        if warnings[self._warn_badqacc] != before:
             raise SimulationDivergedError(float(d.time), "MuJoCo warned of a bad qacc and reset")
         self._measure()
 
     def ground_truth(self) -> GroundTruth:
-        """The true state and contact forces at the current time."""
+        """The true state and contact forces at the current time (views: see the module doc)."""
         d = self.data
-        R = d.xmat[self._trunk].reshape(3, 3)
-        return GroundTruth(
-            time_s=float(d.time),
-            p_base_in_world=d.qpos[:3].copy(),
-            R_base_to_world=R.copy(),
-            v_base_in_world=d.qvel[:3].copy(),
-            omega_base_in_world=R @ d.qvel[3:6],
-            com_in_world=d.subtree_com[self._trunk].copy(),
-            p_feet_in_world=d.geom_xpos[self._foot_geoms].copy(),
-            f_feet_in_world=self._f_feet.copy(),
-            foot_in_contact=self._in_contact.copy(),
-            other_terrain_contacts=self._n_other,
-            v_feet_slip_in_world=self._slip_velocities(),
+        p_feet = self._gt_p_feet
+        np.take(self._geom_xpos, self._foot_geoms, axis=0, out=p_feet)
+        np.copyto(self._gt_p_base, self._qpos[:3])
+        np.copyto(self._gt_R, self._xmat_trunk)
+        np.copyto(self._gt_v_base, self._qvel[:3])
+        np.copyto(self._gt_com, self._com_trunk)
+        _ground_truth_kernel(
+            self._qvel,
+            self._gt_R,
+            self._geom_xpos,
+            self._cvel,
+            self._subtree_com,
+            self._foot_ids,
+            self._foot_radius_m,
+            self.terrain.normals_at(p_feet, out=self._gt_normals),
+            self._in_contact,
+            self._gt_omega,
+            self._gt_v_slip,
         )
-
-    def _slip_velocities(self) -> np.ndarray:
-        """Tangential velocity of each touching foot's material point at the contact, m/s."""
-        m, d = self.model, self.data
-        out = np.zeros((len(self._foot_geoms), 3))
-        p = d.geom_xpos[self._foot_geoms]
-        normals = self.terrain.normals_at(p)
-        vel = self._vel6
-        for i, g in enumerate(self._foot_geoms):
-            if not self._in_contact[i]:
-                continue
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_GEOM, int(g), vel, 0)
-            n = normals[i]
-            r = float(m.geom_size[g, 0])
-            w, v = vel[:3], vel[3:]
-            # material point at the contact: centre - r n; v_c = v + w x (-r n)
-            vc = v - r * np.array(
-                [w[1] * n[2] - w[2] * n[1], w[2] * n[0] - w[0] * n[2], w[0] * n[1] - w[1] * n[0]]
-            )
-            out[i] = vc - (vc @ n) * n
-        return out
+        return GroundTruth(
+            float(d.time),
+            self._gt_p_base,
+            self._gt_R,
+            self._gt_v_base,
+            self._gt_omega,
+            self._gt_com,
+            p_feet,
+            self._f_feet,
+            self._in_contact,
+            self._n_other,
+            self._gt_v_slip,
+        )
 
     def close(self) -> None:
         """Drop the MuJoCo data."""
@@ -357,15 +525,14 @@ class MujocoBackend(Backend):
     # -- internals --------------------------------------------------------------------------
     def _measure(self) -> None:
         """Fill the observation buffers from d.sensordata (plus noise when configured)."""
-        s = self.data.sensordata
-        np.copyto(self._q, s[self._s_q])
-        np.copyto(self._qd, s[self._s_qd])
-        np.copyto(self._tau, s[self._s_tau])
-        mujoco.mju_quat2Mat(self._R_imu, s[self._s_quat])
+        np.copyto(self._q, self._sensor_q)
+        np.copyto(self._qd, self._sensor_qd)
+        np.copyto(self._tau, self._sensor_tau)
+        mujoco.mju_quat2Mat(self._R_imu, self._sensor_quat)
         Rib = self._R_imu_in_base
-        np.matmul(self._R_imu.reshape(3, 3), Rib.T, out=self._R_base_obs)
-        np.matmul(Rib, s[self._s_gyro], out=self._omega)
-        np.matmul(Rib, s[self._s_acc], out=self._acc)
+        np.matmul(self._R_imu33, self._R_ib_T, out=self._R_base_obs)
+        np.matmul(Rib, self._sensor_gyro, out=self._omega)
+        np.matmul(Rib, self._sensor_acc, out=self._acc)
         if self._noisy:
             nz = self.nuisance
             if nz.torque_noise_nm > 0:
@@ -387,29 +554,39 @@ class MujocoBackend(Backend):
 
     def _contact_forces(self) -> None:
         """Sum the ground's force on each foot (world axes); count non-foot contacts."""
-        m, d = self.model, self.data
-        self._f_feet[:] = 0.0
-        self._in_contact[:] = False
-        self._n_other = 0
+        d = self.data
         ncon = d.ncon
         if ncon == 0:
+            self._f_feet[:] = 0.0
+            self._in_contact[:] = False
+            self._n_other = 0
             return
-        geom1 = d.contact.geom1[:ncon]
-        geom2 = d.contact.geom2[:ncon]
-        frames = d.contact.frame[:ncon]
-        f6 = self._f6
+        con = d.contact
+        if self._elliptic:  # mj_contactForce copies these rows of efc_force
+            source, address, dim = d.efc_force, con.efc_address, con.dim
+        else:  # pyramidal cones: mj_contactForce decodes the pyramid's edge forces
+            source = self._decoded_forces(ncon)
+            address, dim = self._decoded_address[:ncon], self._decoded_dim[:ncon]
+        self._n_other = _foot_forces_kernel(
+            con.geom,
+            con.frame,
+            address,
+            dim,
+            source,
+            self._leg_of_geom,
+            self._is_robot_geom,
+            self._f_feet,
+            self._in_contact,
+        )
+
+    def _decoded_forces(self, ncon: int) -> np.ndarray:
+        """``mj_contactForce`` of every contact, 6 numbers each, flat (pyramidal cones)."""
+        if len(self._decoded) < ncon:
+            n = max(2 * ncon, 16)
+            self._decoded = np.zeros((n, 6))
+            self._decoded_address = np.arange(0, 6 * n, 6)
+            self._decoded_dim = np.full(n, 6)
+        rows = self._decoded
         for i in range(ncon):
-            g1, g2 = geom1[i], geom2[i]
-            leg = self._leg_of_geom[g2]
-            sign = 1.0
-            if leg < 0:
-                leg = self._leg_of_geom[g1]
-                sign = -1.0
-            if leg < 0:
-                if self._is_robot_geom[g1] or self._is_robot_geom[g2]:
-                    self._n_other += 1
-                continue
-            mujoco.mj_contactForce(m, d, i, f6)
-            self._f_feet[leg] += sign * (frames[i].reshape(3, 3).T @ f6[:3])
-            if f6[0] > 0.0:
-                self._in_contact[leg] = True
+            mujoco.mj_contactForce(self.model, self.data, i, rows[i])
+        return rows.reshape(-1)
