@@ -167,3 +167,47 @@ def test_convention_round_trips():
     v = rng.normal(size=18)
     qvel = mujoco_qvel_from_pinocchio(R.reshape(3, 3), v)
     np.testing.assert_allclose(pinocchio_v_from_mujoco(R.reshape(3, 3), qvel), v)
+
+
+@pytest.mark.parametrize("cone", ["elliptic", "pyramidal"])
+def test_ground_truth_matches_mujocos_own_functions(cone):
+    """Foot forces are mj_contactForce's, rotated; slip is mj_objectVelocity's tangential part."""
+    b = MujocoBackend(GROOVE, 1.0, SimConfig(cone=cone), RobotConfig(), visual_meshes=False)
+    z, _ = _stance_height(GROOVE)
+    b.reset(np.array([0.0, 0.0, z]), np.eye(3), Q_STAND)
+    rng = np.random.default_rng(0)
+    m, d = b.model, b.data
+    feet = [m.geom(i).id for i in b._foot_geoms]
+    checked = 0
+    for _ in range(300):
+        obs = b.observe()
+        tau = 300.0 * (Q_STAND - obs.q_joints_rad) - 5.0 * obs.qd_joints_rad_s
+        # The contact list read after the step is the one of the period's forces (split step).
+        b.step(tau + rng.normal(0.0, 20.0, N_JOINTS))
+        gt = b.ground_truth()
+        v6 = np.zeros(6)
+        for i, g in enumerate(feet):
+            if not gt.foot_in_contact[i]:
+                np.testing.assert_array_equal(gt.v_feet_slip_in_world[i], 0.0)
+                continue
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_GEOM, g, v6, 0)
+            n = GROOVE.normal_at(gt.p_feet_in_world[i])
+            vc = v6[3:] + np.cross(v6[:3], -FOOT_RADIUS_M * n)
+            np.testing.assert_allclose(gt.v_feet_slip_in_world[i], vc - (vc @ n) * n, atol=1e-12)
+            checked += 1
+    assert checked > 1000
+    # Forces: recompute from a fresh forward pass of the same state (mj_contactForce).
+    f = np.zeros((4, 3))
+    mujoco.mj_forward(m, d)
+    f6 = np.zeros(6)
+    for c in range(d.ncon):
+        g1, g2 = d.contact.geom[c]
+        mujoco.mj_contactForce(m, d, c, f6)
+        world = d.contact.frame[c].reshape(3, 3).T @ f6[:3]
+        if g2 in feet:
+            f[feet.index(g2)] += world
+        elif g1 in feet:
+            f[feet.index(g1)] -= world
+    b._contact_forces()
+    np.testing.assert_allclose(b.ground_truth().f_feet_in_world, f, atol=1e-9)
+    assert np.linalg.norm(f, axis=1).min() > 1.0  # every foot carries some load
