@@ -5,13 +5,15 @@ here, against 13 us for this closed form); the loop calls it several times per 1
 closed-form batched 3x3 solve was tried too and lost to ``np.linalg.solve``, 54 vs 13 us.)
 Each function is tested against its NumPy counterpart.
 
-For compiled kernels (numba), :func:`fma`, :func:`dot3` and :func:`dot3_einsum` are the 3-vector
-dot products of the bookkeeping kernels (the backend's ground truth, the run metrics), rounded as
-the NumPy calls they replaced round them here, so that a run's summary and log stayed
-bit-identical when they moved into kernels: ``np.dot``/``@`` (OpenBLAS, on this machine's
-AVX-512 kernels) accumulates fused multiply-adds in index order, and ``np.einsum``'s row sum adds
-the first and last products before the middle one. On another CPU NumPy may round differently;
-the formulas then agree with it to an ulp.
+For compiled kernels (numba), :func:`fma`, :func:`dot3`, :func:`dot3_gemv` and
+:func:`dot3_einsum` are the 3-vector dot products of the bookkeeping kernels (the backend's
+sensors and ground truth, the run metrics), rounded as the NumPy calls they replaced round them
+here, so that a run's summary and log stayed bit-identical when they moved into kernels:
+``np.dot``, a vector times a matrix and a matrix times a transposed one (OpenBLAS, on this
+machine's AVX-512 kernels) accumulate fused multiply-adds in index order; a C-ordered matrix
+times a vector (OpenBLAS's ``gemv_n``) starts from the middle product; ``np.einsum``'s row sum
+adds the first and last products before the middle one. On another CPU NumPy may round
+differently; the formulas then agree with it to an ulp.
 """
 
 from __future__ import annotations
@@ -61,6 +63,12 @@ def fma(typingctx, a, b, c):
 def dot3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
     """``a . b`` of 3-vectors as ``np.dot`` and ``@`` round it: fused multiply-adds in order."""
     return fma(a2, b2, fma(a1, b1, fma(a0, b0, 0.0)))
+
+
+@njit(cache=True)
+def dot3_gemv(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
+    """``a . b`` as one row of ``A @ b`` rounds it, ``A`` a C-ordered (3, 3) matrix."""
+    return fma(a2, b2, fma(a0, b0, a1 * b1))
 
 
 @njit(cache=True)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
+from numba import njit
 
 from steepwalk.validation import check_choice, check_range
 
@@ -65,6 +66,21 @@ class TerrainConfig:
         check_range("terrain.theta_deg", self.theta_deg, 0.0, 90.0, hi_open=True)
         check_range("terrain.mu", self.mu, 0.0, None, lo_open=True)
         check_range("terrain.length_m", self.length_m, 0.5, 100.0)
+
+
+@njit(cache=True)
+def _normals_kernel(
+    points_in_world: np.ndarray, face_normals: np.ndarray, split_at_y0: bool, out: np.ndarray
+) -> None:
+    """``out[i]`` = the normal of face 1 where ``split_at_y0`` and ``y_i < 0``, else of face 0.
+
+    :meth:`TerrainGeometry.normals_at` every control cycle (the metrics, the backend's slip),
+    compiled: the NumPy version (a comparison, a cast, ``np.take``) cost about 2 us a call.
+    """
+    for i in range(points_in_world.shape[0]):
+        k = 1 if split_at_y0 and points_in_world[i, 1] < 0.0 else 0
+        for j in range(3):
+            out[i, j] = face_normals[k, j]
 
 
 @runtime_checkable
@@ -151,12 +167,15 @@ class TerrainGeometry:
         return np.array([f.normal for f in self.faces])
 
     def normals_at(self, points_in_world: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """Unit normals (n, 3) of the faces under each of ``points_in_world`` (n, 3)."""
-        if self.kind == "groove":
-            idx = (points_in_world[:, 1] < 0.0).astype(np.intp)
-        else:
-            idx = np.zeros(len(points_in_world), dtype=np.intp)
-        return np.take(self.face_normals, idx, axis=0, out=out)
+        """Unit normals (n, 3) of the faces under each of ``points_in_world`` (n, 3).
+
+        On the groove, the left wall's (face 0) where y >= 0, the right wall's where y < 0.
+        """
+        points = np.asarray(points_in_world, dtype=float)
+        if out is None:
+            out = np.empty((len(points), 3))
+        _normals_kernel(points, self.face_normals, self.kind == "groove", out)
+        return out
 
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
         """Unit normal (3,) of the face under ``p_in_world``, pointing into free space."""

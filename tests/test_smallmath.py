@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from steepwalk.smallmath import cross, dot3, dot3_einsum, fma
+from steepwalk.smallmath import cross, dot3, dot3_einsum, dot3_gemv, fma
 
 
 def test_cross_matches_numpy_with_broadcasting():
@@ -29,13 +29,16 @@ def test_fma_rounds_once():
     assert _fma(3.0, 4.0, 5.0) == 17.0
 
 
-def test_dot3_agrees_with_numpy_dot_and_einsum():
-    """dot3 and dot3_einsum equal np.dot and np.einsum's row sums to an ulp (here: exactly)."""
+def test_dot3_agrees_with_numpy_dot_matmul_and_einsum():
+    """dot3, dot3_gemv, dot3_einsum equal np.dot, A @ x, einsum rows to an ulp (here: exactly)."""
     rng = np.random.default_rng(1)
     for _ in range(2000):
         a = rng.normal(size=(4, 3)) * 10.0 ** rng.integers(-3, 4)
         b = rng.normal(size=(4, 3))
         rows = np.einsum("ij,ij->i", a, b)
+        Ax = a[:3] @ b[0]
         for i in range(4):
             assert dot3(*a[i], *b[i]) == pytest.approx(float(a[i] @ b[i]), rel=1e-15, abs=1e-300)
             assert dot3_einsum(*a[i], *b[i]) == pytest.approx(rows[i], rel=1e-15, abs=1e-300)
+        for i in range(3):
+            assert dot3_gemv(*a[i], *b[0]) == pytest.approx(Ax[i], rel=1e-15, abs=1e-300)

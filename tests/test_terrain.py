@@ -70,3 +70,18 @@ def test_terrain_geometry_is_a_terrain():
         p = np.array([0.3, -0.2, 1.0])
         assert t.signed_distance(p) == pytest.approx(t.signed_distances(p[None])[0])
         np.testing.assert_array_equal(t.normal_at(p), t.faces[t.face_index(p)].normal)
+
+
+def test_normals_under_points_pick_the_face_by_the_side_of_the_groove():
+    """Groove: the left wall's normal for y >= 0 (0 too), the right's for y < 0; else one face."""
+    groove = TerrainGeometry.from_degrees("groove", 50.0)
+    left, right = groove.face_normals
+    points = np.array([[0.1, 0.3, 0.2], [0.0, -0.3, 0.2], [0.0, 0.0, 0.0], [0.5, -1e-12, 0.1]])
+    out = np.full((4, 3), np.nan)
+    assert groove.normals_at(points, out=out) is out
+    np.testing.assert_array_equal(out, [left, right, left, right])
+    for i, p in enumerate(points):
+        np.testing.assert_array_equal(groove.normal_at(p), out[i])
+    for kind in ("flat", "slope"):
+        t = TerrainGeometry.from_degrees(kind, 20.0)
+        np.testing.assert_array_equal(t.normals_at(points), np.tile(t.face_normals[0], (4, 1)))

@@ -52,7 +52,7 @@ from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.sim.config import NuisanceConfig, SimConfig
 from steepwalk.sim.world import build_mjcf
-from steepwalk.smallmath import dot3
+from steepwalk.smallmath import dot3, dot3_gemv
 from steepwalk.terrain import TerrainGeometry
 
 
@@ -213,66 +213,169 @@ def _foot_forces_kernel(
 
 
 @njit(cache=True)
-def _ground_truth_kernel(
-    qvel: np.ndarray,
+def _sensors_kernel(
+    sensordata: np.ndarray,
+    sensor_adr: np.ndarray,
+    R_imu_to_world: np.ndarray,
+    R_imu_in_base: np.ndarray,
+    q_joints_rad: np.ndarray,
+    qd_joints_rad_s: np.ndarray,
+    tau_joints_nm: np.ndarray,
     R_base_to_world: np.ndarray,
+    omega_base_in_base: np.ndarray,
+    acc_base_in_base: np.ndarray,
+) -> None:
+    """The observation's arrays from ``d.sensordata``: joints copied, the IMU into base axes.
+
+    ``R_base_to_world = R_imu_to_world R_ib^T``, ``omega = R_ib omega_imu``, ``acc = R_ib
+    acc_imu`` (see the module doc), rounded as the NumPy products they replaced.
+
+    Args:
+        sensordata: MuJoCo's ``sensordata``.
+        sensor_adr: (5,) where the joint angles, rates, torques (12 each), the gyro and the
+            accelerometer (3 each) start in it.
+        R_imu_to_world: (3, 3) the IMU's orientation (from its quaternion sensor).
+        R_imu_in_base: (3, 3) ``R_ib``, the IMU's orientation in the base frame.
+        q_joints_rad: (12,) filled, rad.
+        qd_joints_rad_s: (12,) filled, rad/s.
+        tau_joints_nm: (12,) filled, Nm.
+        R_base_to_world: (3, 3) filled.
+        omega_base_in_base: (3,) filled, rad/s.
+        acc_base_in_base: (3,) filled, m/s^2.
+    """
+    aq, aqd, atau, agyro, aacc = (
+        sensor_adr[0],
+        sensor_adr[1],
+        sensor_adr[2],
+        sensor_adr[3],
+        sensor_adr[4],
+    )
+    for k in range(q_joints_rad.shape[0]):
+        q_joints_rad[k] = sensordata[aq + k]
+        qd_joints_rad_s[k] = sensordata[aqd + k]
+        tau_joints_nm[k] = sensordata[atau + k]
+    A, B = R_imu_to_world, R_imu_in_base
+    for i in range(3):
+        for j in range(3):
+            R_base_to_world[i, j] = dot3(A[i, 0], A[i, 1], A[i, 2], B[j, 0], B[j, 1], B[j, 2])
+        omega_base_in_base[i] = dot3_gemv(
+            B[i, 0],
+            B[i, 1],
+            B[i, 2],
+            sensordata[agyro],
+            sensordata[agyro + 1],
+            sensordata[agyro + 2],
+        )
+        acc_base_in_base[i] = dot3_gemv(
+            B[i, 0], B[i, 1], B[i, 2], sensordata[aacc], sensordata[aacc + 1], sensordata[aacc + 2]
+        )
+
+
+TRUTH = np.dtype(
+    [
+        ("p_base_in_world", "f8", (3,)),
+        ("R_base_to_world", "f8", (3, 3)),
+        ("v_base_in_world", "f8", (3,)),
+        ("omega_base_in_world", "f8", (3,)),
+        ("com_in_world", "f8", (3,)),
+        ("p_feet_in_world", "f8", (N_LEGS, 3)),
+        ("n_terrain_in_world", "f8", (N_LEGS, 3)),
+        ("v_feet_slip_in_world", "f8", (N_LEGS, 3)),
+    ]
+)
+"""The buffer of :meth:`MujocoBackend.ground_truth` (one record; the :class:`GroundTruth`'s
+arrays are views of its fields): the :class:`GroundTruth` fields of the same names, and the
+true terrain's unit normal under each foot (for the slip velocity)."""
+
+
+@njit(cache=True)
+def _pose_kernel(
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    R_trunk: np.ndarray,
+    com_trunk: np.ndarray,
     geom_xpos: np.ndarray,
+    foot_geoms: np.ndarray,
+    truth: np.ndarray,
+) -> None:
+    """Fill the pose part of ``truth[0]`` (:data:`TRUTH`) from MuJoCo's arrays.
+
+    Args:
+        qpos: MuJoCo's ``qpos`` (free joint first: position, then quaternion).
+        qvel: MuJoCo's ``qvel`` (free joint first: world-axes linear velocity, body-axes
+            angular velocity).
+        R_trunk: (3, 3) the trunk's ``xmat``.
+        com_trunk: (3,) the trunk's ``subtree_com`` (the whole robot's CoM), m.
+        geom_xpos: MuJoCo's ``geom_xpos``.
+        foot_geoms: (4,) the foot geoms, in LEGS order.
+        truth: (1,) :data:`TRUTH`, filled but for the normals and slip velocities.
+    """
+    t = truth[0]
+    for i in range(3):
+        t.p_base_in_world[i] = qpos[i]
+        t.v_base_in_world[i] = qvel[i]
+        t.com_in_world[i] = com_trunk[i]
+        for j in range(3):
+            t.R_base_to_world[i, j] = R_trunk[i, j]
+    for i in range(3):
+        t.omega_base_in_world[i] = (
+            R_trunk[i, 0] * qvel[3] + R_trunk[i, 1] * qvel[4] + R_trunk[i, 2] * qvel[5]
+        )
+    for k in range(foot_geoms.shape[0]):
+        for j in range(3):
+            t.p_feet_in_world[k, j] = geom_xpos[foot_geoms[k], j]
+
+
+@njit(cache=True)
+def _slip_kernel(
     cvel: np.ndarray,
     subtree_com: np.ndarray,
     foot_ids: np.ndarray,
     foot_radius_m: np.ndarray,
-    normals_in_world: np.ndarray,
     foot_in_contact: np.ndarray,
-    omega_base_in_world: np.ndarray,
-    v_feet_slip_in_world: np.ndarray,
+    truth: np.ndarray,
 ) -> None:
-    """The base's angular velocity in world axes, and each touching foot's sliding velocity.
+    """Each touching foot's sliding velocity, into ``truth[0].v_feet_slip_in_world``, m/s.
 
     The sliding velocity is the tangential part of the velocity of the foot sphere's material
     point at the contact: with the sphere's centre velocity ``v`` and angular velocity ``w``
     (``mj_objectVelocity`` of the geom, world axes: the body's ``cvel`` moved from its
-    subtree CoM to the centre), ``v_c = v + w x (-r n)``, and ``v_c - (v_c . n) n``.
+    subtree CoM to the centre), ``v_c = v + w x (-r n)``, and ``v_c - (v_c . n) n``, with ``n``
+    the terrain's normal under the foot (``truth[0].n_terrain_in_world``).
 
     Args:
-        qvel: MuJoCo's ``qvel`` (its ``[3:6]`` the base's angular velocity, base axes).
-        R_base_to_world: (3, 3) the base orientation.
-        geom_xpos: MuJoCo's ``geom_xpos``.
         cvel: MuJoCo's ``cvel`` (each body's 6D velocity at its subtree CoM, world axes).
         subtree_com: MuJoCo's ``subtree_com``.
         foot_ids: (4, 3) each foot's geom, body and that body's root body.
         foot_radius_m: (4,) radius of each foot sphere, m.
-        normals_in_world: (4, 3) the terrain's unit normal under each foot.
         foot_in_contact: (4,) which feet touch (the others slide at zero).
-        omega_base_in_world: (3,) filled, rad/s.
-        v_feet_slip_in_world: (4, 3) filled, m/s.
+        truth: (1,) :data:`TRUTH` with the feet and the normals filled.
     """
-    for i in range(3):
-        omega_base_in_world[i] = (
-            R_base_to_world[i, 0] * qvel[3]
-            + R_base_to_world[i, 1] * qvel[4]
-            + R_base_to_world[i, 2] * qvel[5]
-        )
+    t = truth[0]
     for i in range(foot_ids.shape[0]):
+        slip = t.v_feet_slip_in_world[i]
         if not foot_in_contact[i]:
-            v_feet_slip_in_world[i, :] = 0.0
+            slip[:] = 0.0
             continue
-        g, body, root = foot_ids[i, 0], foot_ids[i, 1], foot_ids[i, 2]
+        body, root = foot_ids[i, 1], foot_ids[i, 2]
         w0, w1, w2 = cvel[body, 0], cvel[body, 1], cvel[body, 2]
-        d0 = geom_xpos[g, 0] - subtree_com[root, 0]
-        d1 = geom_xpos[g, 1] - subtree_com[root, 1]
-        d2 = geom_xpos[g, 2] - subtree_com[root, 2]
+        p = t.p_feet_in_world[i]
+        d0 = p[0] - subtree_com[root, 0]
+        d1 = p[1] - subtree_com[root, 1]
+        d2 = p[2] - subtree_com[root, 2]
         v0 = cvel[body, 3] - (d1 * w2 - d2 * w1)
         v1 = cvel[body, 4] - (d2 * w0 - d0 * w2)
         v2 = cvel[body, 5] - (d0 * w1 - d1 * w0)
-        n0, n1, n2 = normals_in_world[i, 0], normals_in_world[i, 1], normals_in_world[i, 2]
+        n = t.n_terrain_in_world[i]
+        n0, n1, n2 = n[0], n[1], n[2]
         r = foot_radius_m[i]
         c0 = v0 - r * (w1 * n2 - w2 * n1)
         c1 = v1 - r * (w2 * n0 - w0 * n2)
         c2 = v2 - r * (w0 * n1 - w1 * n0)
         vn = dot3(c0, c1, c2, n0, n1, n2)
-        v_feet_slip_in_world[i, 0] = c0 - vn * n0
-        v_feet_slip_in_world[i, 1] = c1 - vn * n1
-        v_feet_slip_in_world[i, 2] = c2 - vn * n2
+        slip[0] = c0 - vn * n0
+        slip[1] = c1 - vn * n1
+        slip[2] = c2 - vn * n2
 
 
 class MujocoBackend(Backend):
@@ -378,26 +481,19 @@ class MujocoBackend(Backend):
         self._xmat_trunk = d.xmat[self._trunk].reshape(3, 3)
         self._com_trunk = d.subtree_com[self._trunk]
         self._geom_xpos, self._cvel, self._subtree_com = d.geom_xpos, d.cvel, d.subtree_com
-        s = d.sensordata
-        self._sensor_q, self._sensor_qd = s[self._s_q], s[self._s_qd]
-        self._sensor_tau, self._sensor_quat = s[self._s_tau], s[self._s_quat]
-        self._sensor_gyro, self._sensor_acc = s[self._s_gyro], s[self._s_acc]
+        self._sensordata = d.sensordata
+        self._sensor_quat = d.sensordata[self._s_quat]
+        starts = (self._s_q, self._s_qd, self._s_tau, self._s_gyro, self._s_acc)
+        self._sensor_adr = np.array([sl.start for sl in starts], dtype=np.int64)
         self._R_imu33 = self._R_imu.reshape(3, 3)
-        self._R_ib_T = self._R_imu_in_base.T
         bodies = m.geom_bodyid[self._foot_geoms]
         self._foot_ids = np.stack([self._foot_geoms, bodies, m.body_rootid[bodies]], axis=1)
         self._foot_radius_m = np.array(m.geom_size[self._foot_geoms, 0], dtype=float)
         self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         self._decoded = np.zeros((0, 6))  # pyramidal cones: mj_contactForce's rows, grown
-        # The ground truth's arrays (views of these, overwritten by the next step).
-        self._gt_p_base = np.zeros(3)
-        self._gt_R = np.zeros((3, 3))
-        self._gt_v_base = np.zeros(3)
-        self._gt_omega = np.zeros(3)
-        self._gt_com = np.zeros(3)
-        self._gt_p_feet = np.zeros((N_LEGS, 3))
-        self._gt_normals = np.zeros((N_LEGS, 3))
-        self._gt_v_slip = np.zeros((N_LEGS, 3))
+        # The ground truth's buffer; GroundTruth's arrays are views of its fields.
+        self._truth = np.zeros(1, TRUTH)
+        self._truth_views = {name: self._truth[name][0] for name in TRUTH.names}
 
     # -- Backend API ------------------------------------------------------------------------
     @property
@@ -463,38 +559,37 @@ class MujocoBackend(Backend):
 
     def ground_truth(self) -> GroundTruth:
         """The true state and contact forces at the current time (views: see the module doc)."""
-        d = self.data
-        p_feet = self._gt_p_feet
-        np.take(self._geom_xpos, self._foot_geoms, axis=0, out=p_feet)
-        np.copyto(self._gt_p_base, self._qpos[:3])
-        np.copyto(self._gt_R, self._xmat_trunk)
-        np.copyto(self._gt_v_base, self._qvel[:3])
-        np.copyto(self._gt_com, self._com_trunk)
-        _ground_truth_kernel(
+        truth, v = self._truth, self._truth_views
+        _pose_kernel(
+            self._qpos,
             self._qvel,
-            self._gt_R,
+            self._xmat_trunk,
+            self._com_trunk,
             self._geom_xpos,
+            self._foot_geoms,
+            truth,
+        )
+        self.terrain.normals_at(v["p_feet_in_world"], out=v["n_terrain_in_world"])
+        _slip_kernel(
             self._cvel,
             self._subtree_com,
             self._foot_ids,
             self._foot_radius_m,
-            self.terrain.normals_at(p_feet, out=self._gt_normals),
             self._in_contact,
-            self._gt_omega,
-            self._gt_v_slip,
+            truth,
         )
         return GroundTruth(
-            float(d.time),
-            self._gt_p_base,
-            self._gt_R,
-            self._gt_v_base,
-            self._gt_omega,
-            self._gt_com,
-            p_feet,
+            float(self.data.time),
+            v["p_base_in_world"],
+            v["R_base_to_world"],
+            v["v_base_in_world"],
+            v["omega_base_in_world"],
+            v["com_in_world"],
+            v["p_feet_in_world"],
             self._f_feet,
             self._in_contact,
             self._n_other,
-            self._gt_v_slip,
+            v["v_feet_slip_in_world"],
         )
 
     def close(self) -> None:
@@ -525,14 +620,19 @@ class MujocoBackend(Backend):
     # -- internals --------------------------------------------------------------------------
     def _measure(self) -> None:
         """Fill the observation buffers from d.sensordata (plus noise when configured)."""
-        np.copyto(self._q, self._sensor_q)
-        np.copyto(self._qd, self._sensor_qd)
-        np.copyto(self._tau, self._sensor_tau)
         mujoco.mju_quat2Mat(self._R_imu, self._sensor_quat)
-        Rib = self._R_imu_in_base
-        np.matmul(self._R_imu33, self._R_ib_T, out=self._R_base_obs)
-        np.matmul(Rib, self._sensor_gyro, out=self._omega)
-        np.matmul(Rib, self._sensor_acc, out=self._acc)
+        _sensors_kernel(
+            self._sensordata,
+            self._sensor_adr,
+            self._R_imu33,
+            self._R_imu_in_base,
+            self._q,
+            self._qd,
+            self._tau,
+            self._R_base_obs,
+            self._omega,
+            self._acc,
+        )
         if self._noisy:
             nz = self.nuisance
             if nz.torque_noise_nm > 0:
