@@ -47,6 +47,7 @@ from steepwalk.experiments.metrics import RunMetrics
 from steepwalk.experiments.run_log import RunLog
 from steepwalk.experiments.tasks import Task, make_task
 from steepwalk.physics import GRAVITY_M_S2
+from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
 from steepwalk.robot.model import HyqModel
@@ -231,6 +232,12 @@ def _log_channels() -> dict:
     }
 
 
+DERIVED_LOG_CHANNELS = ("fn_meas_n", "ft_meas_n")
+"""Log channels computed after the loop from others (:func:`_fill_derived_log`)."""
+
+_GAIT_STATE_INDEX = {state: float(i) for i, state in enumerate(State)}
+
+
 def _rpy(R: np.ndarray) -> np.ndarray:
     """Roll, pitch, yaw (ZYX Euler angles) of a rotation matrix, rad."""
     pitch = math.asin(max(-1.0, min(1.0, -float(R[2, 0]))))
@@ -406,7 +413,11 @@ class _Run:
         self.n_steps = int(round(self.duration_s / CONTROL_PERIOD_S))
         self.log_every = int(round(LOG_PERIOD_S / CONTROL_PERIOD_S))
         self.cycle_us = np.zeros(self.n_steps)
-        self.log = RunLog(_log_channels(), capacity=max(16, self.n_steps // self.log_every + 2))
+        self.log = RunLog(
+            _log_channels(),
+            capacity=max(16, self.n_steps // self.log_every + 2),
+            derived=DERIVED_LOG_CHANNELS,
+        )
 
     @property
     def sim_time_s(self) -> float:
@@ -444,6 +455,7 @@ class _Run:
             if previous_sigterm is not None:
                 signal.signal(signal.SIGTERM, previous_sigterm)
         self.loop_wall_s = time.perf_counter() - loop_wall0
+        _fill_derived_log(self.log, self.stack.metrics.terrain)
 
     def _loop(self, progress: RunProgress, loop_wall0: float) -> None:
         stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
@@ -604,9 +616,7 @@ def _odometry_error(log: RunLog) -> list[float] | None:
 
 
 def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
-    normals = metrics.normals_true
-    fn = np.einsum("ij,ij->i", gt.f_feet_in_world, normals)
-    ft = np.linalg.norm(gt.f_feet_in_world - fn[:, None] * normals, axis=1)
+    """One row of ``log.npz`` (every channel but :data:`DERIVED_LOG_CHANNELS`)."""
     log.append(
         time_s=gt.time_s,
         com_des_in_world=ref.com_in_world,
@@ -619,8 +629,6 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         f_des_in_world=ctrl.f_des_in_world,
         f_meas_in_world=gt.f_feet_in_world,
         f_est_in_world=est.f_feet_in_world,
-        fn_meas_n=fn,
-        ft_meas_n=ft,
         stance_planned=ref.stance,
         stance_true=ref.stance & gt.foot_in_contact,
         slip_m=metrics.current_slip_m,
@@ -632,6 +640,22 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         tau_cmd_nm=ctrl.tau_cmd_nm,
         tau_pd_nm=ctrl.tau_pd_nm,
         f_max_n=ref.f_max_n,
-        gait_state=float(list(type(ref.state)).index(ref.state)),
+        gait_state=_GAIT_STATE_INDEX[ref.state],
         qp_status=float(ctrl.last_qp_status_code),
     )
+
+
+def _fill_derived_log(log: RunLog, terrain) -> None:
+    """The measured foot force's normal and tangential parts about the true terrain normal.
+
+    From the logged ``f_meas_in_world`` and ``p_feet_true_in_world`` after the loop, with the
+    normal the metrics used at each logged cycle (the true terrain's under the foot centre):
+    ``f_n = f . n``, ``|f_t| = |f - f_n n|``.
+    """
+    if log.n == 0:
+        return
+    f, p = log["f_meas_in_world"], log["p_feet_true_in_world"]
+    normals = terrain.normals_at(p.reshape(-1, 3)).reshape(p.shape)
+    fn = np.einsum("nij,nij->ni", f, normals)
+    log.fill("fn_meas_n", fn)
+    log.fill("ft_meas_n", np.linalg.norm(f - fn[..., None] * normals, axis=2))

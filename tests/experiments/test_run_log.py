@@ -17,3 +17,16 @@ def test_rows_grow_and_round_trip_with_units(tmp_path):
     np.testing.assert_allclose(arrays["f"][4], 4.0)
     assert units == {"time_s": "s", "f": "N"}
     assert not (tmp_path / "log.tmp.npz").exists()
+
+
+def test_derived_channels_are_filled_after_the_rows():
+    """Rows leave a derived channel out; fill() writes all of its rows; undeclared ones fail."""
+    import pytest
+
+    log = RunLog({"x": ((), "m"), "x2": ((), "m^2")}, capacity=2, derived=("x2",))
+    for k in range(3):
+        log.append(x=float(k))
+    log.fill("x2", log["x"] ** 2)
+    np.testing.assert_array_equal(log["x2"], [0.0, 1.0, 4.0])
+    with pytest.raises(ValueError, match="not declared"):
+        RunLog({"x": ((), "m")}, derived=("y",))
