@@ -6,7 +6,10 @@ The run is the real one: :func:`~steepwalk.experiments.runner.run_timed` runs th
 ``duration_s`` of the scenario (60 s of ``groove50`` by default: 3 s of standing, then walking).
 Each phase gets the median and the mean of its wall time per control period (1 simulated ms):
 with the controller at 133 Hz the median period holds the torques and the mean carries the
-solves.
+solves; the log row (every 10 ms) is in the mean only. On a shared machine other processes'
+bursts inflate means, so a third column, ``block``, is the median over blocks of
+:data:`BLOCK_PERIODS` periods of each block's mean: decimated work counted at its rate, bursts
+left out.
 
 The physics alone is then timed in the same process on the same model: a copy of the
 simulator's data in the state the run ended in (walking: its contacts, the no-slip solver, the
@@ -35,6 +38,10 @@ from steepwalk.experiments.runner import LOOP_PHASES, run_timed
 
 MJ_STEP_BLOCK = 100
 """Steps of ``mj_step`` timed from the saved state before it is restored."""
+
+BLOCK_PERIODS = 120
+"""Periods per block of the ``block`` column (120 ms: whole log periods of 10 ms and whole
+controller periods at 1 kHz down to 8.3 Hz for every decimation dividing 120, e.g. 8 at 133 Hz)."""
 
 
 @dataclass(frozen=True)
@@ -82,6 +89,17 @@ class LoopBench:
     def realtime_factor(self) -> float:
         """Simulated time over the loop's wall time."""
         return self.sim_time_s / max(self.loop_wall_s, 1e-12)
+
+    def block_us(self) -> np.ndarray:
+        """Each phase's median over blocks of :data:`BLOCK_PERIODS` periods of the block mean, us.
+
+        With fewer periods than a block, the mean of all.
+        """
+        n_blocks = self.n_periods // BLOCK_PERIODS
+        if n_blocks == 0:
+            return self.phase_us.mean(axis=0)
+        blocks = self.phase_us[: n_blocks * BLOCK_PERIODS].reshape(n_blocks, BLOCK_PERIODS, -1)
+        return np.median(blocks.mean(axis=1), axis=0)
 
     @property
     def physics_us_per_period(self) -> float:
@@ -169,12 +187,13 @@ def format_loop_bench(b: LoopBench) -> str:
     """The breakdown table, the physics alone and, last, the contract line."""
     med = np.median(b.phase_us, axis=0)
     mean = b.phase_us.mean(axis=0)
+    block = b.block_us()
     loop = b.loop_us_per_period
     lines = [
         f"Closed loop, {b.scenario}, controller at {rate_label(b.rate_hz)}: "
         f"{b.sim_time_s:.1f} s simulated ({b.n_periods} periods, outcome {b.outcome}), "
         f"us of wall time per simulated ms",
-        f"  {'phase':42s} {'median':>9s} {'mean':>9s} {'share':>7s}",
+        f"  {'phase':42s} {'median':>9s} {'mean':>9s} {'block':>9s} {'share':>7s}",
     ]
     labels = {
         "physics": "physics (backend.step)",
@@ -187,15 +206,17 @@ def format_loop_bench(b: LoopBench) -> str:
     }
     for k, name in enumerate(LOOP_PHASES):
         lines.append(
-            f"  {labels[name]:42s} {med[k]:9.1f} {mean[k]:9.1f} {100 * mean[k] / loop:6.1f}%"
+            f"  {labels[name]:42s} {med[k]:9.1f} {mean[k]:9.1f} {block[k]:9.1f} "
+            f"{100 * mean[k] / loop:6.1f}%"
         )
-    phases = float(b.phase_us.sum(axis=1).mean())
+    total = b.phase_us.sum(axis=1)
+    phases = float(total.mean())
     lines += [
-        f"  {'sum of the phases':42s} {np.median(b.phase_us.sum(axis=1)):9.1f} {phases:9.1f} "
-        f"{100 * phases / loop:6.1f}%",
-        f"  {'rest (loop, progress, timers)':42s} {'':9s} {loop - phases:9.1f} "
+        f"  {'sum of the phases':42s} {np.median(total):9.1f} {phases:9.1f} "
+        f"{float(block.sum()):9.1f} {100 * phases / loop:6.1f}%",
+        f"  {'rest (loop, progress, timers)':42s} {'':9s} {loop - phases:9.1f} {'':9s} "
         f"{100 * (loop - phases) / loop:6.1f}%",
-        f"  {'loop (wall time per period)':42s} {'':9s} {loop:9.1f} {100.0:6.1f}%",
+        f"  {'loop (wall time per period)':42s} {'':9s} {loop:9.1f} {'':9s} {100.0:6.1f}%",
         "",
         f"mj_step alone, same model and state ({b.n_contacts} contacts, last torques held), "
         f"{len(b.mj_step_us)} steps: median {np.median(b.mj_step_us):.1f} us, "
@@ -209,6 +230,7 @@ def format_loop_bench(b: LoopBench) -> str:
 
 
 __all__ = [
+    "BLOCK_PERIODS",
     "MJ_STEP_BLOCK",
     "LoopBench",
     "contract_line",

@@ -72,3 +72,14 @@ def test_mj_step_is_timed_on_a_copy():
     us = time_mj_step(m, d, 250)
     assert us.shape == (250,) and (us > 0).all()
     assert d.time == 0.0 and d.qpos[2] == 1.0 and d.qvel[2] == 0.0
+
+
+def test_the_block_column_counts_decimated_work_and_ignores_bursts():
+    """A phase costing 10 us every 10th period reads 1 us per period; one burst does not count."""
+    phase_us = np.zeros((1200, len(LOOP_PHASES)))
+    phase_us[::10, 6] = 10.0  # a log row every 10 periods
+    phase_us[5, 0] = 1e6  # another process's burst in one block
+    b = LoopBench("groove50", 1000.0, "timeout", phase_us, 1.0, 0.001, 1, np.ones(3), 4)
+    block = b.block_us()
+    assert block[6] == pytest.approx(1.0) and block[0] == 0.0
+    assert np.median(phase_us[:, 6]) == 0.0
