@@ -553,7 +553,7 @@ class MujocoBackend(Backend):
             mujoco.mj_step(m, d, nstep=self.n_substeps)
             mujoco.mj_forward(m, d)
             self._contact_forces()
-        if warnings[self._warn_badqacc] != before:
+        if int(warnings[self._warn_badqacc]) != before:
             raise SimulationDivergedError(float(d.time), "MuJoCo warned of a bad qacc and reset")
         self._measure()
 
