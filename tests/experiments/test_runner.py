@@ -199,3 +199,34 @@ def test_the_timed_loop_runs_the_same_run_as_the_plain_one(tmp_path):
     assert set(log) == set(timed)
     for name, values in log.items():
         np.testing.assert_array_equal(values, timed[name].astype(np.float32), err_msg=name)
+
+
+def test_the_derived_force_channels_split_the_measured_force_about_the_true_normal():
+    """fn_meas_n = f . n and ft_meas_n = |f - fn n| per foot, with n the wall under the foot."""
+    from steepwalk.experiments.run_log import RunLog
+    from steepwalk.experiments.runner import (
+        DERIVED_LOG_CHANNELS,
+        _fill_derived_log,
+        _log_channels,
+    )
+    from steepwalk.terrain import TerrainGeometry
+
+    groove = TerrainGeometry.from_degrees("groove", 50.0)
+    channels = {
+        k: v
+        for k, v in _log_channels().items()
+        if k in ("f_meas_in_world", "p_feet_true_in_world", *DERIVED_LOG_CHANNELS)
+    }
+    log = RunLog(channels, capacity=4, derived=DERIVED_LOG_CHANNELS)
+    rng = np.random.default_rng(0)
+    feet = np.array([[0.3, 0.4, 0.4], [-0.3, 0.4, 0.4], [0.3, -0.4, 0.4], [-0.3, -0.4, 0.4]])
+    for _ in range(6):
+        log.append(f_meas_in_world=rng.normal(0, 200, (4, 3)), p_feet_true_in_world=feet)
+    _fill_derived_log(log, groove)
+    for row in range(6):
+        for i in range(4):
+            f, n = log["f_meas_in_world"][row, i], groove.normal_at(feet[i])
+            assert log["fn_meas_n"][row, i] == pytest.approx(f @ n, abs=1e-9)
+            assert log["ft_meas_n"][row, i] == pytest.approx(
+                np.linalg.norm(f - (f @ n) * n), abs=1e-9
+            )
