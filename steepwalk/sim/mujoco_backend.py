@@ -451,7 +451,6 @@ class MujocoBackend(Backend):
         self._R_base_obs = np.zeros((3, 3))
         self._omega = np.zeros(3)
         self._acc = np.zeros(3)
-        self._f6 = np.zeros(6)
         self._f_feet = np.zeros((N_LEGS, 3))
         self._in_contact = np.zeros(N_LEGS, dtype=bool)
         self._push = np.array(self.nuisance.push_force_n, dtype=float)
@@ -490,7 +489,10 @@ class MujocoBackend(Backend):
         self._foot_ids = np.stack([self._foot_geoms, bodies, m.body_rootid[bodies]], axis=1)
         self._foot_radius_m = np.array(m.geom_size[self._foot_geoms, 0], dtype=float)
         self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
-        self._decoded = np.zeros((0, 6))  # pyramidal cones: mj_contactForce's rows, grown
+        # Pyramidal cones: mj_contactForce's rows, their addresses and sizes (grown as needed).
+        self._decoded = np.zeros((0, 6))
+        self._decoded_address = np.zeros(0, dtype=np.int64)
+        self._decoded_dim = np.zeros(0, dtype=np.int64)
         # The ground truth's buffer; GroundTruth's arrays are views of its fields.
         self._truth = np.zeros(1, TRUTH)
         self._truth_views = {name: self._truth[name][0] for name in TRUTH.names}
@@ -684,8 +686,8 @@ class MujocoBackend(Backend):
         if len(self._decoded) < ncon:
             n = max(2 * ncon, 16)
             self._decoded = np.zeros((n, 6))
-            self._decoded_address = np.arange(0, 6 * n, 6)
-            self._decoded_dim = np.full(n, 6)
+            self._decoded_address = np.arange(0, 6 * n, 6, dtype=np.int64)
+            self._decoded_dim = np.full(n, 6, dtype=np.int64)
         rows = self._decoded
         for i in range(ncon):
             mujoco.mj_contactForce(self.model, self.data, i, rows[i])
