@@ -117,6 +117,61 @@ def _maximum(a: float, b: float) -> float:
 
 
 @njit(cache=True)
+def _update_foot(
+    foot,
+    stance: bool,
+    p: np.ndarray,
+    f: np.ndarray,
+    n: np.ndarray,
+    v_slip: np.ndarray,
+    use_slip_velocity: bool,
+    dt: float,
+    loaded_n: float,
+) -> None:
+    """One foot's stance, displacement, slip and ``|f_t| / f_n`` (a :data:`FOOT_STATE` record).
+
+    Args:
+        foot: the foot's :data:`FOOT_STATE` record, updated.
+        stance: planned stance and true contact.
+        p: (3,) the foot centre, m, world.
+        f: (3,) the ground's force on the foot, N, world axes.
+        n: (3,) the true terrain's normal under the foot.
+        v_slip: (3,) the foot's sliding velocity at its contact, m/s.
+        use_slip_velocity: False: the slip is the foot centre's displacement.
+        dt: time since the last update, s.
+        loaded_n: the normal force above which a stance foot counts as loaded, N.
+    """
+    on = 1.0 if stance else 0.0
+    started = stance and not foot.in_stance
+    start = foot.stance_start_in_world
+    if started:
+        start[0], start[1], start[2] = p[0], p[1], p[2]
+    foot.in_stance = stance
+    d0, d1, d2 = p[0] - start[0], p[1] - start[1], p[2] - start[2]
+    foot.displacement_m = math.sqrt(dot3_einsum(d0, d1, d2, d0, d1, d2)) * on
+    foot.max_displacement_m = _maximum(foot.max_displacement_m, foot.displacement_m)
+    if use_slip_velocity:
+        slip = foot.slip_in_world
+        if started:
+            slip[:] = 0.0
+        w = dt * on
+        for k in range(3):
+            slip[k] += v_slip[k] * w
+        s0, s1, s2 = slip[0], slip[1], slip[2]
+        foot.slip_m = math.sqrt(dot3_einsum(s0, s1, s2, s0, s1, s2)) * on
+    else:
+        foot.slip_m = foot.displacement_m
+    foot.max_slip_m = _maximum(foot.max_slip_m, foot.slip_m)
+    fn = dot3_einsum(f[0], f[1], f[2], n[0], n[1], n[2])
+    t0, t1, t2 = f[0] - fn * n[0], f[1] - fn * n[1], f[2] - fn * n[2]
+    ft = math.sqrt(dot3_einsum(t0, t1, t2, t0, t1, t2))
+    if stance and fn >= loaded_n:
+        foot.tangential_ratio = ft / fn
+    else:
+        foot.tangential_ratio = foot.tangential_ratio * 0.0
+
+
+@njit(cache=True)
 def _update_kernel(
     run: np.ndarray,
     feet: np.ndarray,
@@ -163,70 +218,37 @@ def _update_kernel(
     c = dot3(R[0, 2], R[1, 2], R[2, 2], reference[2], reference[3], reference[4])
     c = c if c < 1.0 else 1.0
     c = c if c > -1.0 else -1.0
-    tilt = math.degrees(math.acos(c))
-    r.tilt_deg = tilt
-    if tilt > r.max_base_tilt_deg:
-        r.max_base_tilt_deg = tilt
-    drop = reference[1] - (p_base_in_world[2] - terrain_height_m)
-    r.drop_m = drop
-    if drop > r.max_height_drop_m:
-        r.max_height_drop_m = drop
+    r.tilt_deg = math.degrees(math.acos(c))
+    if r.tilt_deg > r.max_base_tilt_deg:
+        r.max_base_tilt_deg = r.tilt_deg
+    r.drop_m = reference[1] - (p_base_in_world[2] - terrain_height_m)
+    if r.drop_m > r.max_height_drop_m:
+        r.max_height_drop_m = r.drop_m
     dt = time_s - r.last_time_s if r.updated else 0.0
-    loaded_n = reference[5]
     for i in range(feet.shape[0]):
-        foot = feet[i]
-        stance = planned_stance[i] and foot_in_contact[i]
-        on = 1.0 if stance else 0.0
-        started = stance and not foot.in_stance
-        p = p_feet_in_world[i]
-        start = foot.stance_start_in_world
-        if started:
-            start[0], start[1], start[2] = p[0], p[1], p[2]
-        foot.in_stance = stance
-        d0, d1, d2 = p[0] - start[0], p[1] - start[1], p[2] - start[2]
-        foot.displacement_m = math.sqrt(dot3_einsum(d0, d1, d2, d0, d1, d2)) * on
-        foot.max_displacement_m = _maximum(foot.max_displacement_m, foot.displacement_m)
-        if use_slip_velocity:
-            slip = foot.slip_in_world
-            if started:
-                slip[:] = 0.0
-            w = dt * on
-            for k in range(3):
-                slip[k] += v_feet_slip_in_world[i, k] * w
-            s0, s1, s2 = slip[0], slip[1], slip[2]
-            foot.slip_m = math.sqrt(dot3_einsum(s0, s1, s2, s0, s1, s2)) * on
-        else:
-            foot.slip_m = foot.displacement_m
-        foot.max_slip_m = _maximum(foot.max_slip_m, foot.slip_m)
-        f, n = f_feet_in_world[i], normals_in_world[i]
-        fn = dot3_einsum(f[0], f[1], f[2], n[0], n[1], n[2])
-        t0, t1, t2 = f[0] - fn * n[0], f[1] - fn * n[1], f[2] - fn * n[2]
-        ft = math.sqrt(dot3_einsum(t0, t1, t2, t0, t1, t2))
-        if stance and fn >= loaded_n:
-            foot.tangential_ratio = ft / fn
-        else:
-            foot.tangential_ratio = foot.tangential_ratio * 0.0
+        _update_foot(
+            feet[i],
+            planned_stance[i] and foot_in_contact[i],
+            p_feet_in_world[i],
+            f_feet_in_world[i],
+            normals_in_world[i],
+            v_feet_slip_in_world[i],
+            use_slip_velocity,
+            dt,
+            reference[5],
+        )
     r.last_time_s = time_s
     r.updated = True
-    r.max_stance_foot_displacement_m = _max4(
-        feet[0].max_displacement_m,
-        feet[1].max_displacement_m,
-        feet[2].max_displacement_m,
-        feet[3].max_displacement_m,
-    )
-    r.max_stance_slip_m = _max4(
-        feet[0].max_slip_m, feet[1].max_slip_m, feet[2].max_slip_m, feet[3].max_slip_m
-    )
-    ratio = _max4(
-        feet[0].tangential_ratio,
-        feet[1].tangential_ratio,
-        feet[2].tangential_ratio,
-        feet[3].tangential_ratio,
-    )
+    most = feet["max_displacement_m"]
+    r.max_stance_foot_displacement_m = _max4(most[0], most[1], most[2], most[3])
+    most = feet["max_slip_m"]
+    r.max_stance_slip_m = _max4(most[0], most[1], most[2], most[3])
+    now = feet["tangential_ratio"]
+    ratio = _max4(now[0], now[1], now[2], now[3])
     if ratio > r.max_tangential_ratio:
         r.max_tangential_ratio = ratio
     if judge:
-        if drop > FALL_DROP_M or tilt > FALL_TILT_DEG:
+        if r.drop_m > FALL_DROP_M or r.tilt_deg > FALL_TILT_DEG:
             return _FELL
         if r.max_stance_slip_m > SLIP_LIMIT_M:
             return _SLIPPED
