@@ -97,14 +97,14 @@ _NONE, _FELL, _SLIPPED = 0, 1, 2
 
 
 @njit(cache=True)
-def _max4(a0: float, a1: float, a2: float, a3: float) -> float:
-    """The largest of four numbers, NaN if one is (as ``ndarray.max``)."""
-    m = a0
-    for v in (a1, a2, a3):
+def _max_of(a: np.ndarray) -> float:
+    """The largest entry, NaN if one is (as ``ndarray.max``)."""
+    m = a[0]
+    for k in range(1, a.shape[0]):
         if math.isnan(m):
             break
-        if math.isnan(v) or v > m:
-            m = v
+        if math.isnan(a[k]) or a[k] > m:
+            m = a[k]
     return m
 
 
@@ -239,12 +239,9 @@ def _update_kernel(
         )
     r.last_time_s = time_s
     r.updated = True
-    most = feet["max_displacement_m"]
-    r.max_stance_foot_displacement_m = _max4(most[0], most[1], most[2], most[3])
-    most = feet["max_slip_m"]
-    r.max_stance_slip_m = _max4(most[0], most[1], most[2], most[3])
-    now = feet["tangential_ratio"]
-    ratio = _max4(now[0], now[1], now[2], now[3])
+    r.max_stance_foot_displacement_m = _max_of(feet["max_displacement_m"])
+    r.max_stance_slip_m = _max_of(feet["max_slip_m"])
+    ratio = _max_of(feet["tangential_ratio"])
     if ratio > r.max_tangential_ratio:
         r.max_tangential_ratio = ratio
     if judge:
