@@ -47,6 +47,7 @@ from steepwalk.experiments.metrics import RunMetrics
 from steepwalk.experiments.run_log import RunLog
 from steepwalk.experiments.tasks import Task, make_task
 from steepwalk.physics import GRAVITY_M_S2
+from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
 from steepwalk.robot.model import HyqModel
@@ -54,6 +55,11 @@ from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observ
 from steepwalk.terrain import TerrainGeometry
 
 LOG_PERIOD_S = 0.01
+
+LOOP_PHASES = ("physics", "observation", "estimation", "planning", "control", "metrics", "logging")
+"""The phases of one control period that ``steepwalk bench --loop`` times, in the columns of
+:meth:`_Run.execute`'s ``phase_ns``: ``backend.step``, ``backend.observe``, the estimator, the
+task's planner, the controller, ground truth with ``metrics.update``, and the log row."""
 
 
 def default_out_dir(scenario_name: str) -> Path:
@@ -226,6 +232,12 @@ def _log_channels() -> dict:
     }
 
 
+DERIVED_LOG_CHANNELS = ("fn_meas_n", "ft_meas_n")
+"""Log channels computed after the loop from others (:func:`_fill_derived_log`)."""
+
+_GAIT_STATE_INDEX = {state: float(i) for i, state in enumerate(State)}
+
+
 def _rpy(R: np.ndarray) -> np.ndarray:
     """Roll, pitch, yaw (ZYX Euler angles) of a rotation matrix, rad."""
     pitch = math.asin(max(-1.0, min(1.0, -float(R[2, 0]))))
@@ -348,6 +360,24 @@ def run_scenario(
     return summary
 
 
+def run_timed(scenario: Scenario, duration_s: float) -> tuple[_Run, np.ndarray]:
+    """The loop of :func:`run_scenario` with its phases timed; nothing written, no progress bar.
+
+    Args:
+        scenario: a validated scenario.
+        duration_s: simulated time limit, s.
+
+    Returns:
+        ``(run, phase_ns)``: the finished run (its stack, log, outcome and ``loop_wall_s``;
+        the backend still open) and the wall time of each period's phases, ns, an int64
+        array (periods run, len(:data:`LOOP_PHASES`)).
+    """
+    run = _Run(build_stack(scenario), float(duration_s))
+    phase_ns = np.zeros((run.n_steps, len(LOOP_PHASES)), dtype=np.int64)
+    run.execute(RunProgress(scenario, run.duration_s, enabled=False), phase_ns=phase_ns)
+    return run, phase_ns[: run.step + 1]
+
+
 @dataclass
 class _Run:
     """One run's closed loop and what it leaves: the log, the cycle times, the outcome.
@@ -383,15 +413,26 @@ class _Run:
         self.n_steps = int(round(self.duration_s / CONTROL_PERIOD_S))
         self.log_every = int(round(LOG_PERIOD_S / CONTROL_PERIOD_S))
         self.cycle_us = np.zeros(self.n_steps)
-        self.log = RunLog(_log_channels(), capacity=max(16, self.n_steps // self.log_every + 2))
+        self.log = RunLog(
+            _log_channels(),
+            capacity=max(16, self.n_steps // self.log_every + 2),
+            derived=DERIVED_LOG_CHANNELS,
+        )
 
     @property
     def sim_time_s(self) -> float:
         """Simulated time run, s."""
         return (self.step + 1) * CONTROL_PERIOD_S
 
-    def execute(self, progress: RunProgress) -> None:
-        """Run the loop to its end; an interrupt or a crash still leaves the record."""
+    def execute(self, progress: RunProgress, phase_ns: np.ndarray | None = None) -> None:
+        """Run the loop to its end; an interrupt or a crash still leaves the record.
+
+        Args:
+            progress: the progress bar.
+            phase_ns: None runs the plain loop; an int64 array (n_steps, len(LOOP_PHASES))
+                runs the timed variant (:meth:`_timed_loop`, for ``steepwalk bench --loop``),
+                which fills it with each period's wall time per phase, ns.
+        """
         # SIGTERM (a job scheduler, `kill`, a sweep's time limit) ends the run like Ctrl-C does:
         # the summary and the log of what ran are still written.
         previous_sigterm = None
@@ -399,7 +440,10 @@ class _Run:
             previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
         loop_wall0 = time.perf_counter()
         try:
-            self._loop(progress, loop_wall0)
+            if phase_ns is None:
+                self._loop(progress, loop_wall0)
+            else:
+                self._timed_loop(progress, loop_wall0, phase_ns)
         except KeyboardInterrupt as exc:
             self.outcome = self.outcome or "timeout"
             self.error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
@@ -411,6 +455,7 @@ class _Run:
             if previous_sigterm is not None:
                 signal.signal(signal.SIGTERM, previous_sigterm)
         self.loop_wall_s = time.perf_counter() - loop_wall0
+        _fill_derived_log(self.log, self.stack.metrics.terrain)
 
     def _loop(self, progress: RunProgress, loop_wall0: float) -> None:
         stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
@@ -430,6 +475,52 @@ class _Run:
                     recorder.capture(gt.time_s)
                 if view is not None:
                     view.sync()
+            if step % 250 == 0 and progress.enabled:
+                progress.update(gt.time_s, metrics.distance_m, time.perf_counter() - loop_wall0)
+            if self.outcome is not None:
+                return
+            if task.done:
+                self.outcome = "completed"
+                return
+        self.outcome = task.outcome_at_time_limit()
+
+    def _timed_loop(self, progress: RunProgress, loop_wall0: float, phase_ns: np.ndarray) -> None:
+        """:meth:`_loop` with a clock read between its phases (the benchmark's variant).
+
+        The same calls in the same order as :meth:`_loop` (``Stack.control`` spelled out), so
+        the run is the same; the plain loop stays free of the timers. Fills ``phase_ns[step]``
+        with the wall time of each of :data:`LOOP_PHASES`, ns.
+        """
+        stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
+        backend, task, ctrl, metrics = stack.backend, stack.task, stack.controller, stack.metrics
+        recorder, view, log = self.recorder, self.view, self.log
+        clock = time.perf_counter_ns
+        for step in range(self.n_steps):
+            self.step = step
+            t0 = clock()
+            obs = backend.observe()
+            t1 = clock()
+            est = stack.estimate(obs)
+            t2 = clock()
+            ref = task.update(obs.time_s, est)
+            t3 = clock()
+            tau = ctrl.update(est, ref)
+            t4 = clock()
+            cycle_us[step] = (t4 - t0) * 1e-3
+            backend.step(tau)
+            t5 = clock()
+            gt, self.outcome = stack.judge(ref)
+            t6 = clock()
+            if step % log_every == 0:
+                _append_log(log, gt, est, ref, ctrl, metrics)
+                if recorder is not None:
+                    recorder.capture(gt.time_s)
+                if view is not None:
+                    view.sync()
+            t7 = clock()
+            row = phase_ns[step]
+            row[0], row[1], row[2], row[3] = t5 - t4, t1 - t0, t2 - t1, t3 - t2
+            row[4], row[5], row[6] = t4 - t3, t6 - t5, t7 - t6
             if step % 250 == 0 and progress.enabled:
                 progress.update(gt.time_s, metrics.distance_m, time.perf_counter() - loop_wall0)
             if self.outcome is not None:
@@ -525,9 +616,7 @@ def _odometry_error(log: RunLog) -> list[float] | None:
 
 
 def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
-    normals = metrics.normals_true
-    fn = np.einsum("ij,ij->i", gt.f_feet_in_world, normals)
-    ft = np.linalg.norm(gt.f_feet_in_world - fn[:, None] * normals, axis=1)
+    """One row of ``log.npz`` (every channel but :data:`DERIVED_LOG_CHANNELS`)."""
     log.append(
         time_s=gt.time_s,
         com_des_in_world=ref.com_in_world,
@@ -540,8 +629,6 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         f_des_in_world=ctrl.f_des_in_world,
         f_meas_in_world=gt.f_feet_in_world,
         f_est_in_world=est.f_feet_in_world,
-        fn_meas_n=fn,
-        ft_meas_n=ft,
         stance_planned=ref.stance,
         stance_true=ref.stance & gt.foot_in_contact,
         slip_m=metrics.current_slip_m,
@@ -553,6 +640,22 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         tau_cmd_nm=ctrl.tau_cmd_nm,
         tau_pd_nm=ctrl.tau_pd_nm,
         f_max_n=ref.f_max_n,
-        gait_state=float(list(type(ref.state)).index(ref.state)),
+        gait_state=_GAIT_STATE_INDEX[ref.state],
         qp_status=float(ctrl.last_qp_status_code),
     )
+
+
+def _fill_derived_log(log: RunLog, terrain) -> None:
+    """The measured foot force's normal and tangential parts about the true terrain normal.
+
+    From the logged ``f_meas_in_world`` and ``p_feet_true_in_world`` after the loop, with the
+    normal the metrics used at each logged cycle (the true terrain's under the foot centre):
+    ``f_n = f . n``, ``|f_t| = |f - f_n n|``.
+    """
+    if log.n == 0:
+        return
+    f, p = log["f_meas_in_world"], log["p_feet_true_in_world"]
+    normals = terrain.normals_at(p.reshape(-1, 3)).reshape(p.shape)
+    fn = np.einsum("nij,nij->ni", f, normals)
+    log.fill("fn_meas_n", fn)
+    log.fill("ft_meas_n", np.linalg.norm(f - fn[..., None] * normals, axis=2))
