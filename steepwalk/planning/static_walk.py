@@ -53,6 +53,7 @@ import numpy as np
 
 from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
+from steepwalk.planning.leg_references import leg_constants, legs_kernel, rates_kernel
 from steepwalk.planning.motion_reference import MotionReference, bind_buffers
 from steepwalk.planning.spline import QuinticSpline, min_jerk
 from steepwalk.planning.support import com_target, project_xy, support_triangle
@@ -61,12 +62,7 @@ from steepwalk.planning.swing import (
     foothold,
     workspace_limit_reached_xyz,
 )
-from steepwalk.robot.leg_kinematics import (
-    LegKinematics,
-    damped_inverse_3x3,
-    damped_rates_3x3,
-    pitch_rotation,
-)
+from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.terrain import TerrainGeometry
 
@@ -80,6 +76,23 @@ def _level(R: np.ndarray) -> np.ndarray:
     yaw = np.arctan2(x[1], x[0])
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class _LegScratch:
+    """The compiled leg numerics' inputs and outputs, allocated once per planner."""
+
+    def __init__(self, kinematics: LegKinematics) -> None:
+        self.consts = leg_constants(kinematics)
+        self.R = np.eye(3).reshape(-1).copy()  # R_des, row-major
+        self.base = np.zeros(3)
+        self.feet = np.zeros((N_LEGS, 3))
+        self.v_swing = np.zeros(3)
+        self.in_base = np.zeros(3 * N_LEGS)
+        self.q = np.zeros(3 * N_LEGS)
+        self.qd = np.zeros(3 * N_LEGS)
+        self.ok = np.zeros(N_LEGS, dtype=bool)
+        self.J = np.zeros((N_LEGS, 9))
+        self.M = np.zeros((N_LEGS, 6))
 
 
 @dataclass
@@ -208,6 +221,7 @@ class StaticWalkPlanner:
         self._qd_scratch = np.zeros(N_JOINTS)
         self.plan = PhasePlan()
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
+        self._legs = _LegScratch(kinematics)
         self._fill = fill if fill is not None else StaticWalkPlanner._scalar_fill
         self._initialised = False
         self._blend = None
@@ -238,6 +252,7 @@ class StaticWalkPlanner:
             np.deg2rad(self.gait.trunk_pitch_deg)
         )
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
+        self._legs.R[:] = self._R_f
         self.plan.feet_stance_in_world[:] = p_feet_in_world
         r = self.ref
         r.com_in_world[:] = com_in_world
@@ -501,30 +516,21 @@ class StaticWalkPlanner:
             plan.last_valid_t_sw_s = t_sw
         return p, v
 
-    def _legs_ik(self, feet: list, base: list[float]) -> tuple[list, list, list, list]:
+    def _legs_ik(self, feet: list, base: list[float]) -> tuple[list, list, list, tuple]:
         """Feet in the desired base frame, IK, Jacobians and their damped inverses, per leg.
 
+        One compiled call (:func:`~steepwalk.planning.leg_references.legs_kernel`).
+
         Returns:
-            ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), [(J, M)] * 4)`` with
-            ``J`` the foot Jacobian (9 floats, row-major) and ``M = (J J^T + lambda^2 I)^-1``.
+            ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), (J, M))`` with
+            ``J`` (4, 9) the foot Jacobians (row-major) and ``M`` (4, 6) the unique entries of
+            ``(J J^T + lambda^2 I)^-1``.
         """
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
-        bx, by, bz = base
-        kin = self.kin
-        in_base, q, ok, jac = [], [], [], []
-        for k in range(N_LEGS):
-            px, py, pz = feet[k]
-            d0, d1, d2 = px - bx, py - by, pz - bz
-            x = d0 * r00 + d1 * r10 + d2 * r20
-            y = d0 * r01 + d1 * r11 + d2 * r21
-            z = d0 * r02 + d1 * r12 + d2 * r22
-            in_base += (x, y, z)
-            q0, q1, q2, reach, within = kin.leg_inverse(k, x, y, z)
-            q += (q0, q1, q2)
-            ok.append(reach and within)
-            J = kin.leg_jacobian(k, q0, q1, q2)
-            jac.append((J, damped_inverse_3x3(J, _LAM2)))
-        return in_base, q, ok, jac
+        s = self._legs
+        s.feet[:] = feet
+        s.base[:] = base
+        legs_kernel(s.consts, s.R, s.base, s.feet, _LAM2, s.in_base, s.q, s.ok, s.J, s.M)
+        return s.in_base.tolist(), s.q.tolist(), s.ok.tolist(), (s.J, s.M)
 
     def _joint_rates(self, jac, v_sw, i: int, com_v: list[float], q: list[float]) -> list[float]:
         """Eq. (13), integrated: the joint rates (12 floats) for the feet at rest in world.
@@ -575,22 +581,11 @@ class StaticWalkPlanner:
 
     def _rates(self, jac, v_sw, i: int, vbx: float, vby: float, vbz: float) -> list[float]:
         """Damped joint rates (12,) for feet at rest in world (the swing foot at ``v_sw``)."""
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
-        qd: list[float] = []
-        for k in range(N_LEGS):
-            if v_sw is not None and k == i:
-                d0, d1, d2 = v_sw[0] - vbx, v_sw[1] - vby, v_sw[2] - vbz
-            else:
-                d0, d1, d2 = 0.0 - vbx, 0.0 - vby, 0.0 - vbz
-            J, M = jac[k]
-            qd += damped_rates_3x3(
-                J,
-                M,
-                d0 * r00 + d1 * r10 + d2 * r20,
-                d0 * r01 + d1 * r11 + d2 * r21,
-                d0 * r02 + d1 * r12 + d2 * r22,
-            )
-        return qd
+        s = self._legs
+        if v_sw is not None:
+            s.v_swing[:] = v_sw
+        rates_kernel(*jac, s.R, s.v_swing, -1 if v_sw is None else i, vbx, vby, vbz, s.qd)
+        return s.qd.tolist()
 
     def _com_b(self, q_joints: np.ndarray) -> tuple[float, float, float]:
         """CoM in the base at ``q_joints`` (3 floats), from the cache when ``q`` is unchanged."""

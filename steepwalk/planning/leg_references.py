@@ -1,0 +1,182 @@
+"""The planner's per-leg numerics compiled: feet in the desired base frame, IK, damped rates.
+
+Every cycle the static-walk planner places each foot reference in the desired base frame, solves
+the analytic IK, takes the foot Jacobian ``J`` and ``M = (J J^T + lambda^2 I)^-1`` and turns the
+feet's velocities into damped joint rates ``J^T M v`` (eq. 13, integrated). In Python floats
+that was about half of the closed loop's controller cycle; here it is two compiled calls
+(:func:`legs_kernel`, :func:`rates_kernel`).
+
+The formulas stay where they are, in :mod:`steepwalk.robot.leg_kinematics` (its scalar
+functions ``_ik_leg``, ``_jac_leg``, :func:`~steepwalk.robot.leg_kinematics.damped_inverse_3x3`,
+:func:`~steepwalk.robot.leg_kinematics.damped_rates_3x3`): this module compiles those very
+functions (the same code objects) with numba, with one substitution, ``math.hypot`` by
+:func:`hypot`. CPython's ``math.hypot`` rounds correctly where the C library's (which numba
+calls) is off by one ulp in about 0.5 % of the IK's calls; :func:`hypot` rounds correctly, so
+the compiled IK returns the Python IK's numbers to the bit (tested) and every run's log is
+unchanged.
+
+Development note: numba's cache of the kernels here is not invalidated by edits to
+``robot/leg_kinematics.py``; run ``make clean-cache`` after editing it (``make test`` does).
+"""
+
+from __future__ import annotations
+
+import math
+import types
+
+import numpy as np
+from numba import njit
+
+from steepwalk.robot import leg_kinematics as _lk
+
+
+@njit(cache=True, inline="always")
+def _two_product(a: float, b: float) -> tuple[float, float]:
+    """``(p, e)`` with ``p = fl(a b)`` and ``a b = p + e`` exactly (Dekker's splitting)."""
+    p = a * b
+    split = 134217729.0  # 2^27 + 1
+    ta = split * a
+    a_hi = ta - (ta - a)
+    a_lo = a - a_hi
+    tb = split * b
+    b_hi = tb - (tb - b)
+    b_lo = b - b_hi
+    return p, ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
+
+
+@njit(cache=True)
+def hypot(x: float, y: float) -> float:
+    """``sqrt(x^2 + y^2)`` correctly rounded (as CPython's ``math.hypot``), for finite inputs.
+
+    The sum of squares is formed exactly as a double-double, its square root rounded once and
+    then corrected by one Newton step on the exact residual ``x^2 + y^2 - h^2``. Valid while the
+    squares neither overflow nor underflow (|x|, |y| within about 1e-150 to 1e150; lengths in
+    metres here).
+    """
+    a, b = abs(x), abs(y)
+    if a < b:
+        a, b = b, a
+    if b == 0.0 or a != a or b != b:
+        return a + b
+    a2, a2_err = _two_product(a, a)
+    b2, b2_err = _two_product(b, b)
+    s = a2 + b2
+    s_err = ((a2 - s) + b2) + (a2_err + b2_err)  # a2 - s exact as a2 >= b2
+    h = math.sqrt(s)
+    p, p_err = _two_product(h, h)
+    return h + (((s - p) - p_err) + s_err) / (2.0 * h)
+
+
+# The math module as leg_kinematics' scalar functions see it once compiled: hypot rounded as
+# CPython rounds it (numba types math.* by the function objects, so the rest is unchanged).
+_MATH = types.ModuleType("steepwalk_leg_math")
+for _name in ("acos", "atan2", "cos", "sin", "sqrt", "pi"):
+    setattr(_MATH, _name, getattr(math, _name))
+_MATH.hypot = hypot
+
+
+def _compiled(fn, **globals_):
+    """``fn`` (a function of leg_kinematics) compiled, with :data:`_MATH` as its ``math``."""
+    scope = {**fn.__globals__, "math": _MATH, **globals_}
+    clone = types.FunctionType(fn.__code__, scope, fn.__name__, fn.__defaults__, fn.__closure__)
+    return njit(inline="always")(clone)
+
+
+_ik_branch = _compiled(_lk._ik_branch)
+_ik_leg = _compiled(_lk._ik_leg, _ik_branch=_ik_branch)
+_jac_leg = _compiled(_lk._jac_leg)
+_damped_inverse = _compiled(_lk.damped_inverse_3x3)
+_damped_rates = _compiled(_lk.damped_rates_3x3)
+
+_N_CONST = len(_lk._LegConst._fields)
+# A leg's constants from a row of :func:`leg_constants` (numba builds the NamedTuple itself;
+# the source is generated so that it follows _LegConst's fields).
+_ns: dict = {"_LegConst": _lk._LegConst}
+exec(  # noqa: S102 - a fixed, generated constructor
+    "def _leg_const(c):\n    return _LegConst("
+    + ", ".join(f"c[{j}]" for j in range(_N_CONST))
+    + ")\n",
+    _ns,
+)
+_leg_const = njit(inline="always")(_ns["_leg_const"])
+
+
+def leg_constants(kinematics: _lk.LegKinematics) -> np.ndarray:
+    """The legs' constants of ``kinematics`` as one (n_legs, n_constants) array (the kernels')."""
+    return np.array([tuple(k) for k in kinematics._k], dtype=float)
+
+
+@njit(cache=True)
+def legs_kernel(consts, R, base, feet, lam2, in_base, q, ok, J, M) -> None:
+    """Feet in the desired base frame, IK, foot Jacobians and damped inverses, every leg.
+
+    Args:
+        consts: (n_legs, n_constants) :func:`leg_constants`.
+        R: (9,) desired base-to-world rotation, row-major.
+        base: (3,) desired base position, m, world frame.
+        feet: (n_legs, 3) foot references, m, world frame.
+        lam2: damping of the joint-rate inverse, m^2.
+        in_base: (3 n_legs,) written: the feet in the desired base frame, m.
+        q: (3 n_legs,) written: the IK's joint angles, rad.
+        ok: (n_legs,) written: the IK reached the foot inside the joint limits.
+        J: (n_legs, 9) written: foot Jacobians, row-major, m/rad.
+        M: (n_legs, 6) written: ``(J J^T + lam2 I)^-1``, its 6 unique entries.
+    """
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+        R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]
+    )  # fmt: skip
+    bx, by, bz = base[0], base[1], base[2]
+    for k in range(feet.shape[0]):
+        d0, d1, d2 = feet[k, 0] - bx, feet[k, 1] - by, feet[k, 2] - bz
+        x = d0 * r00 + d1 * r10 + d2 * r20
+        y = d0 * r01 + d1 * r11 + d2 * r21
+        z = d0 * r02 + d1 * r12 + d2 * r22
+        in_base[3 * k], in_base[3 * k + 1], in_base[3 * k + 2] = x, y, z
+        kc = _leg_const(consts[k])
+        q0, q1, q2, reach, within = _ik_leg(kc, x, y, z)
+        q[3 * k], q[3 * k + 1], q[3 * k + 2] = q0, q1, q2
+        ok[k] = reach and within
+        Jk = _jac_leg(kc, q0, q1, q2)
+        for j in range(9):
+            J[k, j] = Jk[j]
+        Mk = _damped_inverse(Jk, lam2)
+        for j in range(6):
+            M[k, j] = Mk[j]
+
+
+@njit(cache=True)
+def rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd) -> None:
+    """Damped joint rates ``J^T M v`` for the feet at rest in world, the swing foot moving.
+
+    ``v`` is each foot's velocity relative to the desired base (translating at ``vb``, not
+    rotating), in base axes.
+
+    Args:
+        J, M: (n_legs, 9), (n_legs, 6) from :func:`legs_kernel`.
+        R: (9,) desired base-to-world rotation, row-major.
+        v_swing: (3,) the swing foot's velocity, m/s, world frame.
+        swing_leg: index of the moving foot, or -1 (every foot at rest).
+        vbx, vby, vbz: the desired base velocity, m/s, world frame.
+        qd: (3 n_legs,) written: joint rates, rad/s.
+    """
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+        R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]
+    )  # fmt: skip
+    for k in range(J.shape[0]):
+        if k == swing_leg:
+            d0, d1, d2 = v_swing[0] - vbx, v_swing[1] - vby, v_swing[2] - vbz
+        else:
+            d0, d1, d2 = 0.0 - vbx, 0.0 - vby, 0.0 - vbz
+        Jk = (J[k, 0], J[k, 1], J[k, 2], J[k, 3], J[k, 4], J[k, 5], J[k, 6], J[k, 7], J[k, 8])
+        Mk = (M[k, 0], M[k, 1], M[k, 2], M[k, 3], M[k, 4], M[k, 5])
+        w0, w1, w2 = _damped_rates(
+            Jk,
+            Mk,
+            d0 * r00 + d1 * r10 + d2 * r20,
+            d0 * r01 + d1 * r11 + d2 * r21,
+            d0 * r02 + d1 * r12 + d2 * r22,
+        )
+        qd[3 * k], qd[3 * k + 1], qd[3 * k + 2] = w0, w1, w2
+
+
+__all__ = ["hypot", "leg_constants", "legs_kernel", "rates_kernel"]
