@@ -152,11 +152,14 @@ def rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd) -> None:
     rotating), in base axes.
 
     Args:
-        J, M: (n_legs, 9), (n_legs, 6) from :func:`legs_kernel`.
+        J: (n_legs, 9) foot Jacobians from :func:`legs_kernel`.
+        M: (n_legs, 6) their damped inverses from :func:`legs_kernel`.
         R: (9,) desired base-to-world rotation, row-major.
         v_swing: (3,) the swing foot's velocity, m/s, world frame.
         swing_leg: index of the moving foot, or -1 (every foot at rest).
-        vbx, vby, vbz: the desired base velocity, m/s, world frame.
+        vbx: the desired base velocity's x, m/s, world frame.
+        vby: its y, m/s.
+        vbz: its z, m/s.
         qd: (3 n_legs,) written: joint rates, rad/s.
     """
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = (

@@ -552,10 +552,12 @@ class StaticWalkPlanner:
             c_now = np.asarray(c_now, dtype=float).tolist()
         else:
             eps = 1e-6
-            qd_arr[:] = [q[j] + eps * qd[j] for j in range(N_JOINTS)]
-            c_plus = np.asarray(self.com_in_base(qd_arr), dtype=float).tolist()
-            c_now = np.asarray(self.com_in_base(q_arr), dtype=float).tolist()
-            dc = [(c_plus[j] - c_now[j]) / eps for j in range(3)]
+            np.multiply(self._legs.qd, eps, out=qd_arr)  # the rates of the first pass
+            qd_arr += q_arr  # q + eps qd
+            c_plus = np.array(self.com_in_base(qd_arr), dtype=float)  # a copy
+            c_now = np.asarray(self.com_in_base(q_arr), dtype=float)
+            dc = ((c_plus - c_now) / eps).tolist()
+            c_now = c_now.tolist()
         self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
         d0, d1, d2 = dc
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
