@@ -307,14 +307,16 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
 
     Rows: the estimator, the planner, the whole-body controller (centroidal PD, QP, torque map,
     joint PD), the whole controller cycle (estimation + PD laws + QP + torque map, the figure
-    comparable to the paper's), and one MuJoCo step with observation and ground truth.
+    comparable to the paper's), the closed loop's cycle as a run's summary times it
+    (``wbc_cycle_us``: observation, estimation, planning and control), and one MuJoCo step
+    with observation and ground truth.
     """
     from steepwalk.experiments.config import load_scenario
     from steepwalk.experiments.runner import build_stack
 
     stack = build_stack(load_scenario(scenario, ["task.stand_s=0.5"]))
     backend, task, ctrl = stack.backend, stack.task, stack.controller
-    names = ("estimation", "planner", "wbc", "cycle", "sim")
+    names = ("estimation", "planner", "wbc", "cycle", "loop_cycle", "sim")
     samples = {n: [] for n in names}
     clock = time.perf_counter_ns
     for k in range(500 + repeats):
@@ -333,6 +335,7 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
             samples["planner"].append(t2 - t1)
             samples["wbc"].append(t3 - t2)
             samples["cycle"].append((t1 - t0) + (t3 - t2))
+            samples["loop_cycle"].append(t3 - t0)
             samples["sim"].append(t4 - t3)
     backend.close()
     labels = {
@@ -340,6 +343,7 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
         "planner": "planner (references, IK)",
         "wbc": "whole-body controller (PD laws, QP, torque map)",
         "cycle": "whole controller cycle (estimation + PD laws + QP + torque map)",
+        "loop_cycle": "observe + estimate + plan + control (the summary's wbc_cycle_us)",
         "sim": "MuJoCo step + observation + ground truth",
     }
     rows = []

@@ -26,12 +26,15 @@ def test_format_table_shows_paper_numbers():
 
 
 def test_cycle_bench_rows_cover_the_whole_controller_cycle():
-    """The closed-loop rows time estimation, planner, WBC, the whole cycle and the simulator."""
+    """The closed-loop rows time estimation, planner, WBC, whole cycle, loop's cycle, sim."""
     from steepwalk.experiments.bench import cycle_bench_rows
 
     rows = cycle_bench_rows(repeats=20)
     names = " ".join(r["name"] for r in rows)
     for part in ("estimator", "planner", "whole-body controller", "whole controller cycle"):
         assert part in names
+    by_name = {r["name"].split(" (")[0]: r for r in rows}
+    loop = by_name["observe + estimate + plan + control"]  # the summary's wbc_cycle_us
+    assert loop["median_us"] >= by_name["whole controller cycle"]["median_us"]
     for r in rows:
         assert 0 < r["median_us"] <= r["p99_us"] and r["n"] == 20
