@@ -44,6 +44,14 @@ class GaitConfig:
             stops (the searching motion's singularity guard).
         swing_touchdown_fraction: fraction of the swing spent in the pre-touchdown approach.
         n_cycles: gait cycles to walk (0: until the distance goal or the time limit).
+        reference_rate_hz: how often the planner evaluates the expensive references (IK,
+            foot Jacobians, joint rates, CoM in the base, contact normals), Hz. At or above
+            the 1 kHz control rate (the default, 1000): every cycle, the paper's planner. Below
+            it, the cycles in between hold them by a first-order hold (joint angles and foot
+            positions advanced along their rates from the last evaluation, the landed leg's
+            blend exact), while the splines the controller's wrench and bounds follow (CoM,
+            ``f_max``) are still evaluated every cycle and every phase change evaluates all at
+            once (:mod:`steepwalk.planning.static_walk`).
     """
 
     sequence: tuple[str, ...] = ("RH", "RF", "LH", "LF")
@@ -63,6 +71,7 @@ class GaitConfig:
     min_singular_value: float = 0.05
     swing_touchdown_fraction: float = 0.3
     n_cycles: int = 0
+    reference_rate_hz: float = 1000.0
 
     def __post_init__(self) -> None:
         p = "gait."
@@ -89,6 +98,7 @@ class GaitConfig:
         check_range(p + "min_singular_value", self.min_singular_value, 0.0, 1.0)
         check_range(p + "swing_touchdown_fraction", self.swing_touchdown_fraction, 0.05, 0.95)
         check_range(p + "n_cycles", self.n_cycles, 0, 10_000)
+        check_range(p + "reference_rate_hz", self.reference_rate_hz, 1.0, 1e6)
 
 
 __all__ = ["GaitConfig"]

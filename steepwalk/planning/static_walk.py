@@ -95,6 +95,22 @@ class _LegScratch:
         self.M = np.zeros((N_LEGS, 6))
 
 
+class _HeldReferences:
+    """The last full evaluation of the references, the origin of the first-order hold."""
+
+    def __init__(self, period_s: float) -> None:
+        self.period_s = period_s  # time between two evaluations, s
+        self.t_s = -float("inf")
+        self.state: State | None = None
+        self.phase_start_s = 0.0
+        self.q = np.zeros(N_JOINTS)
+        self.qd = np.zeros(N_JOINTS)
+        self.feet = np.zeros((N_LEGS, 3))
+        self.v_feet = np.zeros((N_LEGS, 3))
+        self.com = np.zeros(3)
+        self.base = np.zeros(3)
+
+
 @dataclass
 class PhasePlan:
     """The plan of the current phase, from which every cycle's references are evaluated.
@@ -222,6 +238,9 @@ class StaticWalkPlanner:
         self.plan = PhasePlan()
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
         self._legs = _LegScratch(kinematics)
+        # Below the 1 kHz control rate the expensive references are held between evaluations.
+        self._held = None if gait.reference_rate_hz >= 1000.0 else _HeldReferences(
+            1.0 / gait.reference_rate_hz)  # fmt: skip
         self._fill = fill if fill is not None else StaticWalkPlanner._scalar_fill
         self._initialised = False
         self._blend = None
@@ -269,6 +288,7 @@ class StaticWalkPlanner:
         self._blend = None
         self._initialised = True
         self._fill(self, t_s)
+        self._keep_evaluation(t_s)
         return r
 
     def start(self, t_s: float) -> None:
@@ -335,7 +355,11 @@ class StaticWalkPlanner:
             est = (np.asarray(p_base_in_world), np.asarray(R_base_to_world))
             self._leave(t_s, before, swing_i, p_feet_in_world, est)
             self._enter(t_s, est, p_feet_in_world)
-        self._fill(self, t_s)
+        if self._hold_due(t_s):
+            self._hold_fill(t_s)
+        else:
+            self._fill(self, t_s)
+            self._keep_evaluation(t_s)
         self._apply_blend(t_s)
         return self.ref
 
@@ -453,19 +477,8 @@ class StaticWalkPlanner:
         i = LEG_INDEX[leg]
         tau = t_s - plan.phase_start_s
         r.search_stopped = plan.workspace_hit
-        if plan.com_spline is not None:
-            com, com_v, com_a = plan.com_spline.evaluate_floats(tau)
-        else:
-            com, com_v, com_a = r.com_in_world.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         airborne = s is State.SWING or s is State.SEARCH
-        f_nom = self.f_max_nominal_n
-        f_max = [f_nom, f_nom, f_nom, f_nom]
-        stance = [True, True, True, True]
-        if plan.f_spline is not None:
-            f_max[i] = plan.f_spline.evaluate_floats(tau)[0][0]
-        if airborne:
-            stance[i] = False
-            f_max[i] = 0.0
+        com, com_v, com_a, f_max, stance = self._spline_references(tau, airborne, i)
         R_f = self._R_f
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
         cb0, cb1, cb2 = self._com_b(r.q_joints_des)
@@ -489,6 +502,80 @@ class StaticWalkPlanner:
             + flat_feet + v_feet + in_base + q + qd + self._feet_normals(feet)
         )  # fmt: skip
         self._bbuf[:] = stance + ok
+
+    def _spline_references(self, tau: float, airborne: bool, i: int) -> tuple[list, ...]:
+        """The references that are splines of the phase time ``tau`` (s), as Python floats.
+
+        Returns:
+            ``(com, com_vel, com_acc, f_max, stance)``: the desired CoM (3 floats each, m,
+            m/s, m/s^2, world frame), the normal-force bounds (4 floats, N) and the stance
+            intent (4 bools) for swing leg ``i``.
+        """
+        r, plan = self.ref, self.plan
+        if plan.com_spline is not None:
+            com, com_v, com_a = plan.com_spline.evaluate_floats(tau)
+        else:
+            com, com_v, com_a = r.com_in_world.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        f_nom = self.f_max_nominal_n
+        f_max = [f_nom, f_nom, f_nom, f_nom]
+        stance = [True, True, True, True]
+        if plan.f_spline is not None:
+            f_max[i] = plan.f_spline.evaluate_floats(tau)[0][0]
+        if airborne:
+            stance[i] = False
+            f_max[i] = 0.0
+        return com, com_v, com_a, f_max, stance
+
+    def _hold_due(self, t_s: float) -> bool:
+        """This cycle holds the expensive references (``GaitConfig.reference_rate_hz``)."""
+        held = self._held
+        return (
+            held is not None
+            and t_s - held.t_s < held.period_s - 1e-9
+            and self.machine.state is held.state
+            and self.plan.phase_start_s == held.phase_start_s
+        )
+
+    def _keep_evaluation(self, t_s: float) -> None:
+        """Remember this cycle's references as the hold's origin (below the control rate)."""
+        held, r = self._held, self.ref
+        if held is None:
+            return
+        held.t_s, held.state, held.phase_start_s = t_s, self.machine.state, self.plan.phase_start_s
+        held.q[:] = r.q_joints_des  # before the landed leg's blend (added every cycle)
+        held.qd[:] = r.qd_joints_des
+        held.feet[:] = r.p_feet_des_in_world
+        held.v_feet[:] = r.v_feet_des_in_world
+        held.com[:] = r.com_in_world
+        held.base[:] = r.p_base_in_world
+
+    def _hold_fill(self, t_s: float) -> None:
+        """A cycle between two evaluations: splines exact, the rest by a first-order hold.
+
+        The CoM and ``f_max`` splines are evaluated at ``t_s``; the base follows the CoM
+        (``R_des`` and the CoM in the base held); joint angles and foot positions advance along
+        the rates of the last evaluation, ``q = q_k + qd_k (t - t_k)``, which hold. Stance
+        flags, IK flags, feet in the base and contact normals keep their evaluated values (a
+        phase change always evaluates).
+        """
+        r, m, plan, held = self.ref, self.machine, self.plan, self._held
+        s = m.state
+        r.t_s = t_s
+        tau = t_s - plan.phase_start_s
+        airborne = s is State.SWING or s is State.SEARCH
+        com, com_v, com_a, f_max, _ = self._spline_references(tau, airborne, LEG_INDEX[m.swing_leg])
+        r.com_in_world[:] = com
+        r.com_vel_in_world[:] = com_v
+        r.com_acc_in_world[:] = com_a
+        r.f_max_n[:] = f_max
+        np.subtract(r.com_in_world, held.com, out=r.p_base_in_world)
+        r.p_base_in_world += held.base
+        dt = t_s - held.t_s
+        np.multiply(held.qd, dt, out=r.q_joints_des)
+        r.q_joints_des += held.q
+        r.qd_joints_des[:] = held.qd
+        np.multiply(held.v_feet, dt, out=r.p_feet_des_in_world)
+        r.p_feet_des_in_world += held.feet
 
     def _swing_reference(self, t_s: float, searching: bool, i: int, base: list[float]):
         """The swing foot's ``(p, v)`` (3 floats each, world frame, m and m/s) at ``t_s``.

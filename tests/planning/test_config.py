@@ -19,3 +19,12 @@ def test_unknown_leg_and_bad_timing_are_refused():
         GaitConfig(sequence=("XX",))
     with pytest.raises(ConfigError, match=r"gait.t_swing_s = 0.0 is invalid"):
         GaitConfig(t_swing_s=0.0)
+
+
+def test_reference_rate_defaults_to_every_cycle_and_rejects_zero():
+    """gait.reference_rate_hz is 1000 (every 1 ms cycle) by default; 0 Hz names the key."""
+    assert GaitConfig().reference_rate_hz == 1000.0
+    with pytest.raises(
+        ConfigError, match=r"gait.reference_rate_hz = 0.0 is invalid: .*\[1, 1e\+06\]"
+    ):
+        GaitConfig(reference_rate_hz=0.0)

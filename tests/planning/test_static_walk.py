@@ -372,3 +372,39 @@ def test_normal_hip_projection_leaves_the_workspace_on_the_slope(setup):
     bad = [r for r in refs if not r.ik_ok.all()]
     assert bad, "expected a hind leg to leave the workspace"
     assert all(LEGS[k][1] == "H" for k in np.flatnonzero(~bad[0].ik_ok))
+
+
+def _counting(setup):
+    """The setup with a com_in_base that counts its calls (the planner's dearest call)."""
+    hyq, kin, cib = setup
+    calls = [0]
+
+    def counted(q):
+        calls[0] += 1
+        return cib(q)
+
+    return (hyq, kin, counted), calls
+
+
+def test_reference_rate_evaluates_less_and_holds_to_first_order(setup):
+    """At 100 Hz: CoM and f_max splines exact every cycle, joints within a first-order hold."""
+    dt, duration = 1e-3, 7.0  # move-CoM, unload, into the swing of RH
+    fast_setup, fast_calls = _counting(setup)
+    slow_setup, slow_calls = _counting(setup)
+    fast, _ = _planner(fast_setup, GaitConfig())
+    slow, _ = _planner(slow_setup, GaitConfig(reference_rate_hz=100.0))
+    fast_calls[0] = slow_calls[0] = 0
+    a = run_open_loop(fast, duration, dt)
+    b = run_open_loop(slow, duration, dt)
+    assert [r.state for r in a] == [r.state for r in b]
+    assert State.SWING in {r.state for r in b}
+    for ra, rb in zip(a, b, strict=True):
+        np.testing.assert_allclose(rb.com_in_world, ra.com_in_world, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(rb.com_vel_in_world, ra.com_vel_in_world, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(rb.f_max_n, ra.f_max_n, rtol=0, atol=1e-9)
+        assert (rb.stance == ra.stance).all()
+        # A first-order hold over 10 ms: |q_hold - q| <= qdd dt^2 / 2, well below 1 mrad here.
+        np.testing.assert_allclose(rb.q_joints_des, ra.q_joints_des, rtol=0, atol=1e-3)
+        np.testing.assert_allclose(rb.p_feet_des_in_world, ra.p_feet_des_in_world, atol=2e-4)
+    # com_in_base (the fill's dearest call) about ten times less often.
+    assert slow_calls[0] < 0.15 * fast_calls[0]
