@@ -15,7 +15,7 @@ import abc
 import numpy as np
 from numba import njit
 
-from steepwalk.control.torque_map import TorqueSaturation
+from steepwalk.control.torque_map import TorqueSaturation, _saturate_kernel
 from steepwalk.robot.description import RobotDescription, hyq_description
 
 
@@ -36,6 +36,24 @@ def _abs_sum_kernel(x: np.ndarray) -> float:
     for k in range(x.shape[0]):
         total += abs(x[k])
     return total
+
+
+@njit(cache=True)
+def _command_kernel(tau_ff, tau_pd, tau_cmd, limit, saturated, per_joint, sums) -> bool:
+    """``tau_cmd = tau_ff + tau_pd``, clipped to ``limit`` (None: no limits), in one call.
+
+    ``sums`` (2,) is written with ``sum |tau_pd|`` and the clipped ``sum |tau_cmd|``; the
+    clipping and its counts are :func:`~steepwalk.control.torque_map._saturate_kernel`'s.
+
+    Returns:
+        True if a joint saturated.
+    """
+    sums[0] = _add_kernel(tau_ff, tau_pd, tau_cmd)
+    hit = False
+    if limit is not None:
+        hit = _saturate_kernel(tau_cmd, limit, saturated, per_joint)
+    sums[1] = _abs_sum_kernel(tau_cmd)
+    return hit
 
 
 class Controller(abc.ABC):
@@ -62,6 +80,7 @@ class Controller(abc.ABC):
         self.last_qp_status_code = -1
         self._sum_abs_pd = 0.0
         self._sum_abs_tau = 0.0
+        self._sums = np.zeros(2)  # this cycle's sum |tau_PD| and sum |tau|
 
     @abc.abstractmethod
     def compute(self, est, ref) -> None:
@@ -70,9 +89,15 @@ class Controller(abc.ABC):
     def update(self, est, ref) -> np.ndarray:
         """Torques (n_joints,), Nm, to apply for the next control period (after saturation)."""
         self.compute(est, ref)
-        self._sum_abs_pd += _add_kernel(self.tau_ff_nm, self.tau_pd_nm, self.tau_cmd_nm)
-        self.saturation.apply(self.tau_cmd_nm)
-        self._sum_abs_tau += _abs_sum_kernel(self.tau_cmd_nm)
+        sat, sums = self.saturation, self._sums
+        sat.count(
+            _command_kernel(
+                self.tau_ff_nm, self.tau_pd_nm, self.tau_cmd_nm, sat.limit_nm,
+                sat.last_saturated, sat.saturated_per_joint, sums,
+            )
+        )  # fmt: skip
+        self._sum_abs_pd += float(sums[0])
+        self._sum_abs_tau += float(sums[1])
         return self.tau_cmd_nm
 
     @property

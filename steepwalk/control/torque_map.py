@@ -113,12 +113,23 @@ class TorqueSaturation:
 
     def apply(self, tau_nm: np.ndarray) -> np.ndarray:
         """Clip ``tau_nm`` in place and return it."""
-        self.n_cycles += 1
         if self.limit_nm is None:
+            self.count(False)
             return tau_nm
-        if _saturate_kernel(tau_nm, self.limit_nm, self.last_saturated, self.saturated_per_joint):
-            self.n_saturated_cycles += 1
+        self.count(
+            _saturate_kernel(tau_nm, self.limit_nm, self.last_saturated, self.saturated_per_joint)
+        )
         return tau_nm
+
+    def count(self, saturated: bool) -> None:
+        """Count one control cycle, saturated or not (for a caller that clipped in its kernel).
+
+        A compiled caller clips with :func:`_saturate_kernel` on :attr:`limit_nm`,
+        :attr:`last_saturated` and :attr:`saturated_per_joint` and reports the outcome here.
+        """
+        self.n_cycles += 1
+        if saturated:
+            self.n_saturated_cycles += 1
 
     @property
     def fraction(self) -> float:

@@ -33,3 +33,14 @@ def test_update_sums_saturates_and_accumulates_the_feedback_ratio():
         sum_tau += np.abs(expect).sum()
     assert np.isclose(ctrl.feedback_ratio, sum_pd / sum_tau, rtol=1e-12, atol=0.0)
     assert ctrl.saturation.n_saturated_cycles > 0
+
+
+def test_update_without_limits_counts_cycles_and_never_clips():
+    """No torque limits: tau = ff + pd unclipped, every cycle counted, none saturated."""
+    rng = np.random.default_rng(10)
+    ff, pd = rng.normal(0, 500, (5, 12)), rng.normal(0, 30, (5, 12))
+    ctrl = _Replay(None, ff, pd)
+    for k in range(5):
+        np.testing.assert_array_equal(ctrl.update(None, None), ff[k] + pd[k])
+    sat = ctrl.saturation
+    assert (sat.n_cycles, sat.n_saturated_cycles, sat.fraction) == (5, 0, 0.0)
