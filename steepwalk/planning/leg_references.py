@@ -3,8 +3,8 @@
 Every cycle the static-walk planner places each foot reference in the desired base frame, solves
 the analytic IK, takes the foot Jacobian ``J`` and ``M = (J J^T + lambda^2 I)^-1`` and turns the
 feet's velocities into damped joint rates ``J^T M v`` (eq. 13, integrated). In Python floats
-that was about half of the closed loop's controller cycle; here it is two compiled calls
-(:func:`legs_kernel`, :func:`rates_kernel`).
+that was about half of the closed loop's controller cycle; here it is one compiled call
+(:func:`legs_kernel`) and, for the CoM's drift in the base, a second (:func:`rates_kernel`).
 
 The formulas stay where they are, in :mod:`steepwalk.robot.leg_kinematics` (its scalar
 functions ``_ik_leg``, ``_jac_leg``, :func:`~steepwalk.robot.leg_kinematics.damped_inverse_3x3`,
@@ -107,44 +107,6 @@ def leg_constants(kinematics: _lk.LegKinematics) -> np.ndarray:
 
 
 @njit(cache=True)
-def legs_kernel(consts, R, base, feet, lam2, in_base, q, ok, J, M) -> None:
-    """Feet in the desired base frame, IK, foot Jacobians and damped inverses, every leg.
-
-    Args:
-        consts: (n_legs, n_constants) :func:`leg_constants`.
-        R: (9,) desired base-to-world rotation, row-major.
-        base: (3,) desired base position, m, world frame.
-        feet: (n_legs, 3) foot references, m, world frame.
-        lam2: damping of the joint-rate inverse, m^2.
-        in_base: (3 n_legs,) written: the feet in the desired base frame, m.
-        q: (3 n_legs,) written: the IK's joint angles, rad.
-        ok: (n_legs,) written: the IK reached the foot inside the joint limits.
-        J: (n_legs, 9) written: foot Jacobians, row-major, m/rad.
-        M: (n_legs, 6) written: ``(J J^T + lam2 I)^-1``, its 6 unique entries.
-    """
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
-        R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]
-    )  # fmt: skip
-    bx, by, bz = base[0], base[1], base[2]
-    for k in range(feet.shape[0]):
-        d0, d1, d2 = feet[k, 0] - bx, feet[k, 1] - by, feet[k, 2] - bz
-        x = d0 * r00 + d1 * r10 + d2 * r20
-        y = d0 * r01 + d1 * r11 + d2 * r21
-        z = d0 * r02 + d1 * r12 + d2 * r22
-        in_base[3 * k], in_base[3 * k + 1], in_base[3 * k + 2] = x, y, z
-        kc = _leg_const(consts[k])
-        q0, q1, q2, reach, within = _ik_leg(kc, x, y, z)
-        q[3 * k], q[3 * k + 1], q[3 * k + 2] = q0, q1, q2
-        ok[k] = reach and within
-        Jk = _jac_leg(kc, q0, q1, q2)
-        for j in range(9):
-            J[k, j] = Jk[j]
-        Mk = _damped_inverse(Jk, lam2)
-        for j in range(6):
-            M[k, j] = Mk[j]
-
-
-@njit(cache=True)
 def rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd) -> None:
     """Damped joint rates ``J^T M v`` for the feet at rest in world, the swing foot moving.
 
@@ -180,6 +142,55 @@ def rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd) -> None:
             d0 * r02 + d1 * r12 + d2 * r22,
         )
         qd[3 * k], qd[3 * k + 1], qd[3 * k + 2] = w0, w1, w2
+
+
+@njit(cache=True)
+def legs_kernel(
+    consts, R, base, feet, lam2, v_swing, swing_leg, vbx, vby, vbz, in_base, q, ok, J, M, qd
+) -> None:
+    """Feet in the desired base frame, IK, Jacobians, damped inverses and rates, every leg.
+
+    The joint rates are :func:`rates_kernel`'s for the base velocity ``vb``.
+
+    Args:
+        consts: (n_legs, n_constants) :func:`leg_constants`.
+        R: (9,) desired base-to-world rotation, row-major.
+        base: (3,) desired base position, m, world frame.
+        feet: (n_legs, 3) foot references, m, world frame.
+        lam2: damping of the joint-rate inverse, m^2.
+        v_swing: (3,) the swing foot's velocity, m/s, world frame.
+        swing_leg: index of the moving foot, or -1 (every foot at rest).
+        vbx: the desired base velocity's x, m/s, world frame.
+        vby: its y, m/s.
+        vbz: its z, m/s.
+        in_base: (3 n_legs,) written: the feet in the desired base frame, m.
+        q: (3 n_legs,) written: the IK's joint angles, rad.
+        ok: (n_legs,) written: the IK reached the foot inside the joint limits.
+        J: (n_legs, 9) written: foot Jacobians, row-major, m/rad.
+        M: (n_legs, 6) written: ``(J J^T + lam2 I)^-1``, its 6 unique entries.
+        qd: (3 n_legs,) written: joint rates, rad/s.
+    """
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+        R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]
+    )  # fmt: skip
+    bx, by, bz = base[0], base[1], base[2]
+    for k in range(feet.shape[0]):
+        d0, d1, d2 = feet[k, 0] - bx, feet[k, 1] - by, feet[k, 2] - bz
+        x = d0 * r00 + d1 * r10 + d2 * r20
+        y = d0 * r01 + d1 * r11 + d2 * r21
+        z = d0 * r02 + d1 * r12 + d2 * r22
+        in_base[3 * k], in_base[3 * k + 1], in_base[3 * k + 2] = x, y, z
+        kc = _leg_const(consts[k])
+        q0, q1, q2, reach, within = _ik_leg(kc, x, y, z)
+        q[3 * k], q[3 * k + 1], q[3 * k + 2] = q0, q1, q2
+        ok[k] = reach and within
+        Jk = _jac_leg(kc, q0, q1, q2)
+        for j in range(9):
+            J[k, j] = Jk[j]
+        Mk = _damped_inverse(Jk, lam2)
+        for j in range(6):
+            M[k, j] = Mk[j]
+    rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd)
 
 
 __all__ = ["hypot", "leg_constants", "legs_kernel", "rates_kernel"]

@@ -42,6 +42,16 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   the desired CoM height is splined (minimum jerk over ``t_load``) to ``h_d`` above the mean plane
   of the four feet at the CoM, touchdown point included; the legs' references then have the
   corrected lengths. Its size, the Delta of eq. (14), is reported in ``height_correction_m``.
+* Reference rate (``GaitConfig.reference_rate_hz``, default 1000 Hz: every cycle). The splines
+  of seconds that the controller's wrench and force bounds follow (CoM, ``f_max``) are
+  evaluated every cycle; below 1 kHz the dear part (the CoM in the base, IK, foot Jacobians,
+  joint rates, contact normals) only every ``1 / reference_rate_hz``, and the cycles between
+  hold it to first order (``q = q_k + qd_k (t - t_k)``, the feet likewise, the base with the
+  CoM). A phase change, a CoM shift or a reset always evaluates everything.
+
+The per-leg numerics (feet in the desired base frame, IK, Jacobians, damped joint rates) are
+the compiled kernels of :mod:`steepwalk.planning.leg_references`, which compile the scalar
+functions of :mod:`steepwalk.robot.leg_kinematics` themselves (bit-identical to them).
 """
 
 from __future__ import annotations
@@ -459,7 +469,7 @@ class StaticWalkPlanner:
 
     # -- references -----------------------------------------------------------------------------
     def _scalar_fill(self, t_s: float) -> None:
-        """The per-cycle references: scalar Python per leg, one NumPy write of the outputs.
+        """The per-cycle references: Python floats, compiled legs, one NumPy write of the outputs.
 
         The same numbers, to rounding, as the plain NumPy evaluation of the tests
         (``tests/planning/reference_fill.py``). The reference's float arrays are views into one
@@ -491,7 +501,7 @@ class StaticWalkPlanner:
         v_sw = None
         if airborne and plan.swing is not None:
             feet[i], v_sw = self._swing_reference(t_s, s is State.SEARCH, i, base)
-        in_base, q, ok, jac = self._legs_ik(feet, base)
+        in_base, q, ok, jac = self._legs_ik(feet, base, v_sw, i, com_v)
         qd = self._joint_rates(jac, v_sw, i, com_v, q)
         v_feet = [0.0] * 12
         if v_sw is not None:
@@ -603,10 +613,12 @@ class StaticWalkPlanner:
             plan.last_valid_t_sw_s = t_sw
         return p, v
 
-    def _legs_ik(self, feet: list, base: list[float]) -> tuple[list, list, list, tuple]:
-        """Feet in the desired base frame, IK, Jacobians and their damped inverses, per leg.
+    def _legs_ik(self, feet: list, base: list[float], v_sw, i: int, com_v: list[float]):
+        """Feet in the desired base frame, IK, Jacobians, damped inverses and rates, per leg.
 
-        One compiled call (:func:`~steepwalk.planning.leg_references.legs_kernel`).
+        One compiled call (:func:`~steepwalk.planning.leg_references.legs_kernel`); its joint
+        rates, for the base moving with the CoM (``com_v``, m/s) and the swing foot ``i`` at
+        ``v_sw`` (3 floats or None), are left in the scratch for :meth:`_joint_rates`.
 
         Returns:
             ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), (J, M))`` with
@@ -614,9 +626,15 @@ class StaticWalkPlanner:
             ``(J J^T + lambda^2 I)^-1``.
         """
         s = self._legs
-        s.feet[:] = feet
+        s.feet[:] = self.plan.feet_stance_in_world
+        if v_sw is not None:
+            s.feet[i] = feet[i]
+            s.v_swing[:] = v_sw
         s.base[:] = base
-        legs_kernel(s.consts, s.R, s.base, s.feet, _LAM2, s.in_base, s.q, s.ok, s.J, s.M)
+        legs_kernel(
+            s.consts, s.R, s.base, s.feet, _LAM2, s.v_swing, -1 if v_sw is None else i,
+            com_v[0], com_v[1], com_v[2], s.in_base, s.q, s.ok, s.J, s.M, s.qd,
+        )  # fmt: skip
         return s.in_base.tolist(), s.q.tolist(), s.ok.tolist(), (s.J, s.M)
 
     def _joint_rates(self, jac, v_sw, i: int, com_v: list[float], q: list[float]) -> list[float]:
@@ -626,15 +644,14 @@ class StaticWalkPlanner:
         zero). The base moves with the CoM minus the drift of the CoM in the base as the legs
         move: ``v_base = v_com - R dc_b/dq qd``, one fixed-point correction.
         """
-        qd = self._rates(jac, v_sw, i, com_v[0], com_v[1], com_v[2])
         if not self.com_varies:
-            return qd
+            return self._legs.qd.tolist()  # the rates of _legs_ik's pass
         q_arr = self._q_scratch
         q_arr[:] = q
         qd_arr = self._qd_scratch
         if self._com_with_jacobian is not None:
             c_now, J_com = self._com_with_jacobian(q_arr)
-            qd_arr[:] = qd
+            qd_arr[:] = self._legs.qd
             dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
             c_now = np.asarray(c_now, dtype=float).tolist()
         else:

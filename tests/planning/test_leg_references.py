@@ -47,7 +47,10 @@ def test_legs_kernel_equals_the_python_kinematics_to_the_bit(kin):
         q_rand = rng.uniform(kin.q_lower_rad, kin.q_upper_rad)
         feet_b = kin.forward(q_rand) * rng.uniform(0.9, 1.3)
         feet = base + feet_b @ R.T
-        legs_kernel(consts, R.reshape(-1), base, feet, LAM2, in_base, q, ok, J, M)
+        v_sw = rng.normal(size=3)
+        vb = rng.normal(size=3).tolist()
+        legs_kernel(consts, R.reshape(-1), base, feet, LAM2, v_sw, 2, *vb, in_base, q, ok, J, M, qd)
+        qd_legs = qd.copy()
         for k in range(4):
             d = (feet[k] - base).tolist()
             x, y, z = (d[0] * R[0, c] + d[1] * R[1, c] + d[2] * R[2, c] for c in range(3))
@@ -58,9 +61,8 @@ def test_legs_kernel_equals_the_python_kinematics_to_the_bit(kin):
             Jk = kin.leg_jacobian(k, q0, q1, q2)
             assert J[k].tolist() == list(Jk)
             assert M[k].tolist() == list(damped_inverse_3x3(Jk, LAM2))
-        v_sw = rng.normal(size=3)
-        vb = rng.normal(size=3).tolist()
         rates_kernel(J, M, R.reshape(-1), v_sw, 2, *vb, qd)
+        assert qd.tolist() == qd_legs.tolist()  # legs_kernel's rates are rates_kernel's
         for k in range(4):
             d = [(v_sw[c] if k == 2 else 0.0) - vb[c] for c in range(3)]
             v = (d[0] * R[0, c] + d[1] * R[1, c] + d[2] * R[2, c] for c in range(3))
@@ -74,11 +76,12 @@ def test_rates_are_the_damped_least_squares_joint_rates(kin):
     feet = kin.forward(0.5 * (kin.q_lower_rad + kin.q_upper_rad))
     in_base, q, qd = np.zeros(12), np.zeros(12), np.zeros(12)
     ok, J, M = np.zeros(4, dtype=bool), np.zeros((4, 9)), np.zeros((4, 6))
-    legs_kernel(consts, np.eye(3).reshape(-1), np.zeros(3), feet, 1e-12, in_base, q, ok, J, M)
+    eye, zero = np.eye(3).reshape(-1), np.zeros(3)
+    legs_kernel(consts, eye, zero, feet, 1e-12, zero, -1, 0.0, 0.0, 0.0, in_base, q, ok, J, M, qd)
     assert ok.all()
     np.testing.assert_allclose(kin.forward(q), feet, atol=1e-9)
     vb = (0.05, -0.02, 0.01)
-    rates_kernel(J, M, np.eye(3).reshape(-1), np.zeros(3), -1, *vb, qd)
+    rates_kernel(J, M, eye, zero, -1, *vb, qd)
     Jt = kin.foot_jacobians(q)
     for k in range(4):
         np.testing.assert_allclose(Jt[k] @ qd[3 * k : 3 * k + 3], -np.array(vb), atol=1e-9)
