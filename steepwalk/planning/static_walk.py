@@ -47,7 +47,9 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   evaluated every cycle; below 1 kHz the dear part (the CoM in the base, IK, foot Jacobians,
   joint rates, contact normals) only every ``1 / reference_rate_hz``, and the cycles between
   hold it to first order (``q = q_k + qd_k (t - t_k)``, the feet likewise, the base with the
-  CoM). A phase change, a CoM shift or a reset always evaluates everything.
+  CoM). A phase change, a CoM shift or a reset always evaluates everything; the searching
+  foot's workspace check runs at the evaluations only (a touchdown, detected every cycle by
+  the state machine, is a phase change).
 
 The per-leg numerics (feet in the desired base frame, IK, Jacobians, damped joint rates) are
 the compiled kernels of :mod:`steepwalk.planning.leg_references`, which compile the scalar
