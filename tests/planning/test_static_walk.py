@@ -388,11 +388,12 @@ def _counting(setup):
 
 def test_reference_rate_evaluates_less_and_holds_to_first_order(setup):
     """At 100 Hz: CoM and f_max splines exact every cycle, joints within a first-order hold."""
-    dt, duration = 1e-3, 7.0  # move-CoM, unload, into the swing of RH
+    dt, duration = 1e-3, 3.5  # move-CoM, unload, into the swing of RH (phases shortened)
+    gait = GaitConfig(t_move_com_s=2.0, t_load_s=1.0)
     fast_setup, fast_calls = _counting(setup)
     slow_setup, slow_calls = _counting(setup)
-    fast, _ = _planner(fast_setup, GaitConfig())
-    slow, _ = _planner(slow_setup, GaitConfig(reference_rate_hz=100.0))
+    fast, _ = _planner(fast_setup, gait)
+    slow, _ = _planner(slow_setup, replace(gait, reference_rate_hz=100.0))
     fast_calls[0] = slow_calls[0] = 0
     a = run_open_loop(fast, duration, dt)
     b = run_open_loop(slow, duration, dt)
