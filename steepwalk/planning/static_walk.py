@@ -42,6 +42,18 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   the desired CoM height is splined (minimum jerk over ``t_load``) to ``h_d`` above the mean plane
   of the four feet at the CoM, touchdown point included; the legs' references then have the
   corrected lengths. Its size, the Delta of eq. (14), is reported in ``height_correction_m``.
+* Reference rate (``GaitConfig.reference_rate_hz``, default 1000 Hz: every cycle). The splines
+  of seconds that the controller's wrench and force bounds follow (CoM, ``f_max``) are
+  evaluated every cycle; below 1 kHz the dear part (the CoM in the base, IK, foot Jacobians,
+  joint rates, contact normals) only every ``1 / reference_rate_hz``, and the cycles between
+  hold it to first order (``q = q_k + qd_k (t - t_k)``, the feet likewise, the base with the
+  CoM). A phase change, a CoM shift or a reset always evaluates everything; the searching
+  foot's workspace check runs at the evaluations only (a touchdown, detected every cycle by
+  the state machine, is a phase change).
+
+The per-leg numerics (feet in the desired base frame, IK, Jacobians, damped joint rates) are
+the compiled kernels of :mod:`steepwalk.planning.leg_references`, which compile the scalar
+functions of :mod:`steepwalk.robot.leg_kinematics` themselves (bit-identical to them).
 """
 
 from __future__ import annotations
@@ -53,6 +65,7 @@ import numpy as np
 
 from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
+from steepwalk.planning.leg_references import leg_constants, legs_kernel, rates_kernel
 from steepwalk.planning.motion_reference import MotionReference, bind_buffers
 from steepwalk.planning.spline import QuinticSpline, min_jerk
 from steepwalk.planning.support import com_target, project_xy, support_triangle
@@ -61,12 +74,7 @@ from steepwalk.planning.swing import (
     foothold,
     workspace_limit_reached_xyz,
 )
-from steepwalk.robot.leg_kinematics import (
-    LegKinematics,
-    damped_inverse_3x3,
-    damped_rates_3x3,
-    pitch_rotation,
-)
+from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.terrain import TerrainGeometry
 
@@ -80,6 +88,39 @@ def _level(R: np.ndarray) -> np.ndarray:
     yaw = np.arctan2(x[1], x[0])
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class _LegScratch:
+    """The compiled leg numerics' inputs and outputs, allocated once per planner."""
+
+    def __init__(self, kinematics: LegKinematics) -> None:
+        self.consts = leg_constants(kinematics)
+        self.R = np.eye(3).reshape(-1).copy()  # R_des, row-major
+        self.base = np.zeros(3)
+        self.feet = np.zeros((N_LEGS, 3))
+        self.v_swing = np.zeros(3)
+        self.in_base = np.zeros(3 * N_LEGS)
+        self.q = np.zeros(3 * N_LEGS)
+        self.qd = np.zeros(3 * N_LEGS)
+        self.ok = np.zeros(N_LEGS, dtype=bool)
+        self.J = np.zeros((N_LEGS, 9))
+        self.M = np.zeros((N_LEGS, 6))
+
+
+class _HeldReferences:
+    """The last full evaluation of the references, the origin of the first-order hold."""
+
+    def __init__(self, period_s: float) -> None:
+        self.period_s = period_s  # time between two evaluations, s
+        self.t_s = -float("inf")
+        self.state: State | None = None
+        self.phase_start_s = 0.0
+        self.q = np.zeros(N_JOINTS)
+        self.qd = np.zeros(N_JOINTS)
+        self.feet = np.zeros((N_LEGS, 3))
+        self.v_feet = np.zeros((N_LEGS, 3))
+        self.com = np.zeros(3)
+        self.base = np.zeros(3)
 
 
 @dataclass
@@ -208,6 +249,10 @@ class StaticWalkPlanner:
         self._qd_scratch = np.zeros(N_JOINTS)
         self.plan = PhasePlan()
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
+        self._legs = _LegScratch(kinematics)
+        # Below the 1 kHz control rate the expensive references are held between evaluations.
+        self._held = None if gait.reference_rate_hz >= 1000.0 else _HeldReferences(
+            1.0 / gait.reference_rate_hz)  # fmt: skip
         self._fill = fill if fill is not None else StaticWalkPlanner._scalar_fill
         self._initialised = False
         self._blend = None
@@ -238,6 +283,7 @@ class StaticWalkPlanner:
             np.deg2rad(self.gait.trunk_pitch_deg)
         )
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
+        self._legs.R[:] = self._R_f
         self.plan.feet_stance_in_world[:] = p_feet_in_world
         r = self.ref
         r.com_in_world[:] = com_in_world
@@ -254,6 +300,7 @@ class StaticWalkPlanner:
         self._blend = None
         self._initialised = True
         self._fill(self, t_s)
+        self._keep_evaluation(t_s)
         return r
 
     def start(self, t_s: float) -> None:
@@ -320,7 +367,11 @@ class StaticWalkPlanner:
             est = (np.asarray(p_base_in_world), np.asarray(R_base_to_world))
             self._leave(t_s, before, swing_i, p_feet_in_world, est)
             self._enter(t_s, est, p_feet_in_world)
-        self._fill(self, t_s)
+        if self._hold_due(t_s):
+            self._hold_fill(t_s)
+        else:
+            self._fill(self, t_s)
+            self._keep_evaluation(t_s)
         self._apply_blend(t_s)
         return self.ref
 
@@ -420,7 +471,7 @@ class StaticWalkPlanner:
 
     # -- references -----------------------------------------------------------------------------
     def _scalar_fill(self, t_s: float) -> None:
-        """The per-cycle references: scalar Python per leg, one NumPy write of the outputs.
+        """The per-cycle references: Python floats, compiled legs, one NumPy write of the outputs.
 
         The same numbers, to rounding, as the plain NumPy evaluation of the tests
         (``tests/planning/reference_fill.py``). The reference's float arrays are views into one
@@ -438,19 +489,8 @@ class StaticWalkPlanner:
         i = LEG_INDEX[leg]
         tau = t_s - plan.phase_start_s
         r.search_stopped = plan.workspace_hit
-        if plan.com_spline is not None:
-            com, com_v, com_a = plan.com_spline.evaluate_floats(tau)
-        else:
-            com, com_v, com_a = r.com_in_world.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         airborne = s is State.SWING or s is State.SEARCH
-        f_nom = self.f_max_nominal_n
-        f_max = [f_nom, f_nom, f_nom, f_nom]
-        stance = [True, True, True, True]
-        if plan.f_spline is not None:
-            f_max[i] = plan.f_spline.evaluate_floats(tau)[0][0]
-        if airborne:
-            stance[i] = False
-            f_max[i] = 0.0
+        com, com_v, com_a, f_max, stance = self._spline_references(tau, airborne, i)
         R_f = self._R_f
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
         cb0, cb1, cb2 = self._com_b(r.q_joints_des)
@@ -463,7 +503,7 @@ class StaticWalkPlanner:
         v_sw = None
         if airborne and plan.swing is not None:
             feet[i], v_sw = self._swing_reference(t_s, s is State.SEARCH, i, base)
-        in_base, q, ok, jac = self._legs_ik(feet, base)
+        in_base, q, ok, jac = self._legs_ik(feet, base, v_sw, i, com_v)
         qd = self._joint_rates(jac, v_sw, i, com_v, q)
         v_feet = [0.0] * 12
         if v_sw is not None:
@@ -474,6 +514,80 @@ class StaticWalkPlanner:
             + flat_feet + v_feet + in_base + q + qd + self._feet_normals(feet)
         )  # fmt: skip
         self._bbuf[:] = stance + ok
+
+    def _spline_references(self, tau: float, airborne: bool, i: int) -> tuple[list, ...]:
+        """The references that are splines of the phase time ``tau`` (s), as Python floats.
+
+        Returns:
+            ``(com, com_vel, com_acc, f_max, stance)``: the desired CoM (3 floats each, m,
+            m/s, m/s^2, world frame), the normal-force bounds (4 floats, N) and the stance
+            intent (4 bools) for swing leg ``i``.
+        """
+        r, plan = self.ref, self.plan
+        if plan.com_spline is not None:
+            com, com_v, com_a = plan.com_spline.evaluate_floats(tau)
+        else:
+            com, com_v, com_a = r.com_in_world.tolist(), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        f_nom = self.f_max_nominal_n
+        f_max = [f_nom, f_nom, f_nom, f_nom]
+        stance = [True, True, True, True]
+        if plan.f_spline is not None:
+            f_max[i] = plan.f_spline.evaluate_floats(tau)[0][0]
+        if airborne:
+            stance[i] = False
+            f_max[i] = 0.0
+        return com, com_v, com_a, f_max, stance
+
+    def _hold_due(self, t_s: float) -> bool:
+        """This cycle holds the expensive references (``GaitConfig.reference_rate_hz``)."""
+        held = self._held
+        return (
+            held is not None
+            and t_s - held.t_s < held.period_s - 1e-9
+            and self.machine.state is held.state
+            and self.plan.phase_start_s == held.phase_start_s
+        )
+
+    def _keep_evaluation(self, t_s: float) -> None:
+        """Remember this cycle's references as the hold's origin (below the control rate)."""
+        held, r = self._held, self.ref
+        if held is None:
+            return
+        held.t_s, held.state, held.phase_start_s = t_s, self.machine.state, self.plan.phase_start_s
+        held.q[:] = r.q_joints_des  # before the landed leg's blend (added every cycle)
+        held.qd[:] = r.qd_joints_des
+        held.feet[:] = r.p_feet_des_in_world
+        held.v_feet[:] = r.v_feet_des_in_world
+        held.com[:] = r.com_in_world
+        held.base[:] = r.p_base_in_world
+
+    def _hold_fill(self, t_s: float) -> None:
+        """A cycle between two evaluations: splines exact, the rest by a first-order hold.
+
+        The CoM and ``f_max`` splines are evaluated at ``t_s``; the base follows the CoM
+        (``R_des`` and the CoM in the base held); joint angles and foot positions advance along
+        the rates of the last evaluation, ``q = q_k + qd_k (t - t_k)``, which hold. Stance
+        flags, IK flags, feet in the base and contact normals keep their evaluated values (a
+        phase change always evaluates).
+        """
+        r, m, plan, held = self.ref, self.machine, self.plan, self._held
+        s = m.state
+        r.t_s = t_s
+        tau = t_s - plan.phase_start_s
+        airborne = s is State.SWING or s is State.SEARCH
+        com, com_v, com_a, f_max, _ = self._spline_references(tau, airborne, LEG_INDEX[m.swing_leg])
+        r.com_in_world[:] = com
+        r.com_vel_in_world[:] = com_v
+        r.com_acc_in_world[:] = com_a
+        r.f_max_n[:] = f_max
+        np.subtract(r.com_in_world, held.com, out=r.p_base_in_world)
+        r.p_base_in_world += held.base
+        dt = t_s - held.t_s
+        np.multiply(held.qd, dt, out=r.q_joints_des)
+        r.q_joints_des += held.q
+        r.qd_joints_des[:] = held.qd
+        np.multiply(held.v_feet, dt, out=r.p_feet_des_in_world)
+        r.p_feet_des_in_world += held.feet
 
     def _swing_reference(self, t_s: float, searching: bool, i: int, base: list[float]):
         """The swing foot's ``(p, v)`` (3 floats each, world frame, m and m/s) at ``t_s``.
@@ -501,30 +615,29 @@ class StaticWalkPlanner:
             plan.last_valid_t_sw_s = t_sw
         return p, v
 
-    def _legs_ik(self, feet: list, base: list[float]) -> tuple[list, list, list, list]:
-        """Feet in the desired base frame, IK, Jacobians and their damped inverses, per leg.
+    def _legs_ik(self, feet: list, base: list[float], v_sw, i: int, com_v: list[float]):
+        """Feet in the desired base frame, IK, Jacobians, damped inverses and rates, per leg.
+
+        One compiled call (:func:`~steepwalk.planning.leg_references.legs_kernel`); its joint
+        rates, for the base moving with the CoM (``com_v``, m/s) and the swing foot ``i`` at
+        ``v_sw`` (3 floats or None), are left in the scratch for :meth:`_joint_rates`.
 
         Returns:
-            ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), [(J, M)] * 4)`` with
-            ``J`` the foot Jacobian (9 floats, row-major) and ``M = (J J^T + lambda^2 I)^-1``.
+            ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), (J, M))`` with
+            ``J`` (4, 9) the foot Jacobians (row-major) and ``M`` (4, 6) the unique entries of
+            ``(J J^T + lambda^2 I)^-1``.
         """
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
-        bx, by, bz = base
-        kin = self.kin
-        in_base, q, ok, jac = [], [], [], []
-        for k in range(N_LEGS):
-            px, py, pz = feet[k]
-            d0, d1, d2 = px - bx, py - by, pz - bz
-            x = d0 * r00 + d1 * r10 + d2 * r20
-            y = d0 * r01 + d1 * r11 + d2 * r21
-            z = d0 * r02 + d1 * r12 + d2 * r22
-            in_base += (x, y, z)
-            q0, q1, q2, reach, within = kin.leg_inverse(k, x, y, z)
-            q += (q0, q1, q2)
-            ok.append(reach and within)
-            J = kin.leg_jacobian(k, q0, q1, q2)
-            jac.append((J, damped_inverse_3x3(J, _LAM2)))
-        return in_base, q, ok, jac
+        s = self._legs
+        s.feet[:] = self.plan.feet_stance_in_world
+        if v_sw is not None:
+            s.feet[i] = feet[i]
+            s.v_swing[:] = v_sw
+        s.base[:] = base
+        legs_kernel(
+            s.consts, s.R, s.base, s.feet, _LAM2, s.v_swing, -1 if v_sw is None else i,
+            com_v[0], com_v[1], com_v[2], s.in_base, s.q, s.ok, s.J, s.M, s.qd,
+        )  # fmt: skip
+        return s.in_base.tolist(), s.q.tolist(), s.ok.tolist(), (s.J, s.M)
 
     def _joint_rates(self, jac, v_sw, i: int, com_v: list[float], q: list[float]) -> list[float]:
         """Eq. (13), integrated: the joint rates (12 floats) for the feet at rest in world.
@@ -533,23 +646,24 @@ class StaticWalkPlanner:
         zero). The base moves with the CoM minus the drift of the CoM in the base as the legs
         move: ``v_base = v_com - R dc_b/dq qd``, one fixed-point correction.
         """
-        qd = self._rates(jac, v_sw, i, com_v[0], com_v[1], com_v[2])
         if not self.com_varies:
-            return qd
+            return self._legs.qd.tolist()  # the rates of _legs_ik's pass
         q_arr = self._q_scratch
         q_arr[:] = q
         qd_arr = self._qd_scratch
         if self._com_with_jacobian is not None:
             c_now, J_com = self._com_with_jacobian(q_arr)
-            qd_arr[:] = qd
+            qd_arr[:] = self._legs.qd
             dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
             c_now = np.asarray(c_now, dtype=float).tolist()
         else:
             eps = 1e-6
-            qd_arr[:] = [q[j] + eps * qd[j] for j in range(N_JOINTS)]
-            c_plus = np.asarray(self.com_in_base(qd_arr), dtype=float).tolist()
-            c_now = np.asarray(self.com_in_base(q_arr), dtype=float).tolist()
-            dc = [(c_plus[j] - c_now[j]) / eps for j in range(3)]
+            np.multiply(self._legs.qd, eps, out=qd_arr)  # the rates of the first pass
+            qd_arr += q_arr  # q + eps qd
+            c_plus = np.array(self.com_in_base(qd_arr), dtype=float)  # a copy
+            c_now = np.asarray(self.com_in_base(q_arr), dtype=float)
+            dc = ((c_plus - c_now) / eps).tolist()
+            c_now = c_now.tolist()
         self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
         d0, d1, d2 = dc
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
@@ -575,22 +689,11 @@ class StaticWalkPlanner:
 
     def _rates(self, jac, v_sw, i: int, vbx: float, vby: float, vbz: float) -> list[float]:
         """Damped joint rates (12,) for feet at rest in world (the swing foot at ``v_sw``)."""
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
-        qd: list[float] = []
-        for k in range(N_LEGS):
-            if v_sw is not None and k == i:
-                d0, d1, d2 = v_sw[0] - vbx, v_sw[1] - vby, v_sw[2] - vbz
-            else:
-                d0, d1, d2 = 0.0 - vbx, 0.0 - vby, 0.0 - vbz
-            J, M = jac[k]
-            qd += damped_rates_3x3(
-                J,
-                M,
-                d0 * r00 + d1 * r10 + d2 * r20,
-                d0 * r01 + d1 * r11 + d2 * r21,
-                d0 * r02 + d1 * r12 + d2 * r22,
-            )
-        return qd
+        s = self._legs
+        if v_sw is not None:
+            s.v_swing[:] = v_sw
+        rates_kernel(*jac, s.R, s.v_swing, -1 if v_sw is None else i, vbx, vby, vbz, s.qd)
+        return s.qd.tolist()
 
     def _com_b(self, q_joints: np.ndarray) -> tuple[float, float, float]:
         """CoM in the base at ``q_joints`` (3 floats), from the cache when ``q`` is unchanged."""
