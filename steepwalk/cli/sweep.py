@@ -10,8 +10,10 @@ import sys
 from pathlib import Path
 
 from steepwalk.cli import checks
+from steepwalk.errors import ConfigError
 from steepwalk.experiments.sweep import (
     RESULTS_FILE,
+    RUNS_DIR,
     RayUnavailableError,
     default_sweep_dir,
     load_results,
@@ -64,6 +66,11 @@ def register(subparsers) -> None:
         help="run again the runs that crashed or hit --run-timeout",
     )
     s.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    s.add_argument(
+        "--record",
+        action="store_true",
+        help="also write each run's rerun recording, runs/<id>/run.rrd ([viz])",
+    )
     s.set_defaults(func=handle)
 
 
@@ -76,12 +83,38 @@ def check(args: argparse.Namespace) -> None:
 
     Raises:
         ConfigError: a negative ``--workers`` or ``--sample-seed``, a ``--run-timeout`` that is
-            not > 0, or an ``--out`` that is a file.
+            not > 0, an ``--out`` that is a file, or ``--record`` without the extra ``[viz]``.
     """
     checks.at_least("--workers", args.workers, 0)
     checks.at_least("--sample-seed", args.sample_seed, 0)
     checks.positive("--run-timeout", args.run_timeout, "s")
     checks.output_dir("--out", args.out)
+    if getattr(args, "record", False):
+        from steepwalk.viz.rerun_recording import require_rerun
+
+        try:
+            require_rerun()
+        except ValueError as exc:  # the install hint, naming --record
+            raise ConfigError(str(exc)) from exc
+
+
+def record_runs(out: Path) -> int:
+    """Write ``run.rrd`` beside every stored run of the sweep in ``out`` that lacks one.
+
+    The recordings are made from each run's ``log.npz`` after the sweep (nothing is added to
+    the runs themselves), so a resumed or an already finished sweep can be recorded too.
+
+    Returns:
+        The number of recordings written.
+    """
+    from steepwalk.viz.rerun_recording import RRD_FILE, write_rrd
+
+    n = 0
+    for run_dir in sorted((out / RUNS_DIR).glob("*")):
+        if (run_dir / "log.npz").is_file() and not (run_dir / RRD_FILE).is_file():
+            write_rrd(run_dir)
+            n += 1
+    return n
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -134,4 +167,6 @@ def handle(args: argparse.Namespace) -> int:
     )
     print("outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     print(f"results in {out / RESULTS_FILE}; plot with: steepwalk sweep-plot {out}")
+    if args.record:
+        print(f"rerun recordings: {record_runs(out)} written under {out / RUNS_DIR}/")
     return 0

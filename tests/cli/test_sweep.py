@@ -63,3 +63,24 @@ def test_out_must_not_be_a_file(cli_error, no_run, tmp_path):
     f.write_text("")
     argv = ["sweep", "stand50", "--grid", "terrain.theta_deg=30,40", "--out", str(f)]
     assert cli_error(argv).startswith(f"--out {f} is a file")
+
+
+def test_record_writes_a_rerun_recording_beside_every_stored_run(tmp_path, capsys):
+    """--record: after a 2-run in-process sweep, each runs/<id>/ holds a run.rrd (from its log)."""
+    pytest.importorskip("rerun", reason="rerun-sdk is the optional extra [viz]")
+    from steepwalk.cli import main
+
+    out = tmp_path / "sw"
+    argv = ["sweep", "stand50", "--grid", "controller.mu=0.4,0.5", "--duration", "0.2"]
+    argv += ["--workers", "0", "--out", str(out), "-q", "--record"]
+    assert main(argv) == 0
+    assert "rerun recordings: 2 written" in capsys.readouterr().out
+    run_dirs = sorted((out / "runs").glob("*"))
+    assert len(run_dirs) == 2 and all((d / "run.rrd").stat().st_size > 0 for d in run_dirs)
+
+
+def test_record_without_the_extra_is_refused_before_the_sweep(cli_error, no_run, monkeypatch):
+    """Without rerun-sdk, --record exits 2 with the install hint and runs nothing."""
+    monkeypatch.setitem(sys.modules, "rerun", None)
+    msg = cli_error(["sweep", "stand50", "--grid", "controller.mu=0.4,0.5", "--record"])
+    assert "--record" in msg
