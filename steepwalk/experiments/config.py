@@ -30,6 +30,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import tomllib
+import types
 import typing
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
@@ -200,6 +201,12 @@ def _field_types(cls: type) -> dict[str, Any]:
 def _coerce(key: str, value: Any, typ: Any) -> Any:
     """Convert a TOML value or a command-line string to the field's type, or raise."""
     origin = typing.get_origin(typ)
+    args = typing.get_args(typ)
+    if origin in (typing.Union, types.UnionType) and len(args) == 2 and type(None) in args:
+        # An optional setting: "none" (any case) on the command line is None.
+        if value is None or (isinstance(value, str) and value.strip().lower() == "none"):
+            return None
+        return _coerce(key, value, next(a for a in args if a is not type(None)))
     if origin is tuple:
         args = typing.get_args(typ)
         if isinstance(value, str):

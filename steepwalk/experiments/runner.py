@@ -491,7 +491,7 @@ def _write_outputs(run: _Run, summary: dict, out_dir: Path, plots: bool) -> None
             scenario.terrain.mu,
             scenario.controller.wbc.mu,
             run.stack.true_model.mass_kg * GRAVITY_M_S2,
-            scenario.robot.torque_limit_nm if scenario.robot.limits_on else None,
+            scenario.robot.max_torque_limit_nm(),
         )
 
 

@@ -1,20 +1,32 @@
 """The robot boundary: what the controller and the planner may know of a robot's build.
 
 A :class:`RobotDescription` names the legs, the joints and the feet, and carries the numbers
-read from the robot's URDF (through Pinocchio) that the layers above use instead of HyQ
-constants: joint position and torque limits, the foot spheres' radius, the hips, the mass.
-:func:`hyq_description` is the one robot today (the ``example-robot-data`` HyQ); its naming
-is :mod:`steepwalk.robot.legs`'s, so the module constants there and this object agree.
+read from the robot's URDF (through Pinocchio and :func:`steepwalk.robot.mjcf.parse_urdf`) that
+the layers above use instead of HyQ constants: joint order, position and torque limits, the foot
+spheres' radius and centres, the hips, the leg lengths, the mass.
 
-The seam for a second robot: a function like :func:`hyq_description` for its URDF (its own
-leg and joint names, foot links and foot radius), passed to
-:class:`~steepwalk.robot.model.HyqModel` (``description=``); the controller and the baselines
-size their buffers from ``model.description`` and take the torque limits from it, so
-``control/`` needs no edit for a robot whose legs are chains of three revolute joints (HAA,
-HFE, KFE-like) ending in a point foot, which is what the compiled kernels of the WBC, the
-estimator and the analytic IK assume (:class:`~steepwalk.robot.leg_kinematics.LegKinematics`
-checks it and raises otherwise). The simulated robot comes from the same URDF
-(:mod:`steepwalk.robot.mjcf`, which today reads HyQ's).
+Every robot of :data:`ROBOTS` is a quadruped of ``example-robot-data`` whose legs are chains of
+three revolute joints (HAA, HFE, KFE) ending in a foot. A :class:`RobotSpec` says only how its
+URDF *names* things (leg prefixes, joint and foot link names, the IMU link) and, where the URDF's
+numbers are placeholders, where the replacement comes from; every number is read from the URDF.
+
+Naming and order. steepwalk's legs are always ``LF, LH, RF, RH`` and within a leg
+``HAA, HFE, KFE`` (:mod:`steepwalk.robot.legs`), for every robot: the URDF joint of each slot
+is in :attr:`RobotDescription.urdf_joint_names`, in that order, and the Pinocchio model
+(:func:`steepwalk.robot.model.build_pinocchio_model`) and the MJCF
+(:mod:`steepwalk.robot.mjcf`) both follow it, whatever order the URDF's own names sort in
+(Pinocchio sorts a link's child joints by name: Unitree's ``FL, FR, RL, RR`` would otherwise
+give ``LF, RF, LH, RH``).
+
+Feet. The foot is a sphere: its radius and its centre in the foot link's frame come from the
+foot link's collision geometry: the ``<sphere>`` when there is one (HyQ 0.02175 m, Go1/A1
+0.02 m, B1 0.04 m, ANYmal C 0.03 m at 0.0225 m along the link's z), else the collision mesh's
+axis-aligned bounding box (Go2's ``foot_convex.stl``): the mean of its three half-extents,
+centred at the link's origin. Where the centre is not the link's origin (ANYmal), the foot
+point steepwalk uses is a frame :attr:`RobotDescription.foot_frames` added at the centre.
+
+Solo12 is not in :data:`ROBOTS`: its URDF's effort limits are 1000 Nm placeholders and its joint
+limits +-10 rad; see ``docs/robots.md`` for why it is left out.
 """
 
 from __future__ import annotations
@@ -25,27 +37,123 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.robot.legs import FOOT_LINKS, FOOT_RADIUS_M, JOINTS_PER_LEG, LEGS, URDF_JOINT_NAMES
-from steepwalk.robot.urdf import hyq_urdf_path
+from steepwalk.robot.legs import JOINTS_PER_LEG, LEGS
+from steepwalk.robot.urdf import resolve_package_uri, urdf_path
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """How one robot's URDF names its legs, joints, feet and IMU (no numbers).
+
+    Attributes:
+        package: the ``example-robot-data`` folder (``go2_description``).
+        urdf: the URDF within it (``urdf/go2.urdf``).
+        leg_prefix: the URDF's prefix of each steepwalk leg (``{"LF": "FL", ...}``).
+        joint_names: format strings of the HAA, HFE, KFE joints (``"{p}_hip_joint"`` ...).
+        foot_link: format string of the foot link (``"{p}_foot"``).
+        imu_link: the URDF link of the IMU (the MJCF's IMU site is there).
+        title: the robot's name as people write it (``Go2``).
+    """
+
+    package: str
+    urdf: str
+    leg_prefix: dict[str, str]
+    joint_names: tuple[str, str, str]
+    foot_link: str
+    imu_link: str
+    title: str
+
+
+_UNITREE_PREFIX = {"LF": "FL", "LH": "RL", "RF": "FR", "RH": "RR"}
+_UNITREE_JOINTS = ("{p}_hip_joint", "{p}_thigh_joint", "{p}_calf_joint")
+
+ROBOTS: dict[str, RobotSpec] = {
+    "hyq": RobotSpec(
+        "hyq_description",
+        "robots/hyq_no_sensors.urdf",
+        {leg: leg.lower() for leg in LEGS},
+        ("{p}_haa_joint", "{p}_hfe_joint", "{p}_kfe_joint"),
+        "{p}_foot",
+        "trunk_imu",
+        "HyQ",
+    ),
+    "go2": RobotSpec(
+        "go2_description",
+        "urdf/go2.urdf",
+        _UNITREE_PREFIX,
+        _UNITREE_JOINTS,
+        "{p}_foot",
+        "imu",
+        "Go2",
+    ),  # fmt: skip
+    "go1": RobotSpec(
+        "go1_description",
+        "urdf/go1.urdf",
+        _UNITREE_PREFIX,
+        _UNITREE_JOINTS,
+        "{p}_foot",
+        "imu_link",
+        "Go1",
+    ),  # fmt: skip
+    "a1": RobotSpec(
+        "a1_description",
+        "urdf/a1.urdf",
+        _UNITREE_PREFIX,
+        _UNITREE_JOINTS,
+        "{p}_foot",
+        "imu_link",
+        "A1",
+    ),  # fmt: skip
+    "anymal_c": RobotSpec(
+        "anymal_c_simple_description",
+        "urdf/anymal.urdf",
+        {leg: leg for leg in LEGS},
+        ("{p}_HAA", "{p}_HFE", "{p}_KFE"),
+        "{p}_FOOT",
+        "imu_link",
+        "ANYmal C",
+    ),
+    "b1": RobotSpec(
+        "b1_description",
+        "urdf/b1.urdf",
+        _UNITREE_PREFIX,
+        _UNITREE_JOINTS,
+        "{p}_foot",
+        "imu_link",
+        "B1",
+    ),  # fmt: skip
+}
+"""The robots ``robot.name`` may name, by that name; ``hyq`` is the default."""
+
+ROBOT_NAMES: tuple[str, ...] = tuple(ROBOTS)
+"""Valid values of ``robot.name``."""
+
+_REVOLUTE = ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned")
 
 
 @dataclass(frozen=True, eq=False)
 class RobotDescription:
-    """A legged robot's naming and build, in steepwalk's joint order (the URDF's).
+    """A legged robot's naming and build, in steepwalk's joint order.
 
     Attributes:
-        name: short name of the robot (``hyq``).
+        name: short name of the robot (``hyq``, ``go2`` ...; a key of :data:`ROBOTS`).
         urdf_path: the URDF every model of the robot is built from.
-        legs: leg names, in the order of every per-leg array.
+        legs: leg names, in the order of every per-leg array (``LF, LH, RF, RH``).
         joints_per_leg: joint names within a leg, from the trunk outwards.
         urdf_joint_names: the URDF's name of every joint, leg by leg (every joint vector's
             order).
-        foot_links: URDF link of each leg's foot (its origin is the centre of the foot sphere).
+        foot_links: URDF link of each leg's foot.
         foot_radius_m: radius of the spherical feet, m.
         q_lower_rad, q_upper_rad: (n_joints,) joint position limits, rad (URDF).
         torque_limit_nm: (n_joints,) joint torque limits, Nm (the URDF's effort limits).
         hip_in_base_m: (n_legs, 3) origin of each leg's first joint, m, base frame.
         mass_kg: total mass of the URDF model, kg.
+        foot_centre_in_link_m: (n_legs, 3) centre of each foot sphere in its foot link's frame,
+            m (zeros when the link's origin is the centre, as for HyQ).
+        thigh_length_m, shank_length_m: (n_legs,) distances HFE origin to KFE origin and KFE
+            origin to the foot centre, m (at zero joint angles; the "leg lengths").
+        imu_link: URDF link of the IMU.
+        title: the robot's name as people write it.
     """
 
     name: str
@@ -60,6 +168,11 @@ class RobotDescription:
     torque_limit_nm: np.ndarray = field(repr=False)
     hip_in_base_m: np.ndarray = field(repr=False)
     mass_kg: float = 0.0
+    foot_centre_in_link_m: np.ndarray | None = field(default=None, repr=False)
+    thigh_length_m: np.ndarray | None = field(default=None, repr=False)
+    shank_length_m: np.ndarray | None = field(default=None, repr=False)
+    imu_link: str = "trunk_imu"
+    title: str = ""
 
     @property
     def n_legs(self) -> int:
@@ -81,6 +194,26 @@ class RobotDescription:
         """steepwalk's joint names (``LF_HAA`` ...), in every joint vector's order."""
         return tuple(f"{leg}_{j}" for leg in self.legs for j in self.joints_per_leg)
 
+    @property
+    def foot_frames(self) -> dict[str, str]:
+        """Pinocchio frame at each foot sphere's centre: the foot link, or ``<link>_centre``.
+
+        The second is added by :func:`steepwalk.robot.model.build_pinocchio_model` where the
+        sphere's centre is not the link's origin (:attr:`foot_centre_in_link_m`).
+        """
+        offsets = self.foot_centre_in_link_m
+        return {
+            leg: link if offsets is None or not np.any(offsets[i]) else f"{link}_centre"
+            for i, (leg, link) in enumerate(self.foot_links.items())
+        }
+
+    @property
+    def leg_length_m(self) -> float:
+        """Mean thigh plus shank length over the legs, m (the robot's size for scaling)."""
+        if self.thigh_length_m is None or self.shank_length_m is None:
+            raise ValueError(f"robot {self.name!r}: no leg lengths in this description")
+        return float(np.mean(self.thigh_length_m + self.shank_length_m))
+
     def leg_joints(self, leg: str) -> slice:
         """Slice of a joint vector that belongs to ``leg``."""
         if leg not in self.leg_index:
@@ -88,6 +221,32 @@ class RobotDescription:
         n = len(self.joints_per_leg)
         i = self.leg_index[leg]
         return slice(n * i, n * i + n)
+
+
+def foot_sphere(urdf: Path, link: str) -> tuple[float, np.ndarray]:
+    """Radius (m) and centre (3,) in the link's frame of the foot sphere of ``link``.
+
+    The link's collision ``<sphere>`` if it has one; else its collision mesh's axis-aligned
+    bounding box: the mean of its half-extents, centred at the link's origin.
+
+    Raises:
+        ValueError: if the link has neither a collision sphere nor a collision mesh.
+    """
+    from steepwalk.robot.mjcf import parse_urdf
+
+    links, _ = parse_urdf(urdf)
+    shapes = links[link].collisions
+    for s in shapes:
+        if s.kind == "sphere":
+            return float(s.size[0]), np.array(s.pose.pos, dtype=float)
+    for s in shapes:
+        if s.kind == "mesh":
+            from steepwalk.robot.meshes import read_mesh_vertices
+
+            v = read_mesh_vertices(resolve_package_uri(s.mesh_uri))
+            v = v @ s.pose.R.T + s.pose.pos
+            return float(np.mean(0.5 * (v.max(axis=0) - v.min(axis=0)))), np.zeros(3)
+    raise ValueError(f"{urdf}: foot link {link!r} has no collision sphere or mesh")
 
 
 def description_from_urdf(
@@ -98,20 +257,42 @@ def description_from_urdf(
     urdf_joint_names: tuple[str, ...],
     foot_links: dict[str, str],
     foot_radius_m: float,
+    foot_centre_in_link_m: np.ndarray | None = None,
+    imu_link: str = "trunk_imu",
+    title: str = "",
 ) -> RobotDescription:
-    """Read the limits, the hips and the mass of a free-floating legged robot from its URDF.
+    """Read the limits, the hips, the leg lengths and the mass of a legged robot from its URDF.
 
     Raises:
-        ValueError: if the URDF's actuated joints are not ``urdf_joint_names``, in that order.
+        ValueError: if the URDF lacks one of ``urdf_joint_names`` or it is not revolute.
     """
     import pinocchio as pin
 
     model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
-    names = tuple(model.names[i] for i in range(2, model.njoints))
-    if names != tuple(urdf_joint_names):
-        raise ValueError(f"{urdf_path}: joints {names}; expected {tuple(urdf_joint_names)}")
+    missing = [j for j in urdf_joint_names if not model.existJointName(j)]
+    if missing:
+        raise ValueError(f"{urdf_path}: no joints {missing}")
+    ids = [model.getJointId(j) for j in urdf_joint_names]
+    for j, jname in zip(ids, urdf_joint_names, strict=True):
+        if model.joints[j].shortname() not in _REVOLUTE:
+            raise ValueError(f"{urdf_path}: joint {jname} is {model.joints[j].shortname()}")
+    iq = [model.joints[j].idx_q for j in ids]
+    iv = [model.joints[j].idx_v for j in ids]
     n = len(joints_per_leg)
-    first = [model.getJointId(urdf_joint_names[n * i]) for i in range(len(legs))]
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    pin.updateFramePlacements(model, data)
+    centres = (
+        np.zeros((len(legs), 3))
+        if foot_centre_in_link_m is None
+        else np.asarray(foot_centre_in_link_m, dtype=float)
+    )
+    thigh, shank = np.zeros(len(legs)), np.zeros(len(legs))
+    for i, leg in enumerate(legs):
+        hfe, kfe = data.oMi[ids[n * i + 1]], data.oMi[ids[n * i + 2]]
+        foot = data.oMf[model.getFrameId(foot_links[leg])].act(centres[i])
+        thigh[i] = np.linalg.norm(kfe.translation - hfe.translation)
+        shank[i] = np.linalg.norm(foot - kfe.translation)
     return RobotDescription(
         name=name,
         urdf_path=Path(urdf_path),
@@ -120,20 +301,70 @@ def description_from_urdf(
         urdf_joint_names=tuple(urdf_joint_names),
         foot_links=dict(foot_links),
         foot_radius_m=float(foot_radius_m),
-        q_lower_rad=np.array(model.lowerPositionLimit[7:], dtype=float),
-        q_upper_rad=np.array(model.upperPositionLimit[7:], dtype=float),
-        torque_limit_nm=np.array(model.effortLimit[6:], dtype=float),
-        hip_in_base_m=np.array([model.jointPlacements[j].translation for j in first]),
+        q_lower_rad=np.array(model.lowerPositionLimit[iq], dtype=float),
+        q_upper_rad=np.array(model.upperPositionLimit[iq], dtype=float),
+        torque_limit_nm=np.array(model.effortLimit[iv], dtype=float),
+        hip_in_base_m=np.array([data.oMi[ids[n * i]].translation for i in range(len(legs))]),
         mass_kg=float(pin.computeTotalMass(model)),
+        foot_centre_in_link_m=centres,
+        thigh_length_m=thigh,
+        shank_length_m=shank,
+        imu_link=imu_link,
+        title=title,
     )
+
+
+def check_robot_name(name: str) -> str:
+    """Return ``name`` if it names a robot of :data:`ROBOTS`, else raise a ConfigError."""
+    from steepwalk.validation import check_choice
+
+    check_choice("robot.name", name, ROBOT_NAMES)
+    return name
 
 
 @functools.cache
-def hyq_description() -> RobotDescription:
-    """HyQ from ``example-robot-data``'s ``hyq_no_sensors.urdf`` (read once, then cached)."""
+def robot_description(name: str = "hyq") -> RobotDescription:
+    """The description of robot ``name`` (a key of :data:`ROBOTS`), read once, then cached.
+
+    Raises:
+        ConfigError: if ``name`` is not a robot of :data:`ROBOTS` (the message lists them).
+    """
+    spec = ROBOTS[check_robot_name(name)]
+    path = urdf_path(spec.package, spec.urdf)
+    prefixes = [spec.leg_prefix[leg] for leg in LEGS]
+    joints = tuple(pattern.format(p=p) for p in prefixes for pattern in spec.joint_names)
+    feet = {leg: spec.foot_link.format(p=spec.leg_prefix[leg]) for leg in LEGS}
+    spheres = [foot_sphere(path, feet[leg]) for leg in LEGS]
+    radii = {r for r, _ in spheres}
+    if len(radii) != 1:  # pragma: no cover - guards a URDF with unequal feet
+        raise ValueError(f"{path}: feet of different radii {sorted(radii)}")
     return description_from_urdf(
-        "hyq", hyq_urdf_path(), LEGS, JOINTS_PER_LEG, URDF_JOINT_NAMES, FOOT_LINKS, FOOT_RADIUS_M
+        name,
+        path,
+        LEGS,
+        JOINTS_PER_LEG,
+        joints,
+        feet,
+        spheres[0][0],
+        foot_centre_in_link_m=np.array([c for _, c in spheres]),
+        imu_link=spec.imu_link,
+        title=spec.title,
     )
 
 
-__all__ = ["RobotDescription", "description_from_urdf", "hyq_description"]
+def hyq_description() -> RobotDescription:
+    """HyQ from ``example-robot-data``'s ``hyq_no_sensors.urdf`` (read once, then cached)."""
+    return robot_description("hyq")
+
+
+__all__ = [
+    "ROBOTS",
+    "ROBOT_NAMES",
+    "RobotDescription",
+    "RobotSpec",
+    "check_robot_name",
+    "description_from_urdf",
+    "foot_sphere",
+    "hyq_description",
+    "robot_description",
+]

@@ -74,6 +74,11 @@ def load_dae(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
     return vertices, triangles
 
 
+def read_mesh_vertices(path: str | os.PathLike) -> np.ndarray:
+    """Vertices (n, 3) of any mesh file coal (assimp) reads (STL, COLLADA), m, file frame."""
+    return load_dae(path)[0]
+
+
 def write_binary_stl(path: str | os.PathLike, vertices: np.ndarray, triangles: np.ndarray) -> None:
     """Write a binary STL file (facet normals from the right-hand rule), atomically.
 

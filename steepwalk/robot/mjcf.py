@@ -535,9 +535,9 @@ def robot_mjcf(robot: RobotConfig, visual_meshes: bool = True) -> RobotMjcf:
     _emit_body(holder, tree, links, joints, robot, meshes)
 
     movable = {j.name: j for j in joints if j.type != "fixed"}
-    limit = robot.torque_limit_nm
+    limits = robot.limits_nm()
     actuators = []
-    for name, urdf_name in zip(JOINT_NAMES, URDF_JOINT_NAMES, strict=True):
+    for name, urdf_name, limit in zip(JOINT_NAMES, URDF_JOINT_NAMES, limits, strict=True):
         if urdf_name not in movable:  # pragma: no cover
             raise ValueError(f"the URDF has no joint {urdf_name}")
         motor = set_attrs(

@@ -23,6 +23,106 @@ NQ = 7 + N_JOINTS
 NV = 6 + N_JOINTS
 
 
+_AXIS_OF = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0)}
+
+
+def _rotation_z_to(u: np.ndarray) -> np.ndarray:
+    """A rotation whose z column is the unit vector ``u`` (the identity for ``u = z``)."""
+    u = np.asarray(u, dtype=float) / np.linalg.norm(u)
+    if np.allclose(u, (0.0, 0.0, 1.0), rtol=0.0, atol=0.0):
+        return np.eye(3)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(u[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, u)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(u, x), u])
+
+
+def build_pinocchio_model(description: RobotDescription) -> pin.Model:
+    """The robot's free-flyer Pinocchio model in steepwalk's joint order, every leg joint RZ.
+
+    Built by Pinocchio's URDF parser; then, only where needed, rebuilt joint by joint from the
+    parsed model (placements, inertias, limits and frames copied, no number re-read):
+
+    * in :attr:`RobotDescription.urdf_joint_names` order (Pinocchio sorts a link's child
+      joints by name, which for Unitree's ``FL, FR, RL, RR`` is not steepwalk's ``LF, LH, RF,
+      RH``);
+    * with every revolute joint about its frame's z (``JointModelRZ``): a joint about the
+      unit axis ``u`` of its frame ``F`` becomes a z joint of the frame ``F' = F Ru``
+      (``Ru z = u``); its placement, its body's inertia and its frames are re-expressed in
+      ``F'``, and the joint angle is unchanged (``Ru Rz(q) Ru^T`` is the rotation about ``u``);
+    * with a frame ``<foot link>_centre`` at each foot sphere's centre where it is not the
+      foot link's origin (:attr:`RobotDescription.foot_frames`).
+
+    HyQ's URDF needs none of this: its parsed model is returned as it is.
+    """
+    parsed = pin.buildModelFromUrdf(str(description.urdf_path), pin.JointModelFreeFlyer())
+    names = [parsed.names[i] for i in range(2, parsed.njoints)]
+    all_rz = all(parsed.joints[i].shortname() == "JointModelRZ" for i in range(2, parsed.njoints))
+    frames = description.foot_frames
+    needs_frames = any(frames[leg] != description.foot_links[leg] for leg in description.legs)
+    if tuple(names) == description.urdf_joint_names and all_rz and not needs_frames:
+        return parsed
+    if sorted(names) != sorted(description.urdf_joint_names):
+        raise RuntimeError(
+            f"{description.urdf_path}: joints {names}; expected {description.urdf_joint_names}"
+        )
+    order = [1] + [parsed.getJointId(n) for n in description.urdf_joint_names]
+    model = pin.Model()
+    model.name = parsed.name
+    new_id = {0: 0}
+    rot = {0: np.eye(3), 1: np.eye(3)}  # Ru of each parsed joint (identity: unchanged)
+    for j in order:
+        jm = parsed.joints[j]
+        kind = jm.shortname()
+        if j == 1:
+            joint = pin.JointModelFreeFlyer()
+        else:
+            u = _AXIS_OF.get(kind) or (
+                (0.0, 0.0, 1.0) if kind == "JointModelRZ" else tuple(jm.extract().axis)
+            )
+            rot[j] = _rotation_z_to(np.array(u))
+            joint = pin.JointModelRZ()
+        parent = parsed.parents[j]
+        placement = pin.SE3(rot[parent], np.zeros(3)).actInv(parsed.jointPlacements[j]) * pin.SE3(
+            rot[j], np.zeros(3)
+        )
+        new_id[j] = model.addJoint(new_id[parent], joint, placement, parsed.names[j])
+        model.appendBodyToJoint(
+            new_id[j], pin.SE3(rot[j], np.zeros(3)).actInv(parsed.inertias[j]), pin.SE3.Identity()
+        )
+        iq, nq = jm.idx_q, jm.nq
+        iv, nv = jm.idx_v, jm.nv
+        jq, jv = model.joints[new_id[j]].idx_q, model.joints[new_id[j]].idx_v
+        model.lowerPositionLimit[jq : jq + nq] = parsed.lowerPositionLimit[iq : iq + nq]
+        model.upperPositionLimit[jq : jq + nq] = parsed.upperPositionLimit[iq : iq + nq]
+        model.effortLimit[jv : jv + nv] = parsed.effortLimit[iv : iv + nv]
+        model.velocityLimit[jv : jv + nv] = parsed.velocityLimit[iv : iv + nv]
+    frame_id = {0: 0}
+    for fid in range(1, len(parsed.frames)):
+        f = parsed.frames[fid]
+        j = f.parentJoint
+        placement = f.placement
+        if f.type != pin.FrameType.JOINT:
+            placement = pin.SE3(rot[j], np.zeros(3)).actInv(f.placement)
+        frame_id[fid] = model.addFrame(
+            pin.Frame(f.name, new_id[j], frame_id[f.parentFrame], placement, f.type, f.inertia),
+            False,
+        )
+    for i, leg in enumerate(description.legs):
+        link = description.foot_links[leg]
+        if frames[leg] != link:
+            parent = model.getFrameId(link)
+            f = model.frames[parent]
+            centre = pin.SE3(np.eye(3), np.asarray(description.foot_centre_in_link_m[i]))
+            model.addFrame(
+                pin.Frame(
+                    frames[leg], f.parentJoint, parent, f.placement * centre, pin.FrameType.OP_FRAME
+                ),
+                False,
+            )
+    return model
+
+
 def quat_xyzw_from_matrix(R: np.ndarray) -> np.ndarray:
     """Unit quaternion ``(x, y, z, w)`` of a rotation matrix."""
     return pin.Quaternion(np.asarray(R, dtype=float)).coeffs().copy()
@@ -61,7 +161,7 @@ class HyqModel:
     ) -> None:
         desc = description if description is not None else hyq_description()
         self.description = desc
-        model = pin.buildModelFromUrdf(str(desc.urdf_path), pin.JointModelFreeFlyer())
+        model = build_pinocchio_model(desc)
         names = [model.names[i] for i in range(2, model.njoints)]
         expected = desc.urdf_joint_names
         if tuple(names) != expected:  # pragma: no cover - guards a URDF change
@@ -84,7 +184,7 @@ class HyqModel:
         self.model = model
         self.data = model.createData()
         self.mass_kg = float(pin.computeTotalMass(model))
-        self.foot_frame_ids = tuple(model.getFrameId(desc.foot_links[leg]) for leg in desc.legs)
+        self.foot_frame_ids = tuple(model.getFrameId(desc.foot_frames[leg]) for leg in desc.legs)
         self.effort_limit_nm = np.array(model.effortLimit[6:], dtype=float)
         self.q_lower_rad = np.array(model.lowerPositionLimit[7:], dtype=float)
         self.q_upper_rad = np.array(model.upperPositionLimit[7:], dtype=float)
