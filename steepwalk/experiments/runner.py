@@ -151,7 +151,7 @@ def build_stack(scenario: Scenario) -> Stack:
     world = true_terrain(scenario)
     believed = controller_terrain(scenario)
     true_model = HyqModel()
-    kin = LegKinematics(true_model.model)
+    kin = LegKinematics(true_model.model, true_model.description)
 
     start = nominal_stance(
         kin,
@@ -179,7 +179,9 @@ def build_stack(scenario: Scenario) -> Stack:
         foot_compliance_m_per_n=est_cfg.foot_compliance_m_per_n,
         foot_rolling=est_cfg.foot_rolling,
     )
-    task = make_task(scenario, believed, LegKinematics(model.model), model, start)
+    task = make_task(
+        scenario, believed, LegKinematics(model.model, model.description), model, start
+    )
     limits = scenario.robot.joint_torque_limits_nm(model.description.n_joints)
     controller = make_controller(scenario.controller.control, model, limits)
     metrics = RunMetrics(

@@ -53,6 +53,8 @@ class RobotSpec:
         foot_link: format string of the foot link (``"{p}_foot"``).
         imu_link: the URDF link of the IMU (the MJCF's IMU site is there).
         title: the robot's name as people write it (``Go2``).
+        knees: ``inward`` (front knees point backward, hind knees forward: HyQ, ANYmal) or
+            ``backward`` (every knee points backward: the Unitree robots); the IK's branch.
     """
 
     package: str
@@ -62,6 +64,7 @@ class RobotSpec:
     foot_link: str
     imu_link: str
     title: str
+    knees: str = "backward"
 
 
 _UNITREE_PREFIX = {"LF": "FL", "LH": "RL", "RF": "FR", "RH": "RR"}
@@ -76,6 +79,7 @@ ROBOTS: dict[str, RobotSpec] = {
         "{p}_foot",
         "trunk_imu",
         "HyQ",
+        knees="inward",
     ),
     "go2": RobotSpec(
         "go2_description",
@@ -112,6 +116,7 @@ ROBOTS: dict[str, RobotSpec] = {
         "{p}_FOOT",
         "imu_link",
         "ANYmal C",
+        knees="inward",
     ),
     "b1": RobotSpec(
         "b1_description",
@@ -154,6 +159,7 @@ class RobotDescription:
             origin to the foot centre, m (at zero joint angles; the "leg lengths").
         imu_link: URDF link of the IMU.
         title: the robot's name as people write it.
+        knees: the knees' directions (:attr:`RobotSpec.knees`).
     """
 
     name: str
@@ -173,6 +179,13 @@ class RobotDescription:
     shank_length_m: np.ndarray | None = field(default=None, repr=False)
     imu_link: str = "trunk_imu"
     title: str = ""
+    knees: str = "inward"
+
+    def knee_points_forward(self, leg: str) -> bool:
+        """True if ``leg``'s knee points forward (base +x): the hind legs of ``inward`` knees."""
+        if leg not in self.leg_index:
+            raise ValueError(f"unknown leg {leg!r}; valid legs are {', '.join(self.legs)}")
+        return self.knees == "inward" and leg[1] == "H"
 
     @property
     def n_legs(self) -> int:
@@ -260,6 +273,7 @@ def description_from_urdf(
     foot_centre_in_link_m: np.ndarray | None = None,
     imu_link: str = "trunk_imu",
     title: str = "",
+    knees: str = "inward",
 ) -> RobotDescription:
     """Read the limits, the hips, the leg lengths and the mass of a legged robot from its URDF.
 
@@ -311,6 +325,7 @@ def description_from_urdf(
         shank_length_m=shank,
         imu_link=imu_link,
         title=title,
+        knees=knees,
     )
 
 
@@ -349,6 +364,7 @@ def robot_description(name: str = "hyq") -> RobotDescription:
         foot_centre_in_link_m=np.array([c for _, c in spheres]),
         imu_link=spec.imu_link,
         title=spec.title,
+        knees=spec.knees,
     )
 
 

@@ -1,4 +1,7 @@
-"""Analytic kinematics of HyQ's 3-DoF legs in the base frame: FK, foot Jacobian, IK.
+"""Analytic kinematics of three-joint legs (HAA, HFE, KFE) in the base frame: FK, Jacobian, IK.
+
+One closed form for every robot of :data:`steepwalk.robot.description.ROBOTS` (HyQ's included:
+it is the same code, with HyQ's constants); the tests check it against Pinocchio for each.
 
 Every quantity here is the centre of a foot sphere relative to the trunk (base) frame, in base
 axes, m; joint vectors are 12-vectors in :data:`steepwalk.robot.legs.JOINT_NAMES` order, rad.
@@ -6,7 +9,8 @@ axes, m; joint vectors are 12-vectors in :data:`steepwalk.robot.legs.JOINT_NAMES
 Geometry, read from the URDF through Pinocchio at construction (nothing is typed in by hand).
 At zero joint angles, with the base at the identity, each leg has:
 
-* ``h``: the HAA joint origin; ``a``: the HAA axis (unit, along base +-x);
+* ``h``: the HAA joint origin; ``a``: the HAA axis (unit; along base +-x for every robot here,
+  though only ``a`` perpendicular to ``b`` is assumed);
 * ``b``: the HFE axis (unit, perpendicular to ``a``); the KFE axis is parallel to ``b``;
 * ``d1 = p_HFE - h``, ``l2 = p_KFE - p_HFE``, ``l3 = p_foot - p_KFE`` (base axes at q = 0).
 
@@ -26,10 +30,12 @@ and ``L3 = (l3.c, l3.a)``::
 Inverse kinematics inverts these three lines in turn: ``A = r.a`` gives the planar ``w``;
 ``|(B, C)| = |(y0, z0)|`` gives ``z0`` (on the side of ``c`` where the foot hangs at q = 0, i.e.
 below the hip), then ``q_HAA`` from the two angles; the law of cosines gives ``q_KFE`` on the
-branch HyQ uses (the sign of the KFE joint range: front legs KFE < 0, hind legs KFE > 0) and
-``q_HFE`` follows. A target out of reach is projected onto the workspace boundary (the leg
-points at it, fully stretched or folded) and flagged in :attr:`IkResult.reachable`;
-``strict=True`` raises :class:`UnreachableFootTargetError` instead.
+branch that points each knee as the robot's description says (HyQ and ANYmal: front knees
+backward, hind knees forward; Unitree: every knee backward), which for a KFE range of one sign
+is that sign (HyQ: front legs KFE < 0, hind legs KFE > 0), and ``q_HFE`` follows. A target out
+of reach is projected onto the workspace boundary (the leg points at it, fully stretched or
+folded) and flagged in :attr:`IkResult.reachable`; ``strict=True`` raises
+:class:`UnreachableFootTargetError` instead.
 """
 
 from __future__ import annotations
@@ -43,7 +49,8 @@ import numpy as np
 import pinocchio as pin
 
 from steepwalk.errors import KinematicsError
-from steepwalk.robot.legs import FOOT_LINKS, FOOT_RADIUS_M, LEGS, N_JOINTS, URDF_JOINT_NAMES
+from steepwalk.robot.description import RobotDescription, hyq_description
+from steepwalk.robot.legs import FOOT_RADIUS_M, LEGS, N_JOINTS
 from steepwalk.terrain import TerrainGeometry
 
 _TOL_AXIS = 1e-6
@@ -296,21 +303,35 @@ def _min_singular_value(J: tuple[float, ...]) -> float:
 class LegKinematics:
     """Forward/inverse kinematics and foot Jacobians of the four legs, in the base frame.
 
+    Any robot whose legs are three revolute joints (HAA, HFE, KFE) with the HFE axis
+    perpendicular to the HAA axis and the KFE axis parallel to the HFE axis (same direction),
+    whatever the link offsets: the constants of the module docstring are read from the model's
+    joint placements at q = 0.
+
     Args:
-        model: a ``pinocchio.Model`` of HyQ with a free-flyer root (e.g. ``HyqModel().model``);
-            only its kinematic tree (joint placements, foot frames, joint limits) is used.
+        model: a ``pinocchio.Model`` with a free-flyer root whose leg joints are revolute-z, in
+            steepwalk's order (``HyqModel(...).model``,
+            :func:`~steepwalk.robot.model.build_pinocchio_model`); only its kinematic tree
+            (joint placements, foot frames, joint limits) is used.
+        description: the robot (joint and foot frame names, knee directions); HyQ's if None.
 
     Attributes:
         hip_in_base: (4, 3) HAA joint origins, m, base frame (the "hips"/"shoulders").
         haa_axis, hfe_axis: (4, 3) unit joint axes at q = 0, base frame.
         q_lower_rad, q_upper_rad: (12,) URDF joint limits, rad.
-        knee_sign: (4,) +1 (hind: KFE > 0) or -1 (front: KFE < 0), the IK branch.
+        knee_sign: (4,) the sign of the knee's relative angle on the IK branch: the one that
+            puts each knee on the side :meth:`RobotDescription.knee_points_forward` says (HyQ:
+            front KFE < 0, hind KFE > 0, which is also the sign of its KFE joint range).
 
     Raises:
-        ValueError: if the model's legs are not HAA about base x with parallel HFE/KFE axes.
+        ValueError: if a leg's joints are not RZ, the HFE axis is not perpendicular to the HAA
+            axis, the KFE axis not parallel to the HFE axis, or a knee direction contradicts a
+            KFE joint range that excludes the other branch.
     """
 
-    def __init__(self, model: pin.Model) -> None:
+    def __init__(self, model: pin.Model, description: RobotDescription | None = None) -> None:
+        desc = description if description is not None else hyq_description()
+        self.description = desc
         data = model.createData()
         pin.forwardKinematics(model, data, pin.neutral(model))
         pin.updateFramePlacements(model, data)
@@ -320,20 +341,19 @@ class LegKinematics:
         self.hfe_axis = np.zeros((n, 3))
         self._c = np.zeros((n, 3))
         d1, l2, l3 = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
+        joint_names = desc.urdf_joint_names
         for i, leg in enumerate(LEGS):
-            ids = [model.getJointId(URDF_JOINT_NAMES[3 * i + k]) for k in range(3)]
+            ids = [model.getJointId(joint_names[3 * i + k]) for k in range(3)]
             haa, hfe, kfe = (data.oMi[j] for j in ids)
-            for j, name in zip(ids, URDF_JOINT_NAMES[3 * i : 3 * i + 3], strict=True):
+            for j, name in zip(ids, joint_names[3 * i : 3 * i + 3], strict=True):
                 if model.joints[j].shortname() != "JointModelRZ":
                     raise ValueError(f"joint {name} is {model.joints[j].shortname()}; need RZ")
             a, b, b2 = haa.rotation[:, 2], hfe.rotation[:, 2], kfe.rotation[:, 2]
-            if abs(abs(a[0]) - 1.0) > _TOL_AXIS:
-                raise ValueError(f"{leg}: HAA axis {a} is not along base x")
-            if abs(a @ b) > _TOL_AXIS or np.linalg.norm(np.cross(b, b2)) > _TOL_AXIS or b @ b2 < 0:
-                raise ValueError(
-                    f"{leg}: HFE axis {b} and KFE axis {b2} must be parallel and ⟂ HAA"
-                )
-            foot = data.oMf[model.getFrameId(FOOT_LINKS[leg])].translation
+            if abs(a @ b) > _TOL_AXIS:
+                raise ValueError(f"{leg}: HFE axis {b} is not perpendicular to the HAA axis {a}")
+            if np.linalg.norm(np.cross(b, b2)) > _TOL_AXIS or b @ b2 < 0:
+                raise ValueError(f"{leg}: KFE axis {b2} must be parallel to the HFE axis {b}")
+            foot = data.oMf[model.getFrameId(desc.foot_frames[leg])].translation
             self.hip_in_base[i] = haa.translation
             self.haa_axis[i], self.hfe_axis[i] = a, b
             self._c[i] = np.cross(a, b)
@@ -356,8 +376,7 @@ class LegKinematics:
         self._phi3 = np.arctan2(self._L3[:, 1], self._L3[:, 0])
         # The foot hangs on the side of c where it is at q = 0: z0 keeps that sign.
         self._z0_sign = np.sign(self._d1_c + self._L2[:, 0] + self._L3[:, 0])
-        kfe_mid = 0.5 * (self.q_lower_rad[2::3] + self.q_upper_rad[2::3])
-        self.knee_sign = np.where(kfe_mid >= 0.0, 1.0, -1.0)
+        self.knee_sign = np.array([self._knee_sign(i, desc) for i in range(n)])
         self._r_min = np.abs(self._len2 - self._len3)
         self._r_max = self._len2 + self._len3
         # Per-leg constants as Python floats for the scalar fast paths (no NumPy per call).
@@ -383,6 +402,41 @@ class LegKinematics:
             )
             for i in range(n)
         )
+
+    def _knee_sign(self, i: int, desc: RobotDescription) -> float:
+        """The sign of leg i's relative knee angle that points its knee as ``desc`` says.
+
+        For a foot straight out of the hip along c (at 0.8 of the reach), each sign of the
+        law-of-cosines angle puts the knee on one side of the hip-foot line; the chosen one puts
+        it ahead of the foot (base +x) for a knee that points forward, behind it otherwise. A
+        KFE range of one sign (HyQ's, Unitree's) must agree, else the robot's knee direction in
+        :data:`~steepwalk.robot.description.ROBOTS` is wrong.
+        """
+        L2u, L2w = self._L2[i]
+        L3u, L3w = self._L3[i]
+        len2, len3 = self._len2[i], self._len3[i]
+        r = 0.8 * (len2 + len3)
+        u, w = self._z0_sign[i] * r, 0.0
+        cos_rel = (r * r - len2 * len2 - len3 * len3) / (2.0 * len2 * len3)
+        forward = desc.knee_points_forward(LEGS[i])
+        lo, hi = self.q_lower_rad[3 * i + 2], self.q_upper_rad[3 * i + 2]
+        for sign in (1.0, -1.0):
+            q2 = sign * math.acos(min(max(cos_rel, -1.0), 1.0)) - (self._phi3[i] - self._phi2[i])
+            q2 = (q2 + math.pi) % _TWO_PI - math.pi
+            k_u = math.cos(q2) * L3u - math.sin(q2) * L3w
+            k_w = math.sin(q2) * L3u + math.cos(q2) * L3w
+            q1 = math.atan2(w, u) - math.atan2(L2w + k_w, L2u + k_u)
+            knee_u = math.cos(q1) * L2u - math.sin(q1) * L2w
+            knee_w = math.sin(q1) * L2u + math.cos(q1) * L2w
+            ahead = (knee_u - u) * self._c[i, 0] + (knee_w - w) * self.haa_axis[i, 0]
+            if (ahead > 0.0) == forward:
+                if not lo <= q2 <= hi:
+                    raise ValueError(
+                        f"{LEGS[i]}: a knee pointing {'forward' if forward else 'backward'} "
+                        f"needs KFE = {q2:.3f} rad, outside its range [{lo:.3f}, {hi:.3f}] rad"
+                    )
+                return sign
+        raise ValueError(f"{LEGS[i]}: no knee branch points its knee as asked")  # pragma: no cover
 
     # -- scalar fast paths (Python floats per leg; NumPy only to take inputs and give outputs) ---
     def forward(self, q_joints: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -448,7 +502,8 @@ class LegKinematics:
     def inverse(self, p_feet_in_base: np.ndarray, strict: bool = False) -> IkResult:
         """Joint angles that put the four foot centres at ``p_feet_in_base`` (4, 3), m.
 
-        The branch is HyQ's (front KFE < 0, hind KFE > 0; the foot below the hip). Targets out of
+        The branch is :attr:`knee_sign`'s (HyQ: front KFE < 0, hind KFE > 0; the foot below
+        the hip). Targets out of
         reach are handled as the module docstring says: flagged in ``reachable`` and replaced by
         the closest boundary configuration, or (``strict``) an exception.
 

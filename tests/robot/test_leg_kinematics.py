@@ -1,4 +1,4 @@
-"""Tests of the analytic leg kinematics against Pinocchio."""
+"""Tests of the analytic leg kinematics against Pinocchio, for HyQ and every other robot."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from steepwalk.robot.description import ROBOT_NAMES, robot_description
 from steepwalk.robot.leg_kinematics import (
     LegKinematics,
     UnreachableFootTargetError,
@@ -165,12 +166,14 @@ def test_nominal_stance_with_a_pitched_trunk(hyq, kin):
     assert z - plane_z == pytest.approx(0.6, abs=1e-9)
 
 
-def test_rejects_non_hyq_geometry():
-    """A model whose HAA axis is not along base x is rejected with a message."""
+def test_rejects_a_leg_that_is_not_haa_hfe_kfe():
+    """A leg whose HFE axis is tilted off perpendicular to its HAA axis is rejected."""
     model = HyqModel().model
-    jid = model.getJointId("lf_haa_joint")
-    model.jointPlacements[jid] = pin.SE3(np.eye(3), model.jointPlacements[jid].translation)
-    with pytest.raises(ValueError, match="HAA axis"):
+    jid = model.getJointId("lf_hfe_joint")
+    M = model.jointPlacements[jid]
+    model.jointPlacements[jid] = pin.SE3(M.rotation @ pin.exp3(np.array([0.3, 0.0, 0.0])),
+                                         M.translation)  # fmt: skip
+    with pytest.raises(ValueError, match="not perpendicular to the HAA axis"):
         LegKinematics(model)
 
 
@@ -297,3 +300,106 @@ def test_min_singular_value_matches_svd(kin):
         for i in range(4):
             got = kin.leg_min_singular_value(i, *q[3 * i : 3 * i + 3])
             assert got == pytest.approx(ref[i], abs=1e-9)
+
+
+# -- every robot of example-robot-data -------------------------------------------------------
+@pytest.fixture(scope="module", params=ROBOT_NAMES)
+def robot(request):
+    """(HyqModel, LegKinematics) of one robot."""
+    model = HyqModel(description=robot_description(request.param))
+    return model, LegKinematics(model.model, model.description)
+
+
+def test_every_robot_fk_and_jacobians_are_pinocchios(robot):
+    """FK and foot Jacobians equal Pinocchio's, and the Jacobian central differences of FK."""
+    model, kin = robot
+    rng = np.random.default_rng(11)
+    eps = 1e-6
+    for _ in range(25):
+        q = rng.uniform(np.maximum(kin.q_lower_rad, -np.pi), np.minimum(kin.q_upper_rad, np.pi))
+        p_pin = _pin_feet_in_base(model, q)
+        J_pin = np.stack(
+            [model.foot_jacobian_in_world(i)[:, 6 + 3 * i : 9 + 3 * i] for i in range(4)]
+        )
+        np.testing.assert_allclose(kin.forward(q), p_pin, atol=1e-9)
+        J = kin.foot_jacobians(q)
+        np.testing.assert_allclose(J, J_pin, atol=1e-9)
+        for k in range(12):
+            dq = np.zeros(12)
+            dq[k] = eps
+            fd = (kin.forward(q + dq) - kin.forward(q - dq))[k // 3] / (2 * eps)
+            np.testing.assert_allclose(J[k // 3, :, k % 3], fd, atol=1e-7)
+
+
+def _standing_q(kin, rng):
+    """Random joint angles inside the limits with every foot below its hip, on the IK's branch.
+
+    The branch: the knee's relative angle ``q_KFE + phi3 - phi2`` has the sign ``knee_sign``
+    (and is away from the straight knee), and the foot is below the hip (within 45 deg of
+    straight down in the x-z plane).
+    """
+    lo, hi = np.maximum(kin.q_lower_rad, -np.pi), np.minimum(kin.q_upper_rad, np.pi)
+    dphi = kin._phi3 - kin._phi2
+    q = np.zeros(12)
+    for i in range(4):  # leg by leg: unlimited joints (ANYmal) make joint samples rare hits
+        legs = slice(3 * i, 3 * i + 3)
+        while True:
+            q[legs] = rng.uniform(lo[legs], hi[legs])
+            rel = (q[3 * i + 2] + dphi[i] + np.pi) % (2 * np.pi) - np.pi
+            r = np.array(kin.leg_forward(i, *q[legs])) - kin.hip_in_base[i]
+            if rel * kin.knee_sign[i] > 0.05 and -r[2] > max(0.3 * kin._r_max[i], abs(r[0])):
+                break
+    return q
+
+
+def test_every_robot_ik_round_trips(robot):
+    """IK(FK(q)) == q for joint angles inside the limits on the IK's branch, feet below hips."""
+    _, kin = robot
+    rng = np.random.default_rng(12)
+    for _ in range(100):
+        q = _standing_q(kin, rng)
+        res = kin.inverse(kin.forward(q))
+        assert res.ok
+        np.testing.assert_allclose(res.q_joints_rad, q, atol=1e-9)
+
+
+def test_every_robot_knees_point_as_described(robot):
+    """Each knee is ahead of the line HFE-foot (base x-z plane) iff it points forward."""
+    model, kin = robot
+    d = model.description
+    rng = np.random.default_rng(13)
+    for _ in range(20):
+        q = _standing_q(kin, rng)
+        model.update(model.configuration(np.zeros(3), np.eye(3), q))
+        feet = model.foot_positions_in_world()
+        for i, leg in enumerate(LEGS):
+            hfe, kfe = (
+                model.data.oMi[model.model.getJointId(d.urdf_joint_names[3 * i + k])].translation
+                for k in (1, 2)
+            )
+            v, w = feet[i] - hfe, kfe - hfe
+            assert (v[0] * w[2] - v[2] * w[0] > 0) == d.knee_points_forward(leg), leg
+
+
+def test_every_robot_flags_unreachable_targets(robot):
+    """A target beyond the stretched leg is flagged unreachable, and strict raises."""
+    _, kin = robot
+    p = kin.forward(_standing_q(kin, np.random.default_rng(14)))
+    p[1] = kin.hip_in_base[1] - [0.0, 0.0, 2.0 * kin._r_max[1]]
+    res = kin.inverse(p)
+    assert not res.reachable[1] and res.reachable[[0, 2, 3]].all()
+    with pytest.raises(UnreachableFootTargetError, match="LH"):
+        kin.inverse(p, strict=True)
+
+
+def test_knee_branch_is_the_kfe_ranges_sign_where_the_range_has_one(robot):
+    """Where a KFE range excludes 0 (HyQ, Unitree), the knee's branch is that range's sign.
+
+    (HyQ's IK used the range's sign before knee directions were described: unchanged.)
+    """
+    _, kin = robot
+    lo, hi = kin.q_lower_rad[2::3], kin.q_upper_rad[2::3]
+    one_signed = (lo > 0) | (hi < 0)
+    np.testing.assert_array_equal(kin.knee_sign[one_signed], np.sign(lo + hi)[one_signed])
+    if kin.description.name in ("hyq", "go2", "go1", "a1", "b1"):
+        assert one_signed.all()
