@@ -55,6 +55,10 @@ class RobotSpec:
         title: the robot's name as people write it (``Go2``).
         knees: ``inward`` (front knees point backward, hind knees forward: HyQ, ANYmal) or
             ``backward`` (every knee points backward: the Unitree robots); the IK's branch.
+        trunk_box_m: ``(centre, half-sizes)`` of the trunk's collision box in the frame of
+            the trunk's heaviest link, m, where the URDF's is not used: HyQ's, fitted by hand
+            inside its trunk mesh's bounding box (its URDF has only the mesh); None takes the
+            URDF's trunk collision box, or its collision mesh's bounding box.
     """
 
     package: str
@@ -65,6 +69,7 @@ class RobotSpec:
     imu_link: str
     title: str
     knees: str = "backward"
+    trunk_box_m: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
 
 
 _UNITREE_PREFIX = {"LF": "FL", "LH": "RL", "RF": "FR", "RH": "RR"}
@@ -80,6 +85,7 @@ ROBOTS: dict[str, RobotSpec] = {
         "trunk_imu",
         "HyQ",
         knees="inward",
+        trunk_box_m=((0.0, 0.0, 0.05), (0.62, 0.22, 0.13)),
     ),
     "go2": RobotSpec(
         "go2_description",
@@ -160,6 +166,7 @@ class RobotDescription:
         imu_link: URDF link of the IMU.
         title: the robot's name as people write it.
         knees: the knees' directions (:attr:`RobotSpec.knees`).
+        trunk_box_m: the trunk's collision box where not the URDF's (:attr:`RobotSpec.trunk_box_m`).
     """
 
     name: str
@@ -180,6 +187,7 @@ class RobotDescription:
     imu_link: str = "trunk_imu"
     title: str = ""
     knees: str = "inward"
+    trunk_box_m: tuple | None = None
 
     def knee_points_forward(self, leg: str) -> bool:
         """True if ``leg``'s knee points forward (base +x): the hind legs of ``inward`` knees."""
@@ -274,6 +282,7 @@ def description_from_urdf(
     imu_link: str = "trunk_imu",
     title: str = "",
     knees: str = "inward",
+    trunk_box_m: tuple | None = None,
 ) -> RobotDescription:
     """Read the limits, the hips, the leg lengths and the mass of a legged robot from its URDF.
 
@@ -326,6 +335,7 @@ def description_from_urdf(
         imu_link=imu_link,
         title=title,
         knees=knees,
+        trunk_box_m=trunk_box_m,
     )
 
 
@@ -365,6 +375,7 @@ def robot_description(name: str = "hyq") -> RobotDescription:
         imu_link=spec.imu_link,
         title=spec.title,
         knees=spec.knees,
+        trunk_box_m=spec.trunk_box_m,
     )
 
 

@@ -1,4 +1,4 @@
-"""Visual meshes of HyQ for MuJoCo: the URDF's COLLADA (.dae) files converted to binary STL.
+"""Visual meshes of the robots for MuJoCo: the URDFs' COLLADA (.dae) files converted to binary STL.
 
 MuJoCo cannot read COLLADA, so each ``.dae`` the URDF references (trunk, hip assembly, upper
 leg, lower leg) is converted once to binary STL in a cache folder and reused while it is newer
@@ -79,6 +79,40 @@ def read_mesh_vertices(path: str | os.PathLike) -> np.ndarray:
     return load_dae(path)[0]
 
 
+MAX_MJ_FACES = 200_000
+"""MuJoCo's limit on the faces of one STL mesh (Go1's trunk has more)."""
+
+
+def decimate(
+    vertices: np.ndarray, triangles: np.ndarray, max_faces: int = MAX_MJ_FACES
+) -> tuple[np.ndarray, np.ndarray]:
+    """The mesh unchanged if it has at most ``max_faces`` triangles, else vertex-clustered.
+
+    Vertex clustering: vertices are snapped to a cubic grid (cell = 1/256 of the bounding box's
+    diagonal, doubled until the mesh fits), merged per cell at their mean, and the triangles
+    that collapse (two corners in one cell) or repeat are dropped. A visual mesh only: the
+    collision geometry never uses it.
+    """
+    v = np.asarray(vertices, dtype=float)
+    t = np.asarray(triangles, dtype=np.int64)
+    if len(t) <= max_faces:
+        return v, t
+    cell = np.linalg.norm(v.max(0) - v.min(0)) / 256.0
+    while True:
+        keys = np.floor((v - v.min(0)) / cell).astype(np.int64)
+        _, cluster, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+        cluster = cluster.reshape(-1)
+        merged = np.zeros((len(counts), 3))
+        np.add.at(merged, cluster, v)
+        merged /= counts[:, None]
+        tc = cluster[t]
+        ok = (tc[:, 0] != tc[:, 1]) & (tc[:, 1] != tc[:, 2]) & (tc[:, 0] != tc[:, 2])
+        tc = np.unique(tc[ok], axis=0)
+        if len(tc) <= max_faces:
+            return merged, tc
+        cell *= 2.0
+
+
 def write_binary_stl(path: str | os.PathLike, vertices: np.ndarray, triangles: np.ndarray) -> None:
     """Write a binary STL file (facet normals from the right-hand rule), atomically.
 
@@ -128,9 +162,17 @@ def read_binary_stl(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
 
 
 def stl_path_for(uri: str, folder: Path | None = None) -> Path:
-    """Cache path of the STL of a URDF mesh URI (``leg/upperleg.dae`` -> ``leg_upperleg.stl``)."""
+    """Cache path of the STL of a URDF mesh URI (``leg/upperleg.dae`` -> ``leg_upperleg.stl``).
+
+    HyQ's meshes are at the cache root (their names since the first version); every other
+    robot's are in a folder named after its package (``go1_description/meshes_trunk.stl``),
+    because two packages both ship a ``meshes/trunk.dae``.
+    """
     src = resolve_package_uri(uri)
     folder = cache_dir() if folder is None else folder
+    package = uri.removeprefix("package://example-robot-data/robots/").split("/", 1)[0]
+    if package != "hyq_description":
+        folder = folder / package
     return folder / f"{src.parent.name}_{src.stem}.stl"
 
 
@@ -149,7 +191,7 @@ def ensure_stl(uri: str, folder: Path | None = None) -> Path:
     if dst.is_file() and dst.stat().st_size > 84 and dst.stat().st_mtime >= src.stat().st_mtime:
         return dst
     vertices, triangles = load_dae(src)
-    write_binary_stl(dst, vertices, triangles)
+    write_binary_stl(dst, *decimate(vertices, triangles))
     return dst
 
 

@@ -1,37 +1,55 @@
-"""MuJoCo model (MJCF) of HyQ in its terrain, generated from the example-robot-data URDF.
+"""MuJoCo model (MJCF) of a robot in its terrain, generated from its example-robot-data URDF.
 
-Every kinematic and inertial number comes from parsing ``hyq_no_sensors.urdf`` with
-``xml.etree``; nothing is copied by hand. The translation, rule by rule:
+Every kinematic and inertial number comes from parsing the robot's URDF
+(:attr:`~steepwalk.robot.description.RobotDescription.urdf_path`: HyQ's
+``hyq_no_sensors.urdf`` by default) with ``xml.etree``; nothing is copied by hand. The same
+rules for every robot of :data:`~steepwalk.robot.description.ROBOTS`:
 
-* **Tree and order.** One MuJoCo body per movable URDF joint. Children are emitted in
-  :data:`steepwalk.robot.legs.URDF_JOINT_NAMES` order (LF, LH, RF, RH; HAA, HFE, KFE), which is
-  the order Pinocchio's URDF parser produces, so MuJoCo's ``qpos[7:]``, ``qvel[6:]``, actuators
-  and joint sensors all follow steepwalk's joint order.
+* **Tree and order.** One MuJoCo body per movable URDF joint. Children are emitted in the
+  description's ``urdf_joint_names`` order (LF, LH, RF, RH; HAA, HFE, KFE), whichever merged
+  link they hang from, so MuJoCo's ``qpos[7:]``, ``qvel[6:]``, actuators and joint sensors all
+  follow steepwalk's joint order, as the Pinocchio model does
+  (:func:`~steepwalk.robot.model.build_pinocchio_model`).
 * **Fixed joints are merged** into their parent body, as Pinocchio does: masses add, CoM and
   inertia are combined with the parallel-axis theorem, the merged link's visuals and collisions
-  move with it, and each merged link leaves a *site* at its frame (``base_link``, ``trunk_imu``,
-  ``lf_foot`` ...). A merged body is named after its heaviest link: ``base_link`` + ``trunk`` +
-  ``trunk_imu`` is the body ``trunk``, ``lf_lowerleg`` + ``lf_foot`` the body ``lf_lowerleg``.
-* **Root.** The trunk body carries a free joint; its frame is the URDF's ``base_link`` frame,
-  i.e. Pinocchio's free-flyer frame (the ``floating_base`` joint is the identity).
+  move with it, and each merged link leaves a *site* at its frame (``base_link``, ``lf_foot``
+  ...; the IMU link's site is always named :data:`IMU_SITE`). A merged body is named after its
+  heaviest link (``lf_lowerleg`` + ``lf_foot`` is the body ``lf_lowerleg``); the root body is
+  always :data:`TRUNK_BODY`.
+* **Root.** The trunk body carries a free joint; its frame is the URDF's root link frame,
+  i.e. Pinocchio's free-flyer frame.
 * **Inertia.** ``<inertial>`` with ``fullinertia`` (ixx iyy izz ixy ixz iyz) about the body's
   CoM, in body axes, so MuJoCo and Pinocchio share masses, CoMs and inertia tensors.
-* **Joints.** Hinges with the URDF axis, range and ``damping`` (0.1 Nms/rad, kept: it is part of
-  the URDF; the controller's Pinocchio model has no damping, which is a deliberate small
+* **Joints.** Hinges with the URDF axis, range and ``damping`` (HyQ's 0.1 Nms/rad, kept: it is
+  part of the URDF; the controller's Pinocchio model has no damping, which is a deliberate small
   model error of the "real" robot. Kinematics and mass properties agree exactly).
-* **Actuators.** One pure torque ``motor`` per joint, gear 1. ``ctrlrange`` is
-  +-``robot.torque_limit_nm`` (default: the URDF's effort limit, 150 Nm) and ``ctrllimited`` is
-  true only when ``robot.torque_limits == "on"``; MuJoCo then clips the command.
+* **Actuators.** One pure torque ``motor`` per joint, gear 1. ``ctrlrange`` is +- the joint's
+  limit (:meth:`RobotConfig.limits_nm`: the URDF's effort limit, HyQ 150 Nm, unless
+  ``robot.torque_limit_nm`` sets one for all) and ``ctrllimited`` is true only when
+  ``robot.torque_limits == "on"``; MuJoCo then clips the command.
 * **Sensors.** What the robot has: ``jointpos``, ``jointvel`` and ``actuatorfrc`` (measured
-  torque) of every joint, and an IMU at the ``trunk_imu`` site (``framequat``, ``gyro``,
-  ``accelerometer``, all in the IMU frame, which the URDF rotates by pi about the trunk's y).
+  torque) of every joint, and an IMU at the IMU link's site (``framequat``, ``gyro``,
+  ``accelerometer``, all in the IMU frame; HyQ's URDF rotates it by pi about the trunk's y).
 * **Collisions.** Only robot-vs-terrain: robot geoms have ``contype=1 conaffinity=0``, terrain
-  planes ``contype=0 conaffinity=1`` (so the robot never collides with itself). Foot spheres
-  (the URDF's ``r = 0.02175`` m at the foot frame), a capsule per lower leg (the URDF's shin
-  cylinder, shortened so that it ends clear of the foot sphere), a capsule per upper leg and a box
-  for the trunk (approximations of the visual meshes, :data:`UPPERLEG_CAPSULE_RADIUS_M`,
-  :data:`TRUNK_BOX`). Terrain geoms have ``priority=1``: their friction (``terrain_mu``) and
-  ``condim=3`` are what every contact uses.
+  planes ``contype=0 conaffinity=1`` (so the robot never collides with itself). By the part's
+  role (the body of the root, an HFE, a KFE joint), not its name:
+
+  - a **foot sphere** per foot, of the description's radius at its centre (the foot link's
+    collision sphere; Go2's from its foot mesh);
+  - a **shin capsule** per KFE body: the URDF's long shin cylinder when it has one (HyQ,
+    ANYmal's foot adapter), its ``+axis`` end shortened by the foot radius, its own radius and
+    :data:`SHIN_FOOT_CLEARANCE_M` (for HyQ's URDF that axis points from the foot to the knee,
+    so the gap is at the knee end; kept exactly as it always was), else the KFE-to-foot segment
+    shortened likewise at the foot, with a long collision box's half smaller side or
+    :data:`SHIN_RADIUS_PER_FOOT_RADIUS` foot radii;
+  - a **thigh capsule** per HFE body, HFE axis to knee axis, with a long collision box's or
+    cylinder's radius, else :data:`UPPERLEG_CAPSULE_RADIUS_M` per :data:`HYQ_THIGH_LENGTH_M`
+    of thigh (HyQ's, a mesh half-thickness);
+  - a **trunk box**: the description's (HyQ's :data:`TRUNK_BOX`, inside its mesh's bounding
+    box), else the URDF's trunk collision box, else its collision mesh's bounding box (Go2).
+
+  Other collision shapes (hips, drives, rotors) are not emitted. Terrain geoms have
+  ``priority=1``: their friction (``terrain_mu``) and ``condim=3`` are what every contact uses.
 * **World.** This module emits the robot only (:func:`robot_mjcf`); the options, the scenery and
   one plane per terrain face are :mod:`steepwalk.sim.world`'s, which assembles the document.
 """
@@ -46,8 +64,9 @@ from pathlib import Path
 import numpy as np
 
 from steepwalk.robot.config import RobotConfig
-from steepwalk.robot.legs import FOOT_LINKS, JOINT_NAMES, LEGS, URDF_JOINT_NAMES
-from steepwalk.robot.urdf import hyq_urdf_path
+from steepwalk.robot.description import ROBOTS, RobotDescription
+from steepwalk.robot.legs import JOINT_NAMES, LEGS, URDF_JOINT_NAMES
+from steepwalk.robot.urdf import hyq_urdf_path, resolve_package_uri
 
 TRUNK_BODY = "trunk"
 """Name of the MuJoCo body with the free joint (the merged base_link + trunk + trunk_imu)."""
@@ -64,11 +83,19 @@ TRACKING_CAMERA = "track"
 UPPERLEG_CAPSULE_RADIUS_M = 0.035
 """Collision capsule of an upper leg: HFE axis to knee axis, this radius (mesh half-thickness)."""
 
-TRUNK_BOX = ((0.0, 0.0, 0.05), (0.62, 0.22, 0.13))
-"""Trunk collision box: centre and half-sizes in the base frame, m (inside the mesh's bbox)."""
+TRUNK_BOX = ROBOTS["hyq"].trunk_box_m
+"""HyQ's trunk collision box: centre and half-sizes in the base frame, m (inside the mesh's
+bbox; :attr:`~steepwalk.robot.description.RobotSpec.trunk_box_m`)."""
 
 SHIN_FOOT_CLEARANCE_M = 0.01
 """Gap kept between the end of the shin capsule and the foot sphere, m."""
+
+HYQ_THIGH_LENGTH_M = 0.35
+"""HyQ's HFE-to-KFE distance, m: a thigh without a collision primitive gets a capsule of
+:data:`UPPERLEG_CAPSULE_RADIUS_M` per this length (HyQ's own is exactly that radius)."""
+
+SHIN_RADIUS_PER_FOOT_RADIUS = 0.75
+"""Radius of a shin capsule per foot radius where the URDF gives no long shin primitive (Go2)."""
 
 _ROBOT_RGBA = {
     "trunk": "0.62 0.64 0.68 1",
@@ -287,16 +314,26 @@ class _Body:
     children: list[_Body] = field(default_factory=list)
     name: str = ""
     heaviest_kg: float = -1.0
+    name_link: str = ""
 
 
-def _child_order(joints: list[_Joint]) -> list[_Joint]:
-    """Movable joints in steepwalk's order first, then the rest in file order."""
-    rank = {name: i for i, name in enumerate(URDF_JOINT_NAMES)}
+def _child_order(joints: list[_Joint], order: tuple[str, ...]) -> list[_Joint]:
+    """Movable joints in steepwalk's order (``order``) first, then the rest in file order."""
+    rank = {name: i for i, name in enumerate(order)}
     return sorted(joints, key=lambda j: (0, rank[j.name]) if j.name in rank else (1, 0))
 
 
-def build_body_tree(links: dict[str, _Link], joints: list[_Joint]) -> _Body:
-    """Merge fixed joints and return the root body (the free-floating trunk)."""
+def build_body_tree(
+    links: dict[str, _Link], joints: list[_Joint], order: tuple[str, ...] = URDF_JOINT_NAMES
+) -> _Body:
+    """Merge fixed joints and return the root body (the free-floating trunk).
+
+    Args:
+        links: the parsed URDF's links (:func:`parse_urdf`).
+        joints: its joints.
+        order: the movable joints in steepwalk's order (the description's
+            ``urdf_joint_names``; HyQ's by default): children are emitted in that order.
+    """
     children: dict[str, list[_Joint]] = {}
     for j in joints:
         children.setdefault(j.parent, []).append(j)
@@ -310,7 +347,7 @@ def build_body_tree(links: dict[str, _Link], joints: list[_Joint]) -> _Body:
         if links[link].inertial.mass > body.heaviest_kg:
             body.name, body.heaviest_kg = link, links[link].inertial.mass
         body.inertial = body.inertial.plus(links[link].inertial.transformed(pose))
-        for j in _child_order(children.get(link, [])):
+        for j in _child_order(children.get(link, []), order):
             if j.type == "fixed":
                 absorb(body, j.child, pose.compose(j.pose))
             elif j.type in ("revolute", "continuous"):
@@ -322,6 +359,17 @@ def build_body_tree(links: dict[str, _Link], joints: list[_Joint]) -> _Body:
 
     root = _Body([], _Inertial(), None, _Pose())
     absorb(root, roots[0], _Pose())
+    root.name_link, root.name = root.name, TRUNK_BODY
+    # MuJoCo numbers joints depth-first: the children of a body in steepwalk's order, whichever
+    # merged link they hang from (ANYmal's hips hang from different fixed links of its base).
+    rank = {name: i for i, name in enumerate(order)}
+
+    def sort(body: _Body) -> None:
+        body.children.sort(key=lambda b: rank.get(b.joint.name, len(rank)))
+        for child in body.children:
+            sort(child)
+
+    sort(root)
     return root
 
 
@@ -337,84 +385,169 @@ def _pose_attrs(pose: _Pose) -> dict[str, str]:
     return {"pos": fmt(pose.pos), "quat": fmt(matrix_to_quat_wxyz(pose.R))}
 
 
-def _part_of(link: str) -> str:
-    for part in ("hipassembly", "upperleg", "lowerleg", "foot", "trunk"):
-        if link.endswith(part):
-            return part
-    return ""
+@dataclass
+class _Roles:
+    """What each part of the robot is, from its description: the geometry rules key on it."""
+
+    desc: RobotDescription
+    hfe: frozenset[str]
+    kfe: frozenset[str]
+    feet: dict[str, int]
+
+    @classmethod
+    def of(cls, desc: RobotDescription) -> _Roles:
+        names = desc.urdf_joint_names
+        feet = {link: i for i, link in enumerate(desc.foot_links[leg] for leg in desc.legs)}
+        return cls(desc, frozenset(names[1::3]), frozenset(names[2::3]), feet)
+
+    def of_body(self, body: _Body) -> str:
+        """``trunk``, ``hip``, ``thigh`` or ``shank`` (the body of an HAA, HFE, KFE joint)."""
+        if body.joint is None:
+            return "trunk"
+        if body.joint.name in self.hfe:
+            return "thigh"
+        return "shank" if body.joint.name in self.kfe else "hip"
 
 
-def _collision_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], joints) -> None:
-    """Foot spheres, shin and thigh capsules, trunk box (robot-vs-terrain only)."""
-    by_parent = {j.parent: j for j in joints if j.type != "fixed"}
+_RGBA_OF_ROLE = {"trunk": "trunk", "hip": "hipassembly", "thigh": "upperleg", "shank": "lowerleg"}
+
+
+def _long_primitive(
+    body: _Body, links: dict[str, _Link], length: float
+) -> tuple[_Shape, _Pose] | None:
+    """The first collision cylinder or box of ``body`` at least half ``length`` long.
+
+    With the pose of its link in the body. Meshes, spheres and short primitives (drives,
+    rotors) are not a limb's outline.
+    """
+    for link, pose in body.links:
+        for shape in links[link].collisions:
+            if shape.kind == "cylinder" and shape.size[1] >= 0.5 * length:
+                return shape, pose
+            if shape.kind == "box" and max(shape.size) >= 0.5 * length:
+                return shape, pose
+    return None
+
+
+def _radius(shape: _Shape) -> float:
+    """A cylinder's radius; a box's half smaller cross-section (its longest side is the length)."""
+    if shape.kind == "cylinder":
+        return float(shape.size[0])
+    return 0.5 * sorted(float(x) for x in shape.size)[0]
+
+
+def _trunk_box(body: _Body, links: dict[str, _Link]) -> tuple[np.ndarray, np.ndarray, _Pose]:
+    """Centre, half-sizes (base frame of the link) and pose of the trunk's collision box.
+
+    The root body's first collision box; else the bounding box of its first collision mesh.
+    """
+    for link, pose in body.links:
+        for shape in links[link].collisions:
+            if shape.kind == "box":
+                return shape.pose.pos, 0.5 * np.array(shape.size, dtype=float), pose
+    for link, pose in body.links:
+        for shape in links[link].collisions:
+            if shape.kind == "mesh":
+                from steepwalk.robot.meshes import read_mesh_vertices
+
+                v = read_mesh_vertices(resolve_package_uri(shape.mesh_uri))
+                v = v @ shape.pose.R.T + shape.pose.pos
+                return 0.5 * (v.max(0) + v.min(0)), 0.5 * (v.max(0) - v.min(0)), pose
+    raise ValueError("the trunk has no collision box or mesh")  # pragma: no cover
+
+
+def _collision_geoms(
+    body_el: ET.Element, body: _Body, links: dict[str, _Link], joints, roles: _Roles
+) -> None:
+    """Trunk box, thigh and shin capsules, foot spheres (robot-vs-terrain only)."""
+    desc = roles.desc
     common = {"contype": "1", "conaffinity": "0", "group": "3", "rgba": "0.9 0.2 0.2 0.4"}
-    for link, pose in body.links:
-        part = _part_of(link)
-        if part == "foot":
-            sphere = next(s for s in links[link].collisions if s.kind == "sphere")
-            p = pose.compose(sphere.pose)
-            set_attrs(
-                ET.SubElement(body_el, "geom"),
-                name=link,
-                type="sphere",
-                size=fmt([sphere.size[0]]),
-                pos=fmt(p.pos),
-                contype="1",
-                conaffinity="0",
-                group="1",
-                rgba="0.08 0.08 0.08 1",
-            )
-        elif part == "lowerleg":
-            cyl = next(s for s in links[link].collisions if s.kind == "cylinder")
-            radius, length = cyl.size
-            p = pose.compose(cyl.pose)
+    role = roles.of_body(body)
+    by_parent = {j.parent: j for j in joints if j.type != "fixed"}
+    if role == "trunk":
+        if desc.trunk_box_m is not None:
+            centre, half = (np.array(v, dtype=float) for v in desc.trunk_box_m)
+            pose = next(p for link, p in body.links if link == body.name_link)
+        else:
+            centre, half, pose = _trunk_box(body, links)
+        set_attrs(
+            ET.SubElement(body_el, "geom"),
+            name=f"{TRUNK_BODY}_box",
+            type="box",
+            size=fmt(half),
+            pos=fmt(pose.pos + pose.R @ np.array(centre)),
+            quat=fmt(matrix_to_quat_wxyz(pose.R)),
+            **common,
+        )
+    elif role == "thigh":
+        link, pose = body.links[0]
+        knee_parent, knee_pose = next((ln, lp) for ln, lp in body.links if ln in by_parent)
+        p_knee = knee_pose.pos + knee_pose.R @ by_parent[knee_parent].pose.pos
+        length = float(np.linalg.norm(p_knee - pose.pos))
+        outline = _long_primitive(body, links, length)
+        if outline is None:
+            radius = UPPERLEG_CAPSULE_RADIUS_M / HYQ_THIGH_LENGTH_M * length
+        else:
+            radius = _radius(outline[0])
+        set_attrs(
+            ET.SubElement(body_el, "geom"),
+            name=f"{link}_thigh",
+            type="capsule",
+            size=fmt([radius]),
+            fromto=fmt(np.concatenate([pose.pos, p_knee])),
+            **common,
+        )
+    elif role == "shank":
+        link, pose = body.links[0]
+        foot, foot_pose = next((ln, p) for ln, p in body.links if ln in roles.feet)
+        centre = foot_pose.pos + foot_pose.R @ desc.foot_centre_in_link_m[roles.feet[foot]]
+        length = float(np.linalg.norm(centre - pose.pos))
+        foot_r = desc.foot_radius_m
+        outline = _long_primitive(body, links, length)
+        if outline is not None and outline[0].kind == "cylinder":
+            # The URDF's shin cylinder (HyQ, ANYmal's foot adapter), shortened at its +axis end.
+            cyl, link_pose = outline
+            radius, cyl_length = cyl.size
+            p = link_pose.compose(cyl.pose)
             axis = p.R[:, 2]
-            foot_r = max(
-                (
-                    s.size[0]
-                    for ln, _ in body.links
-                    for s in links[ln].collisions
-                    if s.kind == "sphere"
-                ),
-                default=0.0,
+            start = p.pos - 0.5 * cyl_length * axis + radius * axis
+            end = p.pos + (0.5 * cyl_length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
+        else:
+            # KFE to the foot centre, clear of the foot sphere (a box's or the default radius).
+            radius = (
+                SHIN_RADIUS_PER_FOOT_RADIUS * foot_r if outline is None else _radius(outline[0])
             )
-            start = p.pos - 0.5 * length * axis + radius * axis
-            end = p.pos + (0.5 * length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
-            set_attrs(
-                ET.SubElement(body_el, "geom"),
-                name=f"{link}_shin",
-                type="capsule",
-                size=fmt([radius]),
-                fromto=fmt(np.concatenate([start, end])),
-                **common,
-            )
-        elif part == "upperleg":
-            knee = by_parent[link]
-            p_knee = pose.pos + pose.R @ knee.pose.pos
-            set_attrs(
-                ET.SubElement(body_el, "geom"),
-                name=f"{link}_thigh",
-                type="capsule",
-                size=fmt([UPPERLEG_CAPSULE_RADIUS_M]),
-                fromto=fmt(np.concatenate([pose.pos, p_knee])),
-                **common,
-            )
-        elif part == "trunk":
-            centre, half = TRUNK_BOX
-            set_attrs(
-                ET.SubElement(body_el, "geom"),
-                name=f"{link}_box",
-                type="box",
-                size=fmt(half),
-                pos=fmt(pose.pos + pose.R @ np.array(centre)),
-                quat=fmt(matrix_to_quat_wxyz(pose.R)),
-                **common,
-            )
+            axis = (centre - pose.pos) / length
+            start = pose.pos + radius * axis
+            end = pose.pos + (length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
+        set_attrs(
+            ET.SubElement(body_el, "geom"),
+            name=f"{link}_shin",
+            type="capsule",
+            size=fmt([radius]),
+            fromto=fmt(np.concatenate([start, end])),
+            **common,
+        )
+        set_attrs(
+            ET.SubElement(body_el, "geom"),
+            name=foot,
+            type="sphere",
+            size=fmt([foot_r]),
+            pos=fmt(centre),
+            contype="1",
+            conaffinity="0",
+            group="1",
+            rgba="0.08 0.08 0.08 1",
+        )
 
 
-def _visual_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], meshes) -> None:
+def _visual_geoms(
+    body_el: ET.Element, body: _Body, links: dict[str, _Link], meshes, roles: _Roles
+) -> None:
+    role = roles.of_body(body)
     for link, pose in body.links:
-        part = _part_of(link)
+        main = link == body.links[0][0] if body.joint is not None else link == body.name_link
+        part = _RGBA_OF_ROLE[role] if main else ""
         for k, shape in enumerate(links[link].visuals):
             p = pose.compose(shape.pose)
             attrs = {"contype": "0", "conaffinity": "0", "group": "2", "mass": "0"}
@@ -423,7 +556,8 @@ def _visual_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], mes
                     continue
                 attrs.update(type="mesh", mesh=meshes[shape.mesh_uri][0])
                 attrs["rgba"] = _ROBOT_RGBA.get(part, "0.7 0.7 0.7 1")
-            elif shape.kind == "box" and part == "":  # the IMU's box; the feet are collision geoms
+            elif shape.kind == "box" and part == "" and link not in roles.feet:
+                # e.g. the IMU's box; the feet are collision geoms
                 attrs.update(type="box", size=fmt(np.array(shape.size) / 2), rgba="0.1 0.1 0.1 1")
             else:
                 continue
@@ -432,7 +566,7 @@ def _visual_geoms(body_el: ET.Element, body: _Body, links: dict[str, _Link], mes
             )
 
 
-def _emit_body(parent_el, body: _Body, links, joints, robot: RobotConfig, meshes) -> None:
+def _emit_body(parent_el, body: _Body, links, joints, roles: _Roles, meshes) -> None:
     el = set_attrs(
         ET.SubElement(parent_el, "body"), name=body.name, **_pose_attrs(body.pose_in_parent)
     )
@@ -461,11 +595,12 @@ def _emit_body(parent_el, body: _Body, links, joints, robot: RobotConfig, meshes
             damping=fmt([j.damping]),
         )
     for link, pose in body.links:
-        set_attrs(ET.SubElement(el, "site"), name=link, size="0.01", group="4", **_pose_attrs(pose))
-    _collision_geoms(el, body, links, joints)
-    _visual_geoms(el, body, links, meshes)
+        site = IMU_SITE if link == roles.desc.imu_link else link
+        set_attrs(ET.SubElement(el, "site"), name=site, size="0.01", group="4", **_pose_attrs(pose))
+    _collision_geoms(el, body, links, joints, roles)
+    _visual_geoms(el, body, links, meshes, roles)
     for child in body.children:
-        _emit_body(el, child, links, joints, robot, meshes)
+        _emit_body(el, child, links, joints, roles, meshes)
 
 
 def _camera(trunk_el: ET.Element) -> None:
@@ -486,7 +621,7 @@ def _camera(trunk_el: ET.Element) -> None:
 
 
 def mesh_uris(links: dict[str, _Link] | None = None) -> list[str]:
-    """The distinct visual mesh URIs of the URDF, in first-use order."""
+    """The distinct visual mesh URIs of a URDF (HyQ's if None), in first-use order."""
     links = links if links is not None else parse_urdf()[0]
     uris = [s.mesh_uri for link in links.values() for s in link.visuals if s.kind == "mesh"]
     return list(dict.fromkeys(uris))
@@ -511,15 +646,17 @@ class RobotMjcf:
 
 
 def robot_mjcf(robot: RobotConfig, visual_meshes: bool = True) -> RobotMjcf:
-    """The MJCF elements of HyQ from its URDF (see the module docstring for the rules).
+    """The MJCF elements of ``robot.name``'s robot from its URDF (the module docstring's rules).
 
     Args:
-        robot: torque limits (``ctrllimited`` when ``torque_limits == "on"``).
-        visual_meshes: include HyQ's visual meshes (converted to STL on first use, see
+        robot: which robot, and its torque limits (``ctrllimited`` when ``torque_limits ==
+            "on"``).
+        visual_meshes: include the visual meshes (converted to STL on first use, see
             :mod:`steepwalk.robot.meshes`); False gives a faster-to-compile, mesh-free model.
     """
-    links, joints = parse_urdf()
-    tree = build_body_tree(links, joints)
+    desc = robot.description()
+    links, joints = parse_urdf(desc.urdf_path)
+    tree = build_body_tree(links, joints, desc.urdf_joint_names)
     mesh_els: list[ET.Element] = []
     meshes = None
     if visual_meshes:
@@ -532,12 +669,13 @@ def robot_mjcf(robot: RobotConfig, visual_meshes: bool = True) -> RobotMjcf:
             meshes[uri] = (name, path)
             mesh_els.append(ET.Element("mesh", name=name, file=str(path)))
     holder = ET.Element("worldbody")
-    _emit_body(holder, tree, links, joints, robot, meshes)
+    _emit_body(holder, tree, links, joints, _Roles.of(desc), meshes)
 
     movable = {j.name: j for j in joints if j.type != "fixed"}
     limits = robot.limits_nm()
+    names = desc.urdf_joint_names
     actuators = []
-    for name, urdf_name, limit in zip(JOINT_NAMES, URDF_JOINT_NAMES, limits, strict=True):
+    for name, urdf_name, limit in zip(JOINT_NAMES, names, limits, strict=True):
         if urdf_name not in movable:  # pragma: no cover
             raise ValueError(f"the URDF has no joint {urdf_name}")
         motor = set_attrs(
@@ -549,7 +687,7 @@ def robot_mjcf(robot: RobotConfig, visual_meshes: bool = True) -> RobotMjcf:
             ctrllimited="true" if robot.limits_on else "false",
         )
         actuators.append(motor)
-    pairs = list(zip(JOINT_NAMES, URDF_JOINT_NAMES, strict=True))
+    pairs = list(zip(JOINT_NAMES, names, strict=True))
     sensors = [ET.Element("jointpos", name=f"{n}_pos", joint=u) for n, u in pairs]
     sensors += [ET.Element("jointvel", name=f"{n}_vel", joint=u) for n, u in pairs]
     sensors += [ET.Element("actuatorfrc", name=f"{n}_tau", actuator=n) for n in JOINT_NAMES]
@@ -561,12 +699,14 @@ def robot_mjcf(robot: RobotConfig, visual_meshes: bool = True) -> RobotMjcf:
     return RobotMjcf(mesh_els, holder[0], actuators, sensors)
 
 
-def foot_geom_names() -> tuple[str, ...]:
-    """MuJoCo geom name of each foot sphere, in :data:`LEGS` order."""
-    return tuple(FOOT_LINKS[leg] for leg in LEGS)
+def foot_geom_names(robot: RobotConfig | None = None) -> tuple[str, ...]:
+    """MuJoCo geom name of each foot sphere (its foot link's name), in :data:`LEGS` order."""
+    desc = (robot or RobotConfig()).description()
+    return tuple(desc.foot_links[leg] for leg in LEGS)
 
 
-def urdf_effort_limits_nm() -> np.ndarray:
+def urdf_effort_limits_nm(robot: RobotConfig | None = None) -> np.ndarray:
     """The URDF's effort limit of each joint (12,), Nm, in steepwalk's joint order."""
-    joints = {j.name: j for j in parse_urdf()[1]}
-    return np.array([joints[n].effort for n in URDF_JOINT_NAMES])
+    desc = (robot or RobotConfig()).description()
+    joints = {j.name: j for j in parse_urdf(desc.urdf_path)[1]}
+    return np.array([joints[n].effort for n in desc.urdf_joint_names])

@@ -42,6 +42,55 @@ FOOT_X_M = 0.3735
 FOOT_Y_M = 0.33
 """Lateral distance of each foot from the mid-plane, m (the groove stance)."""
 
+
+@dataclass(frozen=True)
+class RestingBody:
+    """The rigid four-sphere stand-in of a robot (HyQ's by default: :data:`HYQ_BODY`).
+
+    Attributes:
+        mass_kg: mass, kg.
+        foot_radius_m: radius of the four spheres, m.
+        foot_x_m, foot_y_m: half the distances between front and hind, left and right feet, m.
+        slope_height_m: CoM above the feet along the incline's normal on a slope, m (it must
+            keep ``h tan(theta) < foot_x_m``, or the body tips over).
+        groove_height_m: CoM above the feet in a groove, m.
+        diaginertia: principal inertia, kg m^2 (as MJCF text).
+    """
+
+    mass_kg: float = BODY_MASS_KG
+    foot_radius_m: float = FOOT_RADIUS_M
+    foot_x_m: float = FOOT_X_M
+    foot_y_m: float = FOOT_Y_M
+    slope_height_m: float = 0.25
+    groove_height_m: float = 0.6
+    diaginertia: str = "1.6 8.5 9.2"  # HyQ's trunk inertia, rounded: it barely matters at rest
+
+    @classmethod
+    def of_robot(cls, description) -> RestingBody:
+        """A robot's stand-in: its URDF mass, foot radius and hip x; lengths scaled from HyQ's.
+
+        The lateral foot distance and the heights are HyQ's times the robot's leg length over
+        HyQ's (0.696 m), the inertia HyQ's times the mass ratio and the squared length ratio.
+        """
+        k = description.leg_length_m / HYQ_LEG_LENGTH_M
+        inertia = np.array([1.6, 8.5, 9.2]) * description.mass_kg / BODY_MASS_KG * k * k
+        return cls(
+            mass_kg=description.mass_kg,
+            foot_radius_m=description.foot_radius_m,
+            foot_x_m=float(np.mean(np.abs(description.hip_in_base_m[:, 0]))),
+            foot_y_m=FOOT_Y_M * k,
+            slope_height_m=0.25 * k,
+            groove_height_m=0.6 * k,
+            diaginertia=" ".join(f"{v:.6g}" for v in inertia),
+        )
+
+
+HYQ_LEG_LENGTH_M = 0.696
+"""HyQ's thigh plus shank length, m (``hyq_description().leg_length_m``, 0.35 + 0.346)."""
+
+HYQ_BODY = RestingBody()
+"""HyQ's stand-in (87 kg, the body docs/contacts.md's creep table was measured with)."""
+
 MUJOCO_DEFAULTS = SimConfig(cone="pyramidal", impratio=1.0, noslip_iterations=0)
 """MuJoCo's own contact defaults (pyramidal cone, impratio 1, no no-slip), for contrast."""
 
@@ -77,7 +126,9 @@ class CreepResult:
     mj_step_us: float
 
 
-def rigid_body_mjcf(terrain: TerrainGeometry, mu: float, sim: SimConfig) -> tuple[str, np.ndarray]:
+def rigid_body_mjcf(
+    terrain: TerrainGeometry, mu: float, sim: SimConfig, body: RestingBody = HYQ_BODY
+) -> tuple[str, np.ndarray]:
     """MJCF of the rigid four-sphere body resting on ``terrain``, and its initial position.
 
     Returns:
@@ -85,17 +136,18 @@ def rigid_body_mjcf(terrain: TerrainGeometry, mu: float, sim: SimConfig) -> tupl
     """
     c = math.cos(terrain.theta_rad)
     pen = sim.foot_penetration_m
+    radius = body.foot_radius_m
     if terrain.kind == "groove":
         # Level body; each foot sphere centre sits (r - pen) above its wall along the normal.
-        height = 0.6
-        foot_z = FOOT_Y_M * math.tan(terrain.theta_rad) + (FOOT_RADIUS_M - pen) / c
+        height = body.groove_height_m
+        foot_z = body.foot_y_m * math.tan(terrain.theta_rad) + (radius - pen) / c
         quat = np.array([1.0, 0.0, 0.0, 0.0])
         pos = np.array([0.0, 0.0, foot_z + height])
     else:
-        # Body aligned with the face; low enough not to tip over (h tan(theta) < FOOT_X_M).
-        height = 0.25
+        # Body aligned with the face; low enough not to tip over (h tan(theta) < foot_x).
+        height = body.slope_height_m
         normal = terrain.faces[0].normal
-        pos = (FOOT_RADIUS_M - pen + height) * normal
+        pos = (radius - pen + height) * normal
         # rotation about y taking z to the normal (-s, 0, c)
         quat = np.array(
             [math.cos(-terrain.theta_rad / 2), 0.0, math.sin(-terrain.theta_rad / 2), 0]
@@ -106,22 +158,22 @@ def rigid_body_mjcf(terrain: TerrainGeometry, mu: float, sim: SimConfig) -> tupl
     world = ET.SubElement(mj, "worldbody")
     add_light(world)
     add_terrain(world, terrain, mu)
-    body = ET.SubElement(world, "body", name="block")
-    ET.SubElement(body, "freejoint", name="root")
+    block = ET.SubElement(world, "body", name="block")
+    ET.SubElement(block, "freejoint", name="root")
     ET.SubElement(
-        body, "inertial", pos="0 0 0", mass=f"{BODY_MASS_KG}", diaginertia="1.6 8.5 9.2"
-    )  # HyQ's trunk inertia, rounded: the value barely matters at rest
+        block, "inertial", pos="0 0 0", mass=f"{body.mass_kg}", diaginertia=body.diaginertia
+    )
     ET.SubElement(
-        body, "geom", type="box", size="0.4 0.2 0.08", contype="0", conaffinity="0", mass="0"
+        block, "geom", type="box", size="0.4 0.2 0.08", contype="0", conaffinity="0", mass="0"
     )
     for sx in (1, -1):
         for sy in (1, -1):
             ET.SubElement(
-                body,
+                block,
                 "geom",
                 type="sphere",
-                size=f"{FOOT_RADIUS_M}",
-                pos=f"{sx * FOOT_X_M} {sy * FOOT_Y_M} {-height}",
+                size=f"{radius}",
+                pos=f"{sx * body.foot_x_m} {sy * body.foot_y_m} {-height}",
                 contype="1",
                 conaffinity="0",
                 rgba="0.1 0.1 0.1 1",
@@ -145,6 +197,7 @@ def rest_rigid_body(
     duration_s: float = 10.0,
     settle_s: float = 1.0,
     penetration_m: float = 0.0,
+    body: RestingBody = HYQ_BODY,
 ) -> CreepResult:
     """Let the rigid body rest on ``terrain`` for ``duration_s`` and measure how far it moves.
 
@@ -158,6 +211,7 @@ def rest_rigid_body(
             penetration is only ~0.15 mm (MuJoCo's soft contact rests at about
             ``(1 - d)/d * a_n / k``, independent of the mass), so the default starts it touching;
             ``sim.foot_penetration_m`` (2 mm) is HyQ's, whose light feet sink deeper.
+        body: the rigid stand-in (HyQ's; :meth:`RestingBody.of_robot` for another robot).
 
     Returns:
         Foot slip, CoM displacement and creep rate, and the mean ``mj_step`` time.
@@ -165,7 +219,9 @@ def rest_rigid_body(
     sim = sim or SimConfig()
     if not 0.0 < settle_s < duration_s:
         raise ValueError(f"settle_s={settle_s} must lie in (0, duration_s={duration_s})")
-    xml, qpos0 = rigid_body_mjcf(terrain, mu, dataclasses.replace(sim, foot_penetration_m=0.0))
+    xml, qpos0 = rigid_body_mjcf(
+        terrain, mu, dataclasses.replace(sim, foot_penetration_m=0.0), body
+    )
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)
     d.qpos[:7] = qpos0

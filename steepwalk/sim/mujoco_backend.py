@@ -184,7 +184,7 @@ class MujocoBackend(Backend):
             raise RuntimeError(f"actuator order {names} is not {JOINT_NAMES}")
         self._trunk = m.body(TRUNK_BODY).id
         self._imu_site = m.site(IMU_SITE).id
-        self._foot_geoms = np.array([m.geom(n).id for n in foot_geom_names()])
+        self._foot_geoms = np.array([m.geom(n).id for n in foot_geom_names(robot)])
         self._leg_of_geom = np.full(m.ngeom, -1, dtype=int)
         self._leg_of_geom[self._foot_geoms] = np.arange(N_LEGS)
         self._is_robot_geom = m.geom_bodyid != 0

@@ -1,4 +1,4 @@
-"""The MuJoCo world: HyQ (from :mod:`steepwalk.robot.mjcf`) standing in the true terrain.
+"""The MuJoCo world: the robot (from :mod:`steepwalk.robot.mjcf`) standing in the true terrain.
 
 :func:`build_mjcf` assembles the document: the physics options of :class:`SimConfig` (gravity
 from :data:`steepwalk.physics.GRAVITY_M_S2`), the scenery (sky, light, the terrain's texture),
@@ -161,14 +161,15 @@ def build_mjcf(
     robot: RobotConfig,
     visual_meshes: bool = True,
 ) -> str:
-    """Generate the MJCF of HyQ (from its URDF) standing in ``terrain``.
+    """Generate the MJCF of ``robot.name``'s robot (from its URDF) standing in ``terrain``.
 
     Args:
         terrain: the true terrain; one plane per face.
         terrain_mu: friction coefficient of every robot-terrain contact (sliding; condim 3).
         sim: timestep, friction cone, impratio, no-slip iterations, integrator.
-        robot: torque limits (``ctrllimited`` when ``torque_limits == "on"``).
-        visual_meshes: include HyQ's visual meshes (converted to STL on first use, see
+        robot: which robot (``robot.name``, HyQ by default) and its torque limits
+            (``ctrllimited`` when ``torque_limits == "on"``).
+        visual_meshes: include the robot's visual meshes (converted to STL on first use, see
             :mod:`steepwalk.robot.meshes`); False gives a faster-to-compile, mesh-free model.
 
     Returns:

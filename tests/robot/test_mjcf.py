@@ -1,4 +1,4 @@
-"""The generated MJCF agrees with the Pinocchio model and follows the URDF."""
+"""The generated MJCF agrees with the Pinocchio model and follows the URDF, for every robot."""
 
 import mujoco
 import numpy as np
@@ -6,10 +6,12 @@ import pinocchio as pin
 import pytest
 
 from steepwalk.robot.config import RobotConfig
+from steepwalk.robot.description import ROBOT_NAMES
 from steepwalk.robot.legs import FOOT_LINKS, FOOT_RADIUS_M, JOINT_NAMES, LEGS, URDF_JOINT_NAMES
 from steepwalk.robot.mjcf import (
     IMU_SITE,
     TRUNK_BODY,
+    foot_geom_names,
     matrix_to_quat_wxyz,
     rpy_to_matrix,
     urdf_effort_limits_nm,
@@ -144,3 +146,64 @@ def test_visual_meshes_compile(tmp_path, monkeypatch):
     meshes = np.flatnonzero(m.geom_type == mujoco.mjtGeom.mjGEOM_MESH)
     assert len(meshes) == 13  # trunk + 4 x (hip, thigh, shin)
     assert not m.geom_contype[meshes].any() and not m.geom_conaffinity[meshes].any()
+
+
+# -- every robot of example-robot-data -----------------------------------------------------------
+@pytest.fixture(scope="module", params=ROBOT_NAMES)
+def robot_models(request):
+    """(RobotConfig, MuJoCo model and data, HyqModel) of one robot, without visual meshes."""
+    robot = RobotConfig(name=request.param)
+    m = mujoco.MjModel.from_xml_string(build_mjcf(GROOVE, 1.0, SimConfig(), robot, False))
+    return robot, m, mujoco.MjData(m), HyqModel(description=robot.description())
+
+
+def test_every_robot_follows_steepwalks_order_and_the_urdfs_limits(robot_models):
+    """Hinges, actuators and sensors in steepwalk's order; ranges and ctrlranges the URDF's."""
+    robot, m, _, model = robot_models
+    d = robot.description()
+    assert tuple(m.joint(i).name for i in range(1, m.njnt)) == d.urdf_joint_names
+    assert tuple(m.actuator(i).name for i in range(m.nu)) == JOINT_NAMES
+    np.testing.assert_allclose(m.jnt_range[1:, 0], d.q_lower_rad, rtol=1e-11)
+    np.testing.assert_allclose(m.jnt_range[1:, 1], d.q_upper_rad, rtol=1e-11)
+    np.testing.assert_allclose(m.actuator_ctrlrange[:, 1], d.torque_limit_nm, rtol=1e-11)
+    np.testing.assert_array_equal(urdf_effort_limits_nm(robot), d.torque_limit_nm)
+    assert m.site_bodyid[m.site(IMU_SITE).id] == m.body(TRUNK_BODY).id
+    for g in foot_geom_names(robot):
+        assert m.geom(g).size[0] == pytest.approx(d.foot_radius_m, rel=1e-11)
+
+
+def test_every_robot_agrees_with_pinocchio(robot_models):
+    """Mass, CoM, foot centres and foot Jacobians of MuJoCo and Pinocchio agree (1e-9)."""
+    robot, m, d, model = robot_models
+    assert m.body_subtreemass[m.body(TRUNK_BODY).id] == pytest.approx(model.mass_kg, abs=1e-9)
+    rng = np.random.default_rng(2)
+    jacp = np.zeros((3, m.nv))
+    for _ in range(5):
+        q = model.neutral()
+        q[:3] = rng.normal(size=3)
+        q[3:7] = pin.Quaternion(pin.exp3(rng.normal(size=3))).coeffs()
+        q[7:] = rng.uniform(np.maximum(model.q_lower_rad, -3), np.minimum(model.q_upper_rad, 3))
+        model.update(q)
+        d.qpos[:] = mujoco_qpos_from_pinocchio(q)
+        mujoco.mj_forward(m, d)
+        trunk = m.body(TRUNK_BODY).id
+        np.testing.assert_allclose(d.subtree_com[trunk], model.com_in_world(), atol=1e-9)
+        T = velocity_map_pinocchio_to_mujoco(d.xmat[trunk].reshape(3, 3))
+        for i, g in enumerate(foot_geom_names(robot)):
+            gid = m.geom(g).id
+            np.testing.assert_allclose(d.geom_xpos[gid], model.foot_position_in_world(i), atol=1e-9)
+            mujoco.mj_jacGeom(m, d, jacp, None, gid)
+            np.testing.assert_allclose(jacp @ T, model.foot_jacobian_in_world(i), atol=1e-9)
+
+
+def test_hyqs_robot_mjcf_is_byte_for_byte_as_before():
+    """HyQ's body tree, actuators and sensors hash as before robots were generalised (78d470b)."""
+    import hashlib
+    import xml.etree.ElementTree as ET
+
+    from steepwalk.robot.mjcf import robot_mjcf
+
+    p = robot_mjcf(RobotConfig(), visual_meshes=False)
+    txt = "".join(ET.tostring(e, encoding="unicode") for e in [p.body, *p.actuators, *p.sensors])
+    digest = hashlib.sha256(txt.encode()).hexdigest()
+    assert digest == "3c0f0efc56730d2c984554337aff20c6ecbecf9f6e1fb249efa03fdf6f2c4daa"

@@ -1,9 +1,15 @@
-"""Contact settings hold a resting 87 kg body on a 40 deg incline; it slides when mu is low."""
+"""Contact settings hold a resting body on a 40 deg incline; it slides when mu is low.
+
+HyQ's 87 kg stand-in, and each robot's (its mass, feet and hips).
+"""
 
 import math
 
+import pytest
+
+from steepwalk.robot.description import ROBOT_NAMES, robot_description
 from steepwalk.sim.config import SimConfig
-from steepwalk.sim.contact_check import MUJOCO_DEFAULTS, rest_rigid_body
+from steepwalk.sim.contact_check import HYQ_BODY, MUJOCO_DEFAULTS, RestingBody, rest_rigid_body
 from steepwalk.terrain import TerrainGeometry
 
 SLOPE_40 = TerrainGeometry.from_degrees("slope", 40.0)
@@ -26,3 +32,23 @@ def test_mujoco_defaults_creep_where_steepwalk_settings_hold():
     """MuJoCo's default contacts let the same body creep > 1 cm in 10 s at mu = 1."""
     r = rest_rigid_body(SLOPE_40, 1.0, MUJOCO_DEFAULTS, duration_s=10.0)
     assert r.foot_slip_m > 0.01
+
+
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_every_robots_stand_in_holds_at_mu_1_and_slides_at_mu_06(name):
+    """Each robot's rigid stand-in (its mass, feet, hips) holds on 40 deg at mu 1, slides at 0.6."""
+    body = RestingBody.of_robot(robot_description(name))
+    r = rest_rigid_body(SLOPE_40, 1.0, SimConfig(), duration_s=10.0, body=body)
+    assert r.foot_slip_m < 1e-3 and r.displacement_m < 1e-3
+    assert (
+        rest_rigid_body(SLOPE_40, 0.6, SimConfig(), duration_s=2.0, body=body).displacement_m > 0.10
+    )
+
+
+def test_hyqs_stand_in_is_the_documented_one():
+    """HyQ's stand-in is the 87 kg body of docs/contacts.md; of_robot scales it by leg length."""
+    assert RestingBody() == HYQ_BODY and HYQ_BODY.mass_kg == 87.0
+    hyq = RestingBody.of_robot(robot_description("hyq"))
+    assert hyq.foot_y_m == pytest.approx(0.33, rel=1e-12) and hyq.foot_x_m == 0.3735
+    go2 = RestingBody.of_robot(robot_description("go2"))
+    assert go2.mass_kg == pytest.approx(16.085) and go2.slope_height_m < 0.2
