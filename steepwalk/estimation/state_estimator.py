@@ -32,7 +32,7 @@ from steepwalk.estimation.leg_odometry import (
     update_leg_odometry,
 )
 from steepwalk.robot.leg_chain import leg_chain_kinematics
-from steepwalk.robot.legs import FOOT_RADIUS_M, N_LEGS
+from steepwalk.robot.legs import N_LEGS
 from steepwalk.robot.model import HyqModel
 
 
@@ -352,11 +352,12 @@ class StateEstimator:
         self._time_prev_s = time_s
         s.time_s = time_s
         m = self.model
+        foot_r = m.description.foot_radius_m
         _estimate_kernel(
             np.asarray(q_joints_rad, dtype=float), np.asarray(qd_joints_rad_s, dtype=float),
             np.asarray(tau_joints_nm, dtype=float), np.asarray(R_base_to_world, dtype=float),
             np.asarray(omega_base_in_base, dtype=float), np.asarray(planned_stance, dtype=bool),
-            np.asarray(normals_in_world, dtype=float), FOOT_RADIUS_M, det.threshold_n, self._g0_z,
+            np.asarray(normals_in_world, dtype=float), foot_r, det.threshold_n, self._g0_z,
             m.leg_chain, m.body_inertias, odo.anchors_in_world, odo.p_base_in_world,
             odo.v_base_in_world, det.normal_force_n, det.contact, self._packed, s.contact, s.stance,
             self.foot_compliance_m_per_n, self.foot_rolling, dt_s,

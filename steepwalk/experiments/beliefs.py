@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from steepwalk.robot.description import RobotDescription
 from steepwalk.robot.model import HyqModel
 from steepwalk.terrain import TerrainConfig, TerrainGeometry
 from steepwalk.validation import check_range
@@ -71,16 +72,20 @@ def believed_normals_terrain(
     return TerrainGeometry(believed.kind, believed.theta_rad + math.radians(e), believed.length_m)
 
 
-def believed_model(beliefs: BeliefErrors, trunk_mass_error_kg: float) -> HyqModel:
-    """The controller's model of HyQ: the URDF with the CoM offset and the trunk mass error.
+def believed_model(
+    beliefs: BeliefErrors, trunk_mass_error_kg: float, description: RobotDescription | None = None
+) -> HyqModel:
+    """The controller's model of the robot: its URDF with the CoM offset and trunk mass error.
 
     Args:
         beliefs: the CoM offset (``com_offset_x_m``, ``com_offset_y_m``), base frame, m.
         trunk_mass_error_kg: mass added to the trunk of the model, kg (``nuisance.``).
+        description: the robot (``robot.name``'s); HyQ's if None.
     """
     return HyqModel(
         extra_trunk_mass_kg=trunk_mass_error_kg,
         com_offset_in_base_m=(beliefs.com_offset_x_m, beliefs.com_offset_y_m, 0.0),
+        description=description,
     )
 
 

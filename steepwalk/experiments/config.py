@@ -308,6 +308,11 @@ def apply_overrides(scenario: Scenario, overrides: list[str] | tuple[str, ...]) 
     for text in overrides:
         section, key, value = parse_override(text)
         grouped.setdefault(section, {})[key] = value
+    return apply_values(scenario, grouped)
+
+
+def apply_values(scenario: Scenario, grouped: dict[str, dict[str, Any]]) -> Scenario:
+    """Return ``scenario`` with ``{section: {key: value}}`` (TOML values or strings) applied."""
     updates = {}
     for section, values in grouped.items():
         current = getattr(scenario, section)
@@ -349,7 +354,26 @@ def load_scenario(name_or_path: str, overrides: list[str] | tuple[str, ...] = ()
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: malformed TOML: {exc}") from exc
     scenario = scenario_from_dict(data, name=path.stem)
-    return apply_overrides(scenario, overrides)
+    return for_robot(scenario, overrides)
+
+
+def for_robot(scenario: Scenario, overrides: list[str] | tuple[str, ...] = ()) -> Scenario:
+    """``scenario`` (the file's values: HyQ's) with its overrides, for the robot they name.
+
+    For a robot other than HyQ (``robot.name``) the gait, controller and task values are first
+    scaled by :mod:`steepwalk.experiments.scaling`'s rules and then replaced by the robot's
+    ``configs/robots/<name>.toml``, if any; the overrides come last and win. For HyQ this is
+    :func:`apply_overrides`.
+    """
+    final = apply_overrides(scenario, overrides)
+    name = final.robot.name
+    if name == "hyq":
+        return final
+    from steepwalk.experiments.scaling import robot_overrides, scale_to_robot
+
+    parts = {"gait": scenario.gait, "controller": scenario.controller, "task": scenario.task}
+    scaled = replace(scenario, robot=final.robot, **scale_to_robot(parts, name))
+    return apply_overrides(apply_values(scaled, robot_overrides(name)), overrides)
 
 
 __all__ = [
@@ -369,7 +393,9 @@ __all__ = [
     "TerrainConfig",
     "WbcConfig",
     "apply_overrides",
+    "apply_values",
     "available_scenarios",
+    "for_robot",
     "load_scenario",
     "parse_override",
     "scenario_from_dict",

@@ -74,8 +74,12 @@ def true_terrain(scenario: Scenario) -> TerrainGeometry:
 
 
 def controller_model(scenario: Scenario) -> HyqModel:
-    """The controller's model of HyQ: the URDF with the scenario's CoM and mass errors."""
-    return believed_model(scenario.controller.beliefs, scenario.nuisance.trunk_mass_error_kg)
+    """The controller's model of the robot: its URDF with the scenario's CoM and mass errors."""
+    return believed_model(
+        scenario.controller.beliefs,
+        scenario.nuisance.trunk_mass_error_kg,
+        scenario.robot.description(),
+    )
 
 
 @dataclass
@@ -150,7 +154,7 @@ def build_stack(scenario: Scenario) -> Stack:
 
     world = true_terrain(scenario)
     believed = controller_terrain(scenario)
-    true_model = HyqModel()
+    true_model = HyqModel(description=scenario.robot.description())
     kin = LegKinematics(true_model.model, true_model.description)
 
     start = nominal_stance(
@@ -162,6 +166,7 @@ def build_stack(scenario: Scenario) -> Stack:
         height_m=scenario.gait.height_m,
         foot_penetration_m=scenario.sim.foot_penetration_m,
         com_in_base=true_model.com_in_base,
+        foot_radius_m=true_model.description.foot_radius_m,
     )
     backend = MujocoBackend(
         world, scenario.terrain.mu, scenario.sim, scenario.robot, scenario.nuisance

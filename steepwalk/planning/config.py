@@ -74,12 +74,13 @@ class GaitConfig:
         check_range(p + "t_move_com_s", self.t_move_com_s, 0.0, 100.0, lo_open=True)
         check_range(p + "t_load_s", self.t_load_s, 0.0, 100.0, lo_open=True)
         check_range(p + "t_swing_s", self.t_swing_s, 0.0, 100.0, lo_open=True)
-        check_range(p + "step_length_offset_m", self.step_length_offset_m, -0.3, 0.3)
-        check_range(p + "step_height_m", self.step_height_m, 0.0, 0.3)
+        # Sanity bounds for any robot of robot.description.ROBOTS (2.5 to 90 kg), not HyQ's.
+        check_range(p + "step_length_offset_m", self.step_length_offset_m, -0.5, 0.5)
+        check_range(p + "step_height_m", self.step_height_m, 0.0, 0.5)
         check_range(p + "stability_margin_m", self.stability_margin_m, 0.0, 0.5)
-        check_range(p + "height_m", self.height_m, 0.3, 0.8)
-        check_range(p + "foot_x_offset_m", self.foot_x_offset_m, -0.2, 0.2)
-        check_range(p + "stance_width_m", self.stance_width_m, 0.15, 0.5)
+        check_range(p + "height_m", self.height_m, 0.1, 1.2)
+        check_range(p + "foot_x_offset_m", self.foot_x_offset_m, -0.3, 0.3)
+        check_range(p + "stance_width_m", self.stance_width_m, 0.05, 0.8)
         check_range(p + "trunk_pitch_deg", self.trunk_pitch_deg, -30.0, 30.0)
         check_choice(
             p + "foothold_hip_projection", self.foothold_hip_projection, ("normal", "vertical")

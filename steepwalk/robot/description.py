@@ -163,6 +163,8 @@ class RobotDescription:
             m (zeros when the link's origin is the centre, as for HyQ).
         thigh_length_m, shank_length_m: (n_legs,) distances HFE origin to KFE origin and KFE
             origin to the foot centre, m (at zero joint angles; the "leg lengths").
+        foot_at_zero_m: (n_legs, 3) foot centres at zero joint angles, m, base frame (their
+            ``|y|`` is where a leg stands straight below its hip, lateral offsets included).
         imu_link: URDF link of the IMU.
         title: the robot's name as people write it.
         knees: the knees' directions (:attr:`RobotSpec.knees`).
@@ -184,6 +186,7 @@ class RobotDescription:
     foot_centre_in_link_m: np.ndarray | None = field(default=None, repr=False)
     thigh_length_m: np.ndarray | None = field(default=None, repr=False)
     shank_length_m: np.ndarray | None = field(default=None, repr=False)
+    foot_at_zero_m: np.ndarray | None = field(default=None, repr=False)
     imu_link: str = "trunk_imu"
     title: str = ""
     knees: str = "inward"
@@ -234,6 +237,17 @@ class RobotDescription:
         if self.thigh_length_m is None or self.shank_length_m is None:
             raise ValueError(f"robot {self.name!r}: no leg lengths in this description")
         return float(np.mean(self.thigh_length_m + self.shank_length_m))
+
+    @property
+    def reach_m(self) -> float:
+        """Mean distance from a hip (HAA origin) to its foot with the leg straight, m.
+
+        HyQ 0.776 m (its 0.08 m HAA-HFE link included), Go2 0.436 m (its thigh's lateral
+        offset included): the robot's size for scaling (:mod:`steepwalk.experiments.scaling`).
+        """
+        if self.foot_at_zero_m is None:
+            raise ValueError(f"robot {self.name!r}: no straight-leg feet in this description")
+        return float(np.mean(np.linalg.norm(self.foot_at_zero_m - self.hip_in_base_m, axis=1)))
 
     def leg_joints(self, leg: str) -> slice:
         """Slice of a joint vector that belongs to ``leg``."""
@@ -311,9 +325,11 @@ def description_from_urdf(
         else np.asarray(foot_centre_in_link_m, dtype=float)
     )
     thigh, shank = np.zeros(len(legs)), np.zeros(len(legs))
+    feet = np.zeros((len(legs), 3))
     for i, leg in enumerate(legs):
         hfe, kfe = data.oMi[ids[n * i + 1]], data.oMi[ids[n * i + 2]]
         foot = data.oMf[model.getFrameId(foot_links[leg])].act(centres[i])
+        feet[i] = foot
         thigh[i] = np.linalg.norm(kfe.translation - hfe.translation)
         shank[i] = np.linalg.norm(foot - kfe.translation)
     return RobotDescription(
@@ -332,6 +348,7 @@ def description_from_urdf(
         foot_centre_in_link_m=centres,
         thigh_length_m=thigh,
         shank_length_m=shank,
+        foot_at_zero_m=feet,
         imu_link=imu_link,
         title=title,
         knees=knees,

@@ -178,7 +178,7 @@ def build_mjcf(
     if not (terrain_mu > 0.0 and math.isfinite(terrain_mu)):
         raise ValueError(f"terrain_mu={terrain_mu!r}: must be a finite number > 0")
     parts = robot_mjcf(robot, visual_meshes)
-    mj = ET.Element("mujoco", model="hyq_steepwalk")
+    mj = ET.Element("mujoco", model=f"{robot.name}_steepwalk")
     ET.SubElement(mj, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
     add_options(mj, sim)
     add_scenery(mj).extend(parts.meshes)
