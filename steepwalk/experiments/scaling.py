@@ -8,9 +8,10 @@ once, from the robot's leg length and mass relative to HyQ's (both read from the
   HyQ 0.776 m, Go2 0.436 m), ``kM = mass / HyQ's`` (86.77 kg, Go2 16.09 kg);
 * dynamic similarity at equal Froude number (gravity is the same): times scale with
   ``sqrt(kL)``, so frequencies with ``kL^-1/2``;
-* hence, by dimension: lengths ``kL`` (step length and height, the margin d, the height, m/rad
-  singular values; the stance width about where the robot's legs hang straight,
-  :meth:`Scale.apply`); times ``kL^1/2`` (phase durations); speeds ``kL^1/2``;
+* hence, by dimension: lengths ``kL`` (step length and height, the margin d, m/rad singular
+  values; the stance width and the height keep HyQ's leg posture instead, :meth:`Scale.posture`,
+  because the robots' hips and thigh offsets are not HyQ's scaled); times ``kL^1/2`` (phase
+  durations); speeds ``kL^1/2``;
   forces ``kM`` (force bounds, contact threshold, load ramp); linear stiffness ``kM kL^-1``
   (``m w^2``); linear damping ``kM kL^-1/2`` (``m w``); angular and joint stiffness ``kM kL``
   (``I w^2`` with ``I ~ m L^2``); angular and joint damping ``kM kL^3/2``; torques ``kM kL``;
@@ -39,8 +40,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from steepwalk.errors import ConfigError
 from steepwalk.robot.description import RobotDescription, hyq_description, robot_description
 
@@ -52,8 +51,8 @@ _LENGTH, _TIME, _SPEED = (1.0, 0.0), (0.5, 0.0), (0.5, 0.0)
 _FORCE, _TORQUE = (0.0, 1.0), (1.0, 1.0)
 _K_LIN, _D_LIN = (-1.0, 1.0), (-0.5, 1.0)
 _K_ROT, _D_ROT = (1.0, 1.0), (1.5, 1.0)
-LATERAL = (1.0, 0.0, "lateral")
-"""The stance width's rule: a length measured from where the leg stands straight (below)."""
+POSTURE = (1.0, 0.0, "posture")
+"""The stance width's and the height's rule: the same leg posture (:meth:`Scale.posture`)."""
 
 RULES: dict[str, dict[str, tuple[float, float]]] = {
     "gait": {
@@ -63,9 +62,9 @@ RULES: dict[str, dict[str, tuple[float, float]]] = {
         "step_length_offset_m": _LENGTH,
         "step_height_m": _LENGTH,
         "stability_margin_m": _LENGTH,
-        "height_m": _LENGTH,
+        "height_m": POSTURE,
         "foot_x_offset_m": _LENGTH,
-        "stance_width_m": LATERAL,
+        "stance_width_m": POSTURE,
         "search_speed_m_s": _SPEED,
         "min_singular_value": _LENGTH,
     },
@@ -109,18 +108,18 @@ class Scale:
 
     length: float
     mass: float
-    leg_y_m: float = 0.0
-    hyq_leg_y_m: float = 0.0
+    leg: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    hyq_leg: tuple[float, float, float] = (0.0, 0.0, 1.0)
 
     @classmethod
     def of(cls, robot: RobotDescription) -> Scale:
-        """The ratios of ``robot`` to HyQ (exactly 1 and 1 for HyQ)."""
+        """The ratios of ``robot`` to HyQ (exactly 1 and 1 for HyQ) and both legs' front view."""
         hyq = hyq_description()
         return cls(
             robot.reach_m / hyq.reach_m,
             robot.mass_kg / hyq.mass_kg,
-            float(np.mean(np.abs(robot.foot_at_zero_m[:, 1]))),
-            float(np.mean(np.abs(hyq.foot_at_zero_m[:, 1]))),
+            _frontal_leg(robot),
+            _frontal_leg(hyq),
         )
 
     def factor(self, unit: tuple) -> float:
@@ -129,20 +128,47 @@ class Scale:
         return math.pow(self.length, a) * math.pow(self.mass, b)
 
     def apply(self, value: Any, unit: tuple) -> Any:
-        """``value`` (a number or a tuple) in HyQ's units, scaled to this robot.
-
-        The lateral rule (the stance width ``w``): ``y_leg + kL (w - y_leg_HyQ)`` with
-        ``y_leg`` a straight leg's foot ``|y|``: the feet keep HyQ's lateral distance from
-        where the legs hang straight, scaled by ``kL``, about the robot's own (Go2's hips are
-        closer together than its size says). HyQ's ``w`` for HyQ (``(w - y) + y == w`` for
-        its 0.33 and 0.45 m: the test checks it).
-        """
-        if len(unit) == 3:
-            return self.leg_y_m + self.length * (value - self.hyq_leg_y_m)
+        """``value`` (a number or a tuple) in HyQ's units, scaled to this robot."""
         factor = self.factor(unit)
         if isinstance(value, tuple):
             return tuple(v * factor for v in value)
         return value * factor
+
+    def posture(self, stance_width_m: float, height_m: float) -> tuple[float, float]:
+        """HyQ's stance width and height for this robot: the same leg posture, front view.
+
+        In HyQ's stance its leg leaves the HAA axis at the angle ``phi = atan2(w - y_hip, h)``
+        from the vertical, its foot ``c = hypot(w - y_hip, h)`` from the axis, a fraction
+        ``c / D`` of its straight leg's drop ``D``. The robot's leg keeps ``phi`` and that
+        fraction; its thigh's lateral offset ``y0`` (Go2 0.0955 m, ANYmal 0.197 m, HyQ 0)
+        turns with it: the foot is ``(y0 cos phi + c sin phi, c cos phi - y0 sin phi)`` from
+        the axis. Width and height are HyQ's changed by the ratios of these to HyQ's own, so
+        that HyQ's come back exactly (``x / x`` is 1).
+        """
+        phi = math.atan2(stance_width_m - self.hyq_leg[0], height_m)
+        fraction = math.hypot(stance_width_m - self.hyq_leg[0], height_m) / self.hyq_leg[2]
+
+        def foot(leg: tuple[float, float, float]) -> tuple[float, float]:
+            _, y0, drop = leg
+            c = fraction * drop
+            return (
+                y0 * math.cos(phi) + c * math.sin(phi),
+                c * math.cos(phi) - y0 * math.sin(phi),
+            )
+
+        (lat, vert), (lat_h, vert_h) = foot(self.leg), foot(self.hyq_leg)
+        width = (
+            stance_width_m
+            + (lat / lat_h - 1.0) * (stance_width_m - self.hyq_leg[0])
+            + (self.leg[0] - self.hyq_leg[0])
+        )
+        return width, height_m * (vert / vert_h)
+
+
+def _frontal_leg(robot: RobotDescription) -> tuple[float, float, float]:
+    """(hip |y|, the straight leg's lateral offset ``y0``, its drop ``D``) of the LF leg, m."""
+    hip, foot = robot.hip_in_base_m[0], robot.foot_at_zero_m[0]
+    return float(abs(hip[1])), float(abs(foot[1]) - abs(hip[1])), float(hip[2] - foot[2])
 
 
 def scale_section(config: Any, section: str, scale: Scale, keep: frozenset[str]) -> Any:
@@ -150,8 +176,14 @@ def scale_section(config: Any, section: str, scale: Scale, keep: frozenset[str])
     updates = {
         key: scale.apply(getattr(config, key), unit)
         for key, unit in RULES[section].items()
-        if key not in keep
+        if key not in keep and len(unit) == 2
     }
+    posture = [k for k, unit in RULES[section].items() if len(unit) == 3]
+    if posture:
+        width, height = scale.posture(config.stance_width_m, config.height_m)
+        for key, value in (("stance_width_m", width), ("height_m", height)):
+            if key not in keep:
+                updates[key] = value
     return replace(config, **updates)
 
 

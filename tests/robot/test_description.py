@@ -1,5 +1,7 @@
 """The robot boundary: each robot's description agrees with its naming, its URDF and its model."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -113,3 +115,11 @@ def test_unknown_robot_is_rejected_listing_the_valid_ones():
     """robot.name = 'spot' raises a ConfigError that names the key and every valid robot."""
     with pytest.raises(ConfigError, match=r"robot.name = 'spot' is invalid.*hyq.*go2.*b1"):
         robot_description("spot")
+
+
+def test_reach_is_the_straight_legs_hip_to_foot_distance():
+    """reach_m: HyQ's 0.08 + 0.35 + 0.346 m; Go2's includes its thigh's lateral offset."""
+    assert robot_description("hyq").reach_m == pytest.approx(0.776, abs=1e-12)
+    go2 = robot_description("go2")
+    assert go2.reach_m == pytest.approx(math.hypot(0.426, 0.0955), abs=1e-9)
+    assert go2.leg_length_m == pytest.approx(0.426)
