@@ -60,3 +60,32 @@ def test_stl_round_trip_drops_degenerate_triangles(tmp_path):
     corners, normals = meshes.read_binary_stl(path)
     assert corners.shape == (1, 3, 3)
     np.testing.assert_allclose(normals[0], [0, 0, 1])
+
+
+def test_decimate_keeps_small_meshes_and_shrinks_big_ones_below_the_limit():
+    """A mesh within the face limit is returned as is; a bigger one is clustered under it."""
+    import numpy as np
+
+    from steepwalk.robot.meshes import decimate
+
+    n = 60  # a fine grid of a unit square: 2 (n-1)^2 triangles
+    xs, ys = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    v = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(n * n)])
+    i = np.arange(n * n).reshape(n, n)[:-1, :-1].ravel()
+    t = np.concatenate(
+        [np.column_stack([i, i + 1, i + n]), np.column_stack([i + 1, i + n + 1, i + n])]
+    )
+    v2, t2 = decimate(v, t, max_faces=len(t))
+    assert v2 is not None and len(t2) == len(t)
+    v3, t3 = decimate(v, t, max_faces=1000)
+    assert 0 < len(t3) <= 1000 and v3.min() >= 0.0 and v3.max() <= 1.0
+
+
+def test_other_robots_meshes_go_in_their_packages_folder(tmp_path):
+    """HyQ's STLs stay at the cache root; another package's go in a folder of its name."""
+    from steepwalk.robot.meshes import stl_path_for
+
+    hyq = "package://example-robot-data/robots/hyq_description/meshes/leg/upperleg.dae"
+    go1 = "package://example-robot-data/robots/go1_description/meshes/trunk.dae"
+    assert stl_path_for(hyq, tmp_path) == tmp_path / "leg_upperleg.stl"
+    assert stl_path_for(go1, tmp_path) == tmp_path / "go1_description" / "meshes_trunk.stl"
