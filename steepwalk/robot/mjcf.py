@@ -64,7 +64,7 @@ from pathlib import Path
 import numpy as np
 
 from steepwalk.robot.config import RobotConfig
-from steepwalk.robot.description import ROBOTS, RobotDescription
+from steepwalk.robot.description import ROBOTS, RobotDescription, hyq_description
 from steepwalk.robot.legs import JOINT_NAMES, LEGS, URDF_JOINT_NAMES
 from steepwalk.robot.urdf import hyq_urdf_path, resolve_package_uri
 
@@ -582,7 +582,7 @@ def _emit_body(parent_el, body: _Body, links, joints, roles: _Roles, meshes) -> 
     )
     if body.joint is None:
         ET.SubElement(el, "freejoint", name=FREE_JOINT)
-        _camera(el)
+        _camera(el, roles.desc.reach_m / hyq_description().reach_m)
     else:
         j = body.joint
         set_attrs(
@@ -603,9 +603,12 @@ def _emit_body(parent_el, body: _Body, links, joints, roles: _Roles, meshes) -> 
         _emit_body(el, child, links, joints, roles, meshes)
 
 
-def _camera(trunk_el: ET.Element) -> None:
-    """A CoM-tracking camera behind the robot and above the right wall, looking at the trunk."""
-    offset = np.array([-2.2, -1.3, 1.1])
+def _camera(trunk_el: ET.Element, size: float = 1.0) -> None:
+    """A CoM-tracking camera behind the robot and above the right wall, looking at the trunk.
+
+    ``size``: the robot's reach over HyQ's; the camera's distance scales with it (1: HyQ's).
+    """
+    offset = np.array([-2.2, -1.3, 1.1]) * size
     z = offset / np.linalg.norm(offset)
     x = np.cross([0.0, 0.0, 1.0], z)
     x /= np.linalg.norm(x)
