@@ -4,6 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from steepwalk.robot.description import ROBOT_NAMES, robot_description
 from steepwalk.robot.leg_chain import leg_chain_kinematics
 from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.model import HyqModel
@@ -44,3 +45,23 @@ def test_chain_and_closed_form_agree_to_rounding_not_to_the_bit():
         np.testing.assert_allclose(p, kin.forward(q), rtol=0, atol=1e-10)
         assert not np.array_equal(p, kin.forward(q))  # two computations, two roundings
         np.testing.assert_allclose(Jv, kin.foot_jacobians(q), rtol=0, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_every_robots_compiled_chain_equals_pinocchio(name):
+    """Each robot's chain tables (RZ joints, foot-centre frames) give Pinocchio's feet and CoM."""
+    rng = np.random.default_rng(7)
+    m = HyqModel(description=robot_description(name))
+    p, Jv, Jw = np.empty((4, 3)), np.empty((4, 3, 3)), np.empty((4, 3, 3))
+    com, mJ = np.empty(3), np.empty((3, 12))
+    for _ in range(10):
+        q = m.neutral()
+        q[7:] = rng.uniform(-np.pi, np.pi, 12)
+        m.update(q)
+        mass = leg_chain_kinematics(m.leg_chain, m.body_inertias, q[7:].copy(), p, Jv, Jw, com, mJ)
+        assert mass == pytest.approx(m.mass_kg, rel=1e-12)
+        np.testing.assert_allclose(p, m.foot_positions_in_world(), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(com, m.data.com[0], rtol=0, atol=1e-12)
+        for i in range(4):
+            J = m.foot_jacobian_in_world(i)[:, 6 + 3 * i : 9 + 3 * i]
+            np.testing.assert_allclose(Jv[i], J, rtol=0, atol=1e-12)
