@@ -19,7 +19,6 @@ import numpy as np
 
 def main(out: str) -> None:
     """Render the robots into one grid image at ``out`` (three a row, in ROBOT_NAMES order)."""
-    import imageio.v2 as imageio
     import mujoco
 
     from steepwalk.experiments.config import load_scenario
@@ -33,14 +32,17 @@ def main(out: str) -> None:
         stack = build_stack(load_scenario("groove50", [f"robot.name={name}"]))
         backend = stack.backend
         mujoco.mj_forward(backend.model, backend.data)
-        renderer = make_renderer(backend.model, 640, 400)
+        renderer = make_renderer(backend.model, 400, 250)
         renderer.update_scene(backend.data, camera=TRACKING_CAMERA)
         img = renderer.render().copy()
         renderer.close()
         tiles.append(img)
         print(name, robot_description(name).title, img.shape)
     rows = [np.concatenate(tiles[i : i + 3], axis=1) for i in range(0, len(tiles), 3)]
-    imageio.imwrite(out, np.concatenate(rows, axis=0))
+    from PIL import Image
+
+    # a 256-colour palette keeps the figure small in the repository
+    Image.fromarray(np.concatenate(rows, axis=0)).quantize(256).save(out, optimize=True)
     print("wrote", out)
 
 
