@@ -80,8 +80,12 @@ def true_terrain(scenario: Scenario) -> TerrainGeometry:
 
 
 def controller_model(scenario: Scenario) -> HyqModel:
-    """The controller's model of HyQ: the URDF with the scenario's CoM and mass errors."""
-    return believed_model(scenario.controller.beliefs, scenario.nuisance.trunk_mass_error_kg)
+    """The controller's model of the robot: its URDF with the scenario's CoM and mass errors."""
+    return believed_model(
+        scenario.controller.beliefs,
+        scenario.nuisance.trunk_mass_error_kg,
+        scenario.robot.description(),
+    )
 
 
 @dataclass
@@ -156,8 +160,8 @@ def build_stack(scenario: Scenario) -> Stack:
 
     world = true_terrain(scenario)
     believed = controller_terrain(scenario)
-    true_model = HyqModel()
-    kin = LegKinematics(true_model.model)
+    true_model = HyqModel(description=scenario.robot.description())
+    kin = LegKinematics(true_model.model, true_model.description)
 
     start = nominal_stance(
         kin,
@@ -168,6 +172,7 @@ def build_stack(scenario: Scenario) -> Stack:
         height_m=scenario.gait.height_m,
         foot_penetration_m=scenario.sim.foot_penetration_m,
         com_in_base=true_model.com_in_base,
+        foot_radius_m=true_model.description.foot_radius_m,
     )
     backend = MujocoBackend(
         world, scenario.terrain.mu, scenario.sim, scenario.robot, scenario.nuisance
@@ -185,7 +190,9 @@ def build_stack(scenario: Scenario) -> Stack:
         foot_compliance_m_per_n=est_cfg.foot_compliance_m_per_n,
         foot_rolling=est_cfg.foot_rolling,
     )
-    task = make_task(scenario, believed, LegKinematics(model.model), model, start)
+    task = make_task(
+        scenario, believed, LegKinematics(model.model, model.description), model, start
+    )
     limits = scenario.robot.joint_torque_limits_nm(model.description.n_joints)
     controller = make_controller(scenario.controller.control, model, limits)
     metrics = RunMetrics(
@@ -582,7 +589,7 @@ def _write_outputs(run: _Run, summary: dict, out_dir: Path, plots: bool) -> None
             scenario.terrain.mu,
             scenario.controller.wbc.mu,
             run.stack.true_model.mass_kg * GRAVITY_M_S2,
-            scenario.robot.torque_limit_nm if scenario.robot.limits_on else None,
+            scenario.robot.max_torque_limit_nm(),
         )
 
 
