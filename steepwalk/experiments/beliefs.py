@@ -9,7 +9,8 @@ errors, the CAD CoM error):
 * :func:`believed_normals_terrain`: with ``normal_error_deg``, the contact normals alone (the
   QP's friction cones and the estimator's normals) come from a terrain tilted by that error;
 * :func:`believed_model`: the controller's Pinocchio model with the CoM offset and the trunk
-  mass error (the latter a ``[nuisance]`` key).
+  mass error (the latter a ``[nuisance]`` key), and the seeded relative errors of its links
+  (``nuisance.model_*_error_rel``, :mod:`steepwalk.robot.model_errors`).
 
 The keys are the ``[controller]`` section's (``--set controller.slope_error_deg=...``), so the
 messages name them ``controller.<key>``.
@@ -21,6 +22,8 @@ import math
 from dataclasses import dataclass
 
 from steepwalk.robot.model import HyqModel
+from steepwalk.robot.model_errors import ModelErrors, perturb_model
+from steepwalk.sim.config import NuisanceConfig
 from steepwalk.terrain import TerrainConfig, TerrainGeometry
 from steepwalk.validation import check_range
 
@@ -71,17 +74,41 @@ def believed_normals_terrain(
     return TerrainGeometry(believed.kind, believed.theta_rad + math.radians(e), believed.length_m)
 
 
-def believed_model(beliefs: BeliefErrors, trunk_mass_error_kg: float) -> HyqModel:
+def believed_model(
+    beliefs: BeliefErrors, trunk_mass_error_kg: float, nuisance: NuisanceConfig | None = None
+) -> HyqModel:
     """The controller's model of HyQ: the URDF with the CoM offset and the trunk mass error.
 
     Args:
         beliefs: the CoM offset (``com_offset_x_m``, ``com_offset_y_m``), base frame, m.
         trunk_mass_error_kg: mass added to the trunk of the model, kg (``nuisance.``).
+        nuisance: its ``model_*_error_rel`` keys and ``seed`` perturb the links after the two
+            errors above (:func:`model_errors_of`); None or all zero leaves them.
     """
-    return HyqModel(
+    model = HyqModel(
         extra_trunk_mass_kg=trunk_mass_error_kg,
         com_offset_in_base_m=(beliefs.com_offset_x_m, beliefs.com_offset_y_m, 0.0),
     )
+    if nuisance is not None and nuisance.model_errors_on:
+        perturb_model(model, model_errors_of(nuisance))
+    return model
 
 
-__all__ = ["BeliefErrors", "believed_model", "believed_normals_terrain", "believed_terrain"]
+def model_errors_of(nuisance: NuisanceConfig) -> ModelErrors:
+    """The controller model's relative errors of a ``[nuisance]`` section."""
+    return ModelErrors(
+        mass_rel=nuisance.model_mass_error_rel,
+        com_rel=nuisance.model_com_error_rel,
+        inertia_rel=nuisance.model_inertia_error_rel,
+        leg_length_rel=nuisance.model_leg_length_error_rel,
+        seed=nuisance.seed,
+    )
+
+
+__all__ = [
+    "BeliefErrors",
+    "believed_model",
+    "model_errors_of",
+    "believed_normals_terrain",
+    "believed_terrain",
+]

@@ -75,7 +75,8 @@ def true_terrain(scenario: Scenario) -> TerrainGeometry:
 
 def controller_model(scenario: Scenario) -> HyqModel:
     """The controller's model of HyQ: the URDF with the scenario's CoM and mass errors."""
-    return believed_model(scenario.controller.beliefs, scenario.nuisance.trunk_mass_error_kg)
+    nz = scenario.nuisance
+    return believed_model(scenario.controller.beliefs, nz.trunk_mass_error_kg, nz)
 
 
 @dataclass

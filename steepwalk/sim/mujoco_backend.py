@@ -45,6 +45,7 @@ from steepwalk.robot.legs import JOINT_NAMES, N_JOINTS, N_LEGS
 from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.sim.config import NuisanceConfig, SimConfig
+from steepwalk.sim.nuisance import Nuisances
 from steepwalk.sim.world import build_mjcf
 from steepwalk.terrain import TerrainGeometry
 
@@ -221,6 +222,12 @@ class MujocoBackend(Backend):
             or self.nuisance.imu_orientation_noise_rad > 0
             or self.nuisance.imu_gyro_noise_rad_s > 0
         )
+        # Latency and the sensor errors beyond the noises above (None when all are off).
+        self._nuisances = (
+            Nuisances(self.nuisance, N_JOINTS, CONTROL_PERIOD_S)
+            if self.nuisance.sensor_nuisances_on
+            else None
+        )
         self._warn_badqacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
         self._closed = False
         self._obs: Observation | None = None
@@ -247,6 +254,8 @@ class MujocoBackend(Backend):
         d.qpos[3:7] = quat_wxyz_from_rotation(R_base_to_world)
         d.qpos[7:] = q
         self._rng = np.random.default_rng(self.nuisance.seed)
+        if self._nuisances is not None:
+            self._nuisances.reset()
         mujoco.mj_forward(m, d)
         self._contact_forces()
         self._measure()
@@ -264,6 +273,8 @@ class MujocoBackend(Backend):
             SimulationDivergedError: if MuJoCo reported a bad acceleration (and reset itself).
         """
         d = self.data
+        if self._nuisances is not None:  # control latency: the command of delay_ms ago acts
+            tau_joints_nm = self._nuisances.delay(np.asarray(tau_joints_nm, dtype=float))
         d.ctrl[:] = tau_joints_nm
         if not np.isfinite(d.ctrl).all():
             raise ValueError(f"tau_joints_nm must be finite, got {tau_joints_nm}")
@@ -375,6 +386,10 @@ class MujocoBackend(Backend):
                 self._R_base_obs[:] = self._R_base_obs @ _exp_so3(w)
             if nz.imu_gyro_noise_rad_s > 0:
                 self._omega += self._rng.normal(0.0, nz.imu_gyro_noise_rad_s, 3)
+        if self._nuisances is not None:
+            self._nuisances.corrupt(
+                self._q, self._qd, self._tau, self._R_base_obs, self._omega, self._acc
+            )
         self._obs = Observation(
             float(self.data.time),
             self._q,

@@ -38,3 +38,14 @@ def test_com_offset_moves_the_models_com():
     np.testing.assert_allclose(moved - HyqModel().com_in_base(q), [0.02, 0, 0], atol=1e-12)
     with pytest.raises(ConfigError, match=r"controller.com_offset_y_m = 0.3 is invalid"):
         BeliefErrors(com_offset_y_m=0.3)
+
+
+def test_nuisance_model_errors_reach_the_controller_model():
+    """nuisance.model_mass_error_rel perturbs the believed model's links; zero leaves them."""
+    from steepwalk.sim.config import NuisanceConfig
+
+    plain = believed_model(BeliefErrors(), 0.0, NuisanceConfig())
+    wrong = believed_model(BeliefErrors(), 0.0, NuisanceConfig(model_mass_error_rel=0.1, seed=1))
+    np.testing.assert_array_equal(plain.body_inertias, HyqModel().body_inertias)
+    r = wrong.body_inertias[:, 0] / plain.body_inertias[:, 0]
+    assert np.all(np.abs(r - 1) <= 0.1) and np.any(r != 1)

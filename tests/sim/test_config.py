@@ -20,3 +20,16 @@ def test_bad_values_name_the_key():
         SimConfig(timestep_s=0.01)
     with pytest.raises(ConfigError, match=r"nuisance.push_force_n = \(1.0,\) is invalid"):
         NuisanceConfig(push_force_n=(1.0,))
+
+
+def test_new_nuisances_are_off_by_default_and_validated():
+    """Every new nuisance is 0 by default; a negative one is refused naming its key."""
+    from steepwalk.sim.config import MODEL_ERROR_KEYS, SENSOR_NUISANCE_KEYS
+
+    n = NuisanceConfig()
+    assert not n.sensor_nuisances_on and not n.model_errors_on
+    for key in SENSOR_NUISANCE_KEYS + MODEL_ERROR_KEYS:
+        assert getattr(n, key) == 0.0
+        with pytest.raises(ConfigError, match=rf"nuisance.{key} = -1.0 is invalid"):
+            NuisanceConfig(**{key: -1.0})
+    assert NuisanceConfig(delay_ms=2).delay_steps == 2

@@ -167,3 +167,26 @@ def test_convention_round_trips():
     v = rng.normal(size=18)
     qvel = mujoco_qvel_from_pinocchio(R.reshape(3, 3), v)
     np.testing.assert_allclose(pinocchio_v_from_mujoco(R.reshape(3, 3), qvel), v)
+
+
+def test_latency_hook_delays_the_applied_torques():
+    """With nuisance.delay_ms = 2 the actuators apply the command of two steps earlier."""
+    b = _backend(nuisance=NuisanceConfig(delay_ms=2))
+    b.reset(np.array([0.0, 0.0, 3.0]), np.eye(3), Q_STAND)
+    applied = []
+    for k in range(5):
+        b.step(np.full(N_JOINTS, float(k + 1)))
+        applied.append(float(b.data.ctrl[0]))
+    assert applied == [1.0, 1.0, 1.0, 2.0, 3.0]
+
+
+def test_sensor_hook_off_is_bit_identical_and_on_changes_the_readings():
+    """All new nuisances at 0 build no hook; a torque bias shifts the measured torques."""
+    plain = _backend()
+    assert plain._nuisances is None
+    biased = _backend(nuisance=NuisanceConfig(torque_bias_nm=1.0))
+    for b in (plain, biased):
+        b.reset(np.array([0.0, 0.0, 3.0]), np.eye(3), Q_STAND)
+        b.step(np.zeros(N_JOINTS))
+    diff = biased.observe().tau_joints_measured_nm - plain.observe().tau_joints_measured_nm
+    np.testing.assert_allclose(diff, biased._nuisances.torque_bias_nm, atol=1e-9)

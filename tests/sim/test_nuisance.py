@@ -1,0 +1,149 @@
+"""Latency and sensor errors: each does what its docstring says, off is bit-identical."""
+
+import numpy as np
+import pytest
+
+from steepwalk.sim.config import NuisanceConfig
+from steepwalk.sim.nuisance import Nuisances, rotate_by_exp
+
+DT = 0.001
+
+
+def _obs():
+    """Observation buffers (q, qd, tau, R, omega, acc) of a robot at rest, upright."""
+    q = np.linspace(-1.0, 1.0, 12)
+    return q, np.zeros(12), np.full(12, 5.0), np.eye(3), np.zeros(3), np.array([0, 0, 9.81])
+
+
+def _samples(cfg, n, pick):
+    """``pick(buffers)`` after each of ``n`` calls of ``corrupt`` on fresh buffers."""
+    nz = Nuisances(cfg, 12, DT)
+    out = []
+    for _ in range(n):
+        bufs = _obs()
+        nz.corrupt(*bufs)
+        out.append(np.array(pick(bufs), copy=True))
+    return np.array(out), nz
+
+
+def test_delay_returns_the_command_of_delay_ms_ago():
+    """With delay_ms = 3 the command of call k acts at call k + 3; before that the first one."""
+    nz = Nuisances(NuisanceConfig(delay_ms=3), 12, DT)
+    applied = [nz.delay(np.full(12, float(k + 1)))[0] for k in range(10)]
+    assert applied == [1.0, 1.0, 1.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
+    nz.reset()
+    assert nz.delay(np.full(12, 9.0))[0] == 9.0
+
+
+def test_zero_delay_returns_the_command_itself():
+    """delay_ms = 0 passes the command through unchanged (the same array)."""
+    tau = np.ones(12)
+    assert Nuisances(NuisanceConfig(), 12, DT).delay(tau) is tau
+
+
+def test_delay_must_be_whole_periods():
+    """A delay that is not a whole number of 1 ms periods is refused, naming the key."""
+    from steepwalk.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"nuisance.delay_ms = 1.5 is invalid: must be a whole"):
+        NuisanceConfig(delay_ms=1.5)
+
+
+def test_encoder_noise_has_the_configured_deviation():
+    """Joint-angle noise over 4000 samples has mean 0 and standard deviation sigma (3 %)."""
+    q0 = _obs()[0]
+    s, _ = _samples(NuisanceConfig(encoder_noise_rad=1e-3), 4000, lambda b: b[0] - q0)
+    assert abs(s.mean()) < 1e-3 * 4 / np.sqrt(s.size)
+    assert s.std() == pytest.approx(1e-3, rel=0.03)
+
+
+def test_encoder_quantisation_rounds_to_multiples_of_the_step():
+    """Quantised angles are multiples of the resolution, within half a step of the truth."""
+    res = 0.01
+    s, _ = _samples(NuisanceConfig(encoder_resolution_rad=res), 1, lambda b: b[0])
+    np.testing.assert_allclose(s / res, np.round(s / res), atol=1e-9)
+    assert np.all(np.abs(s[0] - _obs()[0]) <= res / 2 + 1e-12)
+
+
+def test_velocity_noise_has_the_configured_deviation():
+    """Joint-rate noise has standard deviation sigma (3 %)."""
+    s, _ = _samples(NuisanceConfig(encoder_velocity_noise_rad_s=0.05), 4000, lambda b: b[1])
+    assert s.std() == pytest.approx(0.05, rel=0.03)
+
+
+def test_torque_bias_is_constant_and_seeded():
+    """Each joint's torque error is the same every period; over seeds its deviation is sigma."""
+    s, nz = _samples(NuisanceConfig(torque_bias_nm=2.0), 5, lambda b: b[2] - 5.0)
+    np.testing.assert_array_equal(s, np.broadcast_to(s[0], s.shape))
+    np.testing.assert_allclose(s[0], nz.torque_bias_nm, atol=1e-12)
+    draws = np.concatenate(
+        [Nuisances(NuisanceConfig(seed=k, torque_bias_nm=2.0), 12, DT).torque_bias_nm for k in
+         range(300)]
+    )  # fmt: skip
+    assert draws.std() == pytest.approx(2.0, rel=0.05)
+
+
+def test_gyro_bias_walk_grows_with_the_square_root_of_time():
+    """After n periods the bias's variance over seeds is sigma_w^2 n dt (10 %)."""
+    sw, n = 0.02, 400
+    finals = []
+    for seed in range(300):
+        nz = Nuisances(NuisanceConfig(seed=seed, imu_gyro_bias_walk_rad_s_sqrt_s=sw), 12, DT)
+        for _ in range(n):
+            nz.corrupt(*_obs())
+        finals.append(nz.gyro_bias_rad_s.copy())
+    assert np.var(finals) == pytest.approx(sw**2 * n * DT, rel=0.1)
+
+
+def test_gyro_and_accelerometer_biases_add_to_the_readings():
+    """The gyro reads its bias at rest; the accelerometer reads g plus its bias."""
+    cfg = NuisanceConfig(imu_gyro_bias_rad_s=0.01, imu_acc_bias_m_s2=0.1)
+    nz = Nuisances(cfg, 12, DT)
+    bufs = _obs()
+    nz.corrupt(*bufs)
+    np.testing.assert_array_equal(bufs[4], nz.gyro_bias_rad_s)
+    np.testing.assert_allclose(bufs[5], np.array([0, 0, 9.81]) + nz.acc_bias_m_s2)
+    assert np.all(nz.gyro_bias_rad_s != 0) and np.all(nz.acc_bias_m_s2 != 0)
+
+
+def test_orientation_drift_is_a_rotation_by_the_walk():
+    """The reported orientation is R exp([e]x): orthonormal, and e's variance is sigma^2 n dt."""
+    sd, n = 0.01, 200
+    errs = []
+    for seed in range(200):
+        nz = Nuisances(NuisanceConfig(seed=seed, imu_orientation_drift_rad_sqrt_s=sd), 12, DT)
+        for _ in range(n):
+            bufs = _obs()
+            nz.corrupt(*bufs)
+        R = bufs[3]
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+        e = nz.orientation_error_rad
+        angle = np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1))
+        assert angle == pytest.approx(np.linalg.norm(e), abs=1e-9)
+        errs.append(e.copy())
+    assert np.var(errs) == pytest.approx(sd**2 * n * DT, rel=0.15)
+
+
+def test_rotate_by_exp_matches_rodrigues():
+    """rotate_by_exp(R, e) equals R times Pinocchio's SO(3) exponential of e."""
+    import pinocchio as pin
+
+    e = np.array([0.3, -0.2, 0.5])
+    R = pin.exp3(np.array([-0.2, 0.0, 0.1]))
+    out = np.empty((3, 3))
+    for vec in (e, np.zeros(3), np.array([1e-13, 0, 0])):
+        rotate_by_exp(R, vec, out)
+        np.testing.assert_allclose(out, R @ pin.exp3(vec), atol=1e-12)
+
+
+def test_reset_reproduces_the_same_errors():
+    """After reset the same seed gives the same biases and the same noise sequence."""
+    cfg = NuisanceConfig(seed=3, encoder_noise_rad=1e-3, torque_bias_nm=1.0)
+    nz = Nuisances(cfg, 12, DT)
+    a = _obs()
+    nz.corrupt(*a)
+    nz.reset()
+    b = _obs()
+    nz.corrupt(*b)
+    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a[2], b[2])
