@@ -10,10 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from steepwalk.validation import check_range
+from steepwalk.validation import check_choice, check_range
 
 SECTION = "controller."
 """Prefix of these keys in the scenario files and in their error messages."""
+
+ESTIMATORS: tuple[str, ...] = ("kinematic", "fused")
+"""The valid ``controller.estimator`` values."""
 
 
 @dataclass(frozen=True)
@@ -30,17 +33,71 @@ class EstimatorConfig:
             step (docs/results.md, "Odometry drift").
         foot_rolling: the leg odometry moves each stance anchor with its foot sphere's rolling
             (``omega_shank x r n``); off holds the foot centre fixed, as the paper's odometry.
+        estimator: ``kinematic`` (the IMU's orientation and gyro as measured, leg odometry,
+            forces from the raw torques, a contact threshold: the paper's, the default) or
+            ``fused`` (:class:`~steepwalk.estimation.fused.FusedStateEstimator`: an attitude
+            filter on gyro, accelerometer and the IMU's orientation, a Kalman filter of base
+            position and velocity on the accelerometer and the stance feet, forces from
+            low-passed torques, contact with hysteresis). The ``fused_*`` keys and
+            ``contact_hysteresis_n`` act on ``fused`` only.
+        contact_hysteresis_n: ``fused``: a foot out of contact enters it above
+            ``contact_threshold_n + contact_hysteresis_n`` and leaves it below
+            ``contact_threshold_n``, N.
+        fused_attitude_gain_hz: ``fused``: gain pulling the attitude estimate toward the IMU's
+            orientation output, 1/s (the inverse of the time constant).
+        fused_gravity_gain_hz: ``fused``: gain pulling the estimated up direction toward the
+            accelerometer's, 1/s (used while ``| |acc| - g | < 1 m/s^2``).
+        fused_gyro_bias_gain: ``fused``: integral gain of the gyro-bias estimate, 1/s^2 (0: no
+            bias estimate).
+        fused_torque_cutoff_hz: ``fused``: cut-off of the first-order low-pass on the measured
+            joint torques before the foot forces are computed from them, Hz.
+        fused_accel_noise_m_s2: ``fused``: the base Kalman filter's process noise on the base
+            acceleration (accelerometer and unmodelled motion), m/s^2.
+        fused_foot_position_noise_m: ``fused``: measurement noise of a stance foot's position
+            relative to the base (forward kinematics), m.
+        fused_foot_velocity_noise_m_s: ``fused``: measurement noise of the base velocity from
+            a stance foot's kinematics, m/s.
+        fused_foot_drift_m_sqrt_s: ``fused``: process noise of a stance foot's position (its
+            rolling, sinking and slipping), m/sqrt(s); a swing foot's is 1000 times larger.
     """
 
     contact_threshold_n: float = 30.0
     foot_compliance_mm_per_kn: float = 0.0
     foot_rolling: bool = False
+    estimator: str = "kinematic"
+    contact_hysteresis_n: float = 20.0
+    fused_attitude_gain_hz: float = 1.0
+    fused_gravity_gain_hz: float = 1.0
+    fused_gyro_bias_gain: float = 0.1
+    fused_torque_cutoff_hz: float = 50.0
+    fused_accel_noise_m_s2: float = 0.5
+    fused_foot_position_noise_m: float = 0.002
+    fused_foot_velocity_noise_m_s: float = 0.02
+    fused_foot_drift_m_sqrt_s: float = 0.001
 
     def __post_init__(self) -> None:
         check_range(SECTION + "contact_threshold_n", self.contact_threshold_n, 0.0, 1e4)
         check_range(
             SECTION + "foot_compliance_mm_per_kn", self.foot_compliance_mm_per_kn, 0.0, 100.0
         )
+        p = SECTION
+        check_choice(p + "estimator", self.estimator, ESTIMATORS)
+        check_range(p + "contact_hysteresis_n", self.contact_hysteresis_n, 0.0, 1e4)
+        check_range(p + "fused_attitude_gain_hz", self.fused_attitude_gain_hz, 0.0, 100.0)
+        check_range(p + "fused_gravity_gain_hz", self.fused_gravity_gain_hz, 0.0, 100.0)
+        check_range(p + "fused_gyro_bias_gain", self.fused_gyro_bias_gain, 0.0, 100.0)
+        check_range(
+            p + "fused_torque_cutoff_hz", self.fused_torque_cutoff_hz, 0.0, 500.0, lo_open=True
+        )
+        check_range(
+            p + "fused_accel_noise_m_s2", self.fused_accel_noise_m_s2, 0.0, 100.0, lo_open=True
+        )
+        for key in (
+            "fused_foot_position_noise_m",
+            "fused_foot_velocity_noise_m_s",
+            "fused_foot_drift_m_sqrt_s",
+        ):
+            check_range(p + key, getattr(self, key), 0.0, 10.0, lo_open=True)
 
     @property
     def foot_compliance_m_per_n(self) -> float:
@@ -48,4 +105,4 @@ class EstimatorConfig:
         return 1e-6 * self.foot_compliance_mm_per_kn
 
 
-__all__ = ["EstimatorConfig"]
+__all__ = ["ESTIMATORS", "EstimatorConfig"]

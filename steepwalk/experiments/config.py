@@ -60,7 +60,8 @@ class ControllerConfig:
     * :attr:`wbc`: :class:`~steepwalk.control.config.WbcConfig`, the whole-body controller's
       gains and QP;
     * :attr:`baselines`: :class:`~steepwalk.control.config.BaselineGains`, the baselines' gains;
-    * :attr:`estimator`: :class:`~steepwalk.estimation.config.EstimatorConfig`;
+    * :attr:`estimation`: :class:`~steepwalk.estimation.config.EstimatorConfig` (the key
+      ``estimator`` is its field: which estimator runs);
     * :attr:`beliefs`: :class:`~steepwalk.experiments.beliefs.BeliefErrors`, the slope, normal
       and CoM errors of what the controller is told.
     """
@@ -99,13 +100,23 @@ class ControllerConfig:
     contact_threshold_n: float = EstimatorConfig.contact_threshold_n
     foot_compliance_mm_per_kn: float = EstimatorConfig.foot_compliance_mm_per_kn
     foot_rolling: bool = EstimatorConfig.foot_rolling
+    estimator: str = EstimatorConfig.estimator
+    contact_hysteresis_n: float = EstimatorConfig.contact_hysteresis_n
+    fused_attitude_gain_hz: float = EstimatorConfig.fused_attitude_gain_hz
+    fused_gravity_gain_hz: float = EstimatorConfig.fused_gravity_gain_hz
+    fused_gyro_bias_gain: float = EstimatorConfig.fused_gyro_bias_gain
+    fused_torque_cutoff_hz: float = EstimatorConfig.fused_torque_cutoff_hz
+    fused_accel_noise_m_s2: float = EstimatorConfig.fused_accel_noise_m_s2
+    fused_foot_position_noise_m: float = EstimatorConfig.fused_foot_position_noise_m
+    fused_foot_velocity_noise_m_s: float = EstimatorConfig.fused_foot_velocity_noise_m_s
+    fused_foot_drift_m_sqrt_s: float = EstimatorConfig.fused_foot_drift_m_sqrt_s
     friction_pyramid: str = WbcConfig.friction_pyramid
     friction_facets: int = WbcConfig.friction_facets
     leg_gravity: bool = WbcConfig.leg_gravity
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).
-        for part in ("control", "beliefs", "estimator"):
+        for part in ("control", "beliefs", "estimation"):
             getattr(self, part)
 
     def _part(self, cls: type) -> Any:
@@ -127,7 +138,7 @@ class ControllerConfig:
         return ControlConfig(kind=self.kind, wbc=self.wbc, baselines=self.baselines)
 
     @functools.cached_property
-    def estimator(self) -> EstimatorConfig:
+    def estimation(self) -> EstimatorConfig:
         """The state estimator's settings."""
         return self._part(EstimatorConfig)
 

@@ -40,7 +40,8 @@ import numpy as np
 
 from steepwalk.control.controller import Controller
 from steepwalk.control.factory import make_controller
-from steepwalk.estimation.state_estimator import EstimatedState, StateEstimator
+from steepwalk.estimation.factory import Estimator, estimate, make_estimator
+from steepwalk.estimation.state_estimator import EstimatedState
 from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
 from steepwalk.experiments.metrics import RunMetrics
@@ -97,7 +98,7 @@ class Stack:
 
     scenario: Scenario
     backend: Backend
-    estimator: StateEstimator
+    estimator: Estimator
     task: Task
     controller: Controller
     metrics: RunMetrics
@@ -107,16 +108,7 @@ class Stack:
     def estimate(self, obs: Observation) -> EstimatedState:
         """The estimated state from one observation and the planner's current intent."""
         ref = self.task.reference
-        return self.estimator.update(
-            obs.time_s,
-            obs.q_joints_rad,
-            obs.qd_joints_rad_s,
-            obs.tau_joints_measured_nm,
-            obs.R_base_to_world,
-            obs.omega_base_in_base_rad_s,
-            ref.stance,
-            ref.normals_in_world,
-        )
+        return estimate(self.estimator, obs, ref.stance, ref.normals_in_world)
 
     def control(self) -> tuple[EstimatedState, MotionReference, np.ndarray]:
         """Sensors to torques for one period: observe, estimate, plan, control.
@@ -170,15 +162,12 @@ def build_stack(scenario: Scenario) -> Stack:
     backend.reset(start.p_base_in_world, start.R_base_to_world, start.q_joints_rad)
 
     model = controller_model(scenario)
-    est_cfg = scenario.controller.estimator
-    estimator = StateEstimator(
+    estimator = make_estimator(
+        scenario.controller.estimation,
         controller_model(scenario),
         start.p_base_in_world,
         start.q_joints_rad,
         start.R_base_to_world,
-        est_cfg.contact_threshold_n,
-        foot_compliance_m_per_n=est_cfg.foot_compliance_m_per_n,
-        foot_rolling=est_cfg.foot_rolling,
     )
     task = make_task(scenario, believed, LegKinematics(model.model), model, start)
     limits = scenario.robot.joint_torque_limits_nm(model.description.n_joints)

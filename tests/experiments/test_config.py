@@ -148,7 +148,7 @@ def test_controller_section_is_flat_in_its_order_and_split_by_concern():
     assert sorted(owners) == sorted(CONTROLLER_KEYS)
     c = ControllerConfig(kind="joint_pd", mu=0.7, foot_rolling=True, slope_error_deg=2.0)
     assert c.control.kind == "joint_pd" and c.control.wbc is c.wbc and c.wbc.mu == 0.7
-    assert c.estimator.foot_rolling is True and c.beliefs.slope_error_deg == 2.0
+    assert c.estimation.foot_rolling is True and c.beliefs.slope_error_deg == 2.0
 
 
 def test_controller_parts_name_their_flat_keys():
