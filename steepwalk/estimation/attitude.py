@@ -9,8 +9,9 @@ and Pflimlin, "Nonlinear complementary filters on the special orthogonal group",
   the estimate's up is ``v = R^T e_z``, and ``e_a = v_m x v`` (used only while
   ``| |a_m| - g | < 1 m/s^2``: not during an impact or a push);
 
-    omega = omega_m - b + k_R e_R + k_a e_a,        R <- R exp([omega]x dt),
-    b <- b - k_I (k_R e_R + k_a e_a) / (k_R + k_a) dt.
+    R <- R exp([omega_m - b]x dt)                      (predict with the gyro),
+    e = k_R e_R + k_a e_a,    R <- R exp([e]x dt),      (correct, errors at the new R)
+    b <- b - k_I e / (k_R + k_a) dt.
 
 At rest with a constant gyro bias ``b_true`` the fixed point is ``e = 0``, ``b = b_true``. The
 orientation noise of ``R_m`` is low-passed with time constant about ``1 / (k_R + k_a)``; a drift
@@ -69,26 +70,33 @@ class AttitudeFilter:
         norm = math.sqrt(float(acc_m @ acc_m))
         if abs(norm - self.g) >= 1.0:
             return np.zeros(3)
-        return np.cross(acc_m / norm, R[2, :])
+        v, up = acc_m / norm, R[2, :]  # R^T e_z is R's third row
+        return np.array(
+            [v[1] * up[2] - v[2] * up[1], v[2] * up[0] - v[0] * up[2], v[0] * up[1] - v[1] * up[0]]
+        )
 
     def update(
         self, omega_m: np.ndarray, acc_m: np.ndarray, R_m: np.ndarray, dt_s: float
     ) -> np.ndarray:
         """Advance by ``dt_s`` with one IMU sample; return the orientation estimate."""
         R = self.R_base_to_world
+        # Predict with the gyro, then correct toward this sample's references.
+        np.subtract(omega_m, self.gyro_bias_rad_s, out=self.omega_base_in_base_rad_s)
+        if dt_s <= 0:
+            return R
+        np.multiply(self.omega_base_in_base_rad_s, dt_s, out=self._w)
+        rotate_by_exp(R, self._w, self._out)
+        R[:] = self._out
         e = np.zeros(3)
         if self.k_R > 0:
             e += self.k_R * self.attitude_error(R, R_m)
         if self.k_a > 0:
             e += self.k_a * self.gravity_error(R, acc_m)
-        if self.k_I > 0 and dt_s > 0:
-            # The bias sees the gains' weighted mean of the two errors.
+        if self.k_I > 0:  # the bias sees the gains' weighted mean of the two errors
             self.gyro_bias_rad_s -= self.k_I * e / max(self.k_R + self.k_a, 1e-12) * dt_s
-        np.subtract(omega_m, self.gyro_bias_rad_s, out=self.omega_base_in_base_rad_s)
-        if dt_s > 0:
-            np.multiply(self.omega_base_in_base_rad_s + e, dt_s, out=self._w)
-            rotate_by_exp(R, self._w, self._out)
-            R[:] = self._out
+        np.multiply(e, dt_s, out=self._w)
+        rotate_by_exp(R, self._w, self._out)
+        R[:] = self._out
         return R
 
 

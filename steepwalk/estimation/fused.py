@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from steepwalk.estimation.attitude import AttitudeFilter
 from steepwalk.estimation.config import EstimatorConfig
@@ -48,6 +49,51 @@ from steepwalk.robot.model import HyqModel
 
 SWING_NOISE_FACTOR = 1000.0
 """Factor of a swing foot's process and measurement noise over a stance foot's."""
+
+
+@njit(cache=True)
+def _base_filter_terms(
+    R, acc_b, g, dt, p_feet_w, p_contacts_w, p_base_w, v_feet_b, omega_w, stance, sigma_a,
+    sigma_drift, sigma_p, sigma_v, swing_factor, F, Q, u, z, Rn,
+):  # fmt: skip
+    """Fill the base filter's ``F``, ``Q``, ``u`` and its measurements ``z``, ``Rn`` in place.
+
+    The feet and contact points are the kinematic kernel's, relative to its own base
+    ``p_base_w``; ``v_feet_b`` (4, 3) are the contact points' velocities relative to the base,
+    base axes (module doc, item 4, for the equations).
+    """
+    a = np.empty(3)
+    for r in range(3):
+        a[r] = R[r, 0] * acc_b[0] + R[r, 1] * acc_b[1] + R[r, 2] * acc_b[2]
+    a[2] -= g
+    Q[:, :] = 0.0
+    Rn[:, :] = 0.0
+    qa = sigma_a * sigma_a
+    for k in range(3):
+        F[k, 3 + k] = dt
+        u[k] = 0.5 * a[k] * dt * dt
+        u[3 + k] = a[k] * dt
+        # white acceleration: the discrete covariance of (p, v)
+        Q[k, k] = qa * dt**3 / 3.0
+        Q[k, 3 + k] = qa * dt**2 / 2.0
+        Q[3 + k, k] = qa * dt**2 / 2.0
+        Q[3 + k, 3 + k] = qa * dt
+    qf = sigma_drift * sigma_drift * dt
+    wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
+    for i in range(stance.shape[0]):
+        f2 = 1.0 if stance[i] else swing_factor * swing_factor
+        rx = p_contacts_w[i, 0] - p_base_w[0]
+        ry = p_contacts_w[i, 1] - p_base_w[1]
+        rz = p_contacts_w[i, 2] - p_base_w[2]
+        cross = (wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx)
+        for k in range(3):
+            j = 6 + 3 * i + k
+            Q[j, j] = qf * f2
+            z[3 * i + k] = p_feet_w[i, k] - p_base_w[k]
+            v_rel = R[k, 0] * v_feet_b[i, 0] + R[k, 1] * v_feet_b[i, 1] + R[k, 2] * v_feet_b[i, 2]
+            z[12 + 3 * i + k] = -(cross[k] + v_rel)
+            Rn[3 * i + k, 3 * i + k] = sigma_p * sigma_p * f2
+            Rn[12 + 3 * i + k, 12 + 3 * i + k] = sigma_v * sigma_v * f2
 
 
 class FusedStateEstimator:
@@ -98,6 +144,7 @@ class FusedStateEstimator:
         )
         self.tau_filtered_nm: np.ndarray | None = None
         self.contact = np.zeros(N_LEGS, dtype=bool)
+        self._stance_buf = np.zeros(N_LEGS, dtype=bool)
         self._time_prev_s: float | None = None
         R0 = np.asarray(R0_base_to_world, dtype=float)
         p0 = np.asarray(p_base0_in_world, dtype=float)
@@ -119,46 +166,28 @@ class FusedStateEstimator:
         """Contacts with hysteresis on the kinematic kernel's normal forces; the stance."""
         c, fn = self.config, self.kinematic.contacts.normal_force_n
         on = c.contact_threshold_n + c.contact_hysteresis_n
-        self.contact[:] = np.where(self.contact, fn > c.contact_threshold_n, fn > on)
-        stance = planned & self.contact
-        if not stance.any():
-            stance = planned.copy()
+        contact, stance = self.contact, self._stance_buf
+        any_stance = False
+        for i in range(N_LEGS):
+            contact[i] = fn[i] > (c.contact_threshold_n if contact[i] else on)
+            stance[i] = planned[i] and contact[i]
+            any_stance = any_stance or stance[i]
+        if not any_stance:
+            stance[:] = planned
         return stance
 
     def _base_filter(self, R, acc_b, stance, dt) -> None:
         """One predict-update of the base Kalman filter (module doc, item 4)."""
-        c, s, kf = self.config, self.state, self.kf
-        F, Q, u = self._F, self._Q, self._u
-        a = R @ acc_b - np.array([0.0, 0.0, self._g])
-        for k in range(3):
-            F[k, 3 + k] = dt
-        u[0:3] = 0.5 * a * dt * dt
-        u[3:6] = a * dt
-        Q[:] = 0.0
-        qa = c.fused_accel_noise_m_s2**2
-        for k in range(3):  # white acceleration: the discrete covariance of (p, v)
-            Q[k, k] = qa * dt**3 / 3
-            Q[k, 3 + k] = Q[3 + k, k] = qa * dt**2 / 2
-            Q[3 + k, 3 + k] = qa * dt
-        Rn, z = self._Rn, self._z
-        Rn[:] = 0.0
-        # The kernel's feet and contact points are relative to its own (odometry) base.
-        p_rel = s.p_feet_in_world - s.p_base_in_world
-        r_contact = s.p_contacts_in_world - s.p_base_in_world
-        v_rel = self.kinematic._v_feet_b @ R.T  # contact points' velocity relative to base
-        omega = s.omega_base_in_world
-        qf = c.fused_foot_drift_m_sqrt_s**2 * dt
-        sp, sv = c.fused_foot_position_noise_m**2, c.fused_foot_velocity_noise_m_s**2
-        for i in range(N_LEGS):
-            f = 1.0 if stance[i] else SWING_NOISE_FACTOR
-            j = 6 + 3 * i
-            Q[j : j + 3, j : j + 3] = np.eye(3) * qf * f * f
-            z[3 * i : 3 * i + 3] = p_rel[i]
-            z[12 + 3 * i : 15 + 3 * i] = -(np.cross(omega, r_contact[i]) + v_rel[i])
-            Rn[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = np.eye(3) * sp * f * f
-            Rn[12 + 3 * i : 15 + 3 * i, 12 + 3 * i : 15 + 3 * i] = np.eye(3) * sv * f * f
-        kf.predict(F, Q, u)
-        kf.update(self._H, z, Rn)
+        c, s = self.config, self.state
+        _base_filter_terms(
+            R, acc_b, self._g, dt, s.p_feet_in_world, s.p_contacts_in_world, s.p_base_in_world,
+            self.kinematic._v_feet_b, s.omega_base_in_world, stance,
+            c.fused_accel_noise_m_s2, c.fused_foot_drift_m_sqrt_s,
+            c.fused_foot_position_noise_m, c.fused_foot_velocity_noise_m_s, SWING_NOISE_FACTOR,
+            self._F, self._Q, self._u, self._z, self._Rn,
+        )  # fmt: skip
+        self.kf.predict(self._F, self._Q, self._u)
+        self.kf.update(self._H, self._z, self._Rn)
 
     def update(
         self,
