@@ -21,7 +21,9 @@ and the log of what happened until then.
 ``steps_completed``. Beyond the contract, among others: ``com_tracking_rms_m`` (desired CoM
 vs the true one: it includes the drift of leg odometry) and ``com_tracking_rms_est_m``
 (desired vs the controller's own estimate: the tracking the controller is responsible for),
-``odometry_error_m``, ``max_stance_foot_displacement_m``, ``saturated_joint_cycles``.
+``odometry_error_m``, ``max_stance_foot_displacement_m``, ``saturated_joint_cycles``,
+``loop_faults`` (the software faults the loop met and survived,
+:mod:`~steepwalk.experiments.loop_guard`).
 """
 
 from __future__ import annotations
@@ -44,6 +46,7 @@ from steepwalk.estimation.factory import Estimator, estimate, make_estimator
 from steepwalk.estimation.state_estimator import EstimatedState
 from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
+from steepwalk.experiments.loop_guard import LoopGuard
 from steepwalk.experiments.metrics import RunMetrics
 from steepwalk.experiments.run_log import RunLog
 from steepwalk.experiments.tasks import Task, make_task
@@ -94,6 +97,8 @@ class Stack:
         metrics: the run's verdict from ground truth.
         true_model: the URDF model of the simulated robot (its mass is the summary's).
         start: the nominal stance the robot started from.
+        guard: the software-fault checks between sensors and actuators
+            (:mod:`steepwalk.experiments.loop_guard`; built from the robot's limits if None).
     """
 
     scenario: Scenario
@@ -104,6 +109,12 @@ class Stack:
     metrics: RunMetrics
     true_model: HyqModel
     start: NominalStance
+    guard: LoopGuard | None = None
+
+    def __post_init__(self) -> None:
+        if self.guard is None:
+            n = self.true_model.description.n_joints
+            self.guard = LoopGuard(n, self.scenario.robot.joint_torque_limits_nm(n))
 
     def estimate(self, obs: Observation) -> EstimatedState:
         """The estimated state from one observation and the planner's current intent."""
@@ -117,9 +128,11 @@ class Stack:
             ``(est, ref, tau)``: the estimate, the reference and the torques (12,) to apply.
         """
         obs = self.backend.observe()
+        if not self.guard.accept(obs):  # a NaN or stale observation: hold the last command
+            return self.estimator.state, self.task.reference, self.guard.held_torques()
         est = self.estimate(obs)
         ref = self.task.update(obs.time_s, est)
-        return est, ref, self.controller.update(est, ref)
+        return est, ref, self.guard.torques(self.controller.update(est, ref))
 
     def judge(self, ref: MotionReference) -> tuple[GroundTruth, str | None]:
         """Ground truth after a step and the metrics' verdict (``fell``, ``slipped`` or None)."""
@@ -462,6 +475,7 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "odometry_error_m": _odometry_error(log),
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
         "qp_counts": ctrl.qp_counts(),
+        "loop_faults": dict(stack.guard.counts),
         "mass_kg": stack.true_model.mass_kg,
         "config": scenario.to_dict(),
     }
