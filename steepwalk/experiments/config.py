@@ -100,6 +100,9 @@ class ControllerConfig:
     contact_threshold_n: float = EstimatorConfig.contact_threshold_n
     foot_compliance_mm_per_kn: float = EstimatorConfig.foot_compliance_mm_per_kn
     foot_rolling: bool = EstimatorConfig.foot_rolling
+    friction_pyramid: str = WbcConfig.friction_pyramid
+    friction_facets: int = WbcConfig.friction_facets
+    leg_gravity: bool = WbcConfig.leg_gravity
     estimator: str = EstimatorConfig.estimator
     contact_hysteresis_n: float = EstimatorConfig.contact_hysteresis_n
     fused_attitude_gain_hz: float = EstimatorConfig.fused_attitude_gain_hz
@@ -110,9 +113,6 @@ class ControllerConfig:
     fused_foot_position_noise_m: float = EstimatorConfig.fused_foot_position_noise_m
     fused_foot_velocity_noise_m_s: float = EstimatorConfig.fused_foot_velocity_noise_m_s
     fused_foot_drift_m_sqrt_s: float = EstimatorConfig.fused_foot_drift_m_sqrt_s
-    friction_pyramid: str = WbcConfig.friction_pyramid
-    friction_facets: int = WbcConfig.friction_facets
-    leg_gravity: bool = WbcConfig.leg_gravity
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).

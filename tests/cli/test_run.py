@@ -4,6 +4,8 @@ import json
 import re
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from steepwalk.cli import main
 from steepwalk.experiments import runner
@@ -148,3 +150,36 @@ def test_run_with_the_viewer_on_a_virtual_display(xvfb_display, tmp_path):
     from PIL import Image
 
     Image.fromarray(best).save(tmp_path / "viewer.png")
+
+
+_STUB = {
+    "outcome": "timeout",
+    "distance_m": 0.0,
+    "max_stance_slip_m": 0.0,
+    "max_tangential_ratio": 0.0,
+    "feedback_ratio": 0.0,
+    "realtime_factor": 1.0,
+}
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(
+    text=st.one_of(
+        st.text(max_size=30),
+        st.tuples(
+            st.sampled_from(["terrain", "controller", "nuisance", "gait", "sim", "task", "x"]),
+            st.sampled_from(["mu", "theta_deg", "estimator", "delay_ms", "seed", "kind", "nope"]),
+            st.text(max_size=10),
+        ).map(lambda t: f"{t[0]}.{t[1]}={t[2]}"),
+    )
+)
+def test_fuzzed_set_is_a_run_or_exit_2_with_a_message(text, capsys, monkeypatch):
+    """Any --set text either reaches the run or exits 2 with `steepwalk: error: <message>`."""
+    ran = []
+    monkeypatch.setattr(runner, "run_scenario", lambda scenario, **kw: ran.append(1) or _STUB)
+    code = main(["run", "groove50", "--set", text, "-q"])
+    err = capsys.readouterr().err
+    if ran:
+        assert code == 1
+    else:
+        assert code == 2 and err.startswith("steepwalk: error: ") and len(err) > 20

@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 from steepwalk.control.friction import pyramid_violation
 from steepwalk.control.grf_qp import GrfQp, GrfStatus, solve_grf
@@ -406,3 +411,41 @@ def test_fallback_clamp_inside_facet_pyramid(facets):
     assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.05, 10, 8500, **kw) < 1e-9)
     ft, fn = tangential_ratio(res.forces, N_GROOVE)
     assert np.all(ft <= 0.05 * fn + 1e-9)
+
+
+# -- fuzzing solve_grf's public arguments: a result or a ValueError with a message -------------
+
+_ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, width=64)
+_NICE = st.floats(-2.0, 2.0)
+
+
+def _arrays(shape_choices, elements):
+    return st.sampled_from(shape_choices).flatmap(
+        lambda sh: hnp.arrays(float, sh, elements=elements)
+    )
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    p=_arrays([(1, 3), (2, 3), (3, 3), (4, 3), (3,), (0, 3), (2, 2)], st.one_of(_NICE, _ANY_FLOAT)),
+    n=_arrays([(1, 3), (2, 3), (3, 3), (4, 3), (3, 2)], st.one_of(_NICE, _ANY_FLOAT)),
+    b=_arrays([(6,), (5,), (6, 1)], st.one_of(st.floats(-2000, 2000), _ANY_FLOAT)),
+    mu=st.one_of(_ANY_FLOAT, st.lists(_ANY_FLOAT, max_size=5)),
+    f_min=st.one_of(_ANY_FLOAT, st.lists(_ANY_FLOAT, max_size=5)),
+    f_max=st.one_of(_ANY_FLOAT, st.just(math.inf), st.lists(_ANY_FLOAT, max_size=5)),
+    alpha=_ANY_FLOAT,
+    facets=st.one_of(st.integers(-2, 70), st.just(4)),
+    solver=st.sampled_from(["daqp", "quadprog", "nope"]),
+)
+def test_fuzzed_arguments_give_a_result_or_a_value_error(
+    p, n, b, mu, f_min, f_max, alpha, facets, solver
+):
+    """Any arguments give a GrfResult with finite forces or a ValueError that says why."""
+    try:
+        res = solve_grf(p, n, b, mu, f_min, f_max, alpha=alpha, facets=facets, solver=solver)
+    except ValueError as exc:
+        assert str(exc)
+        return
+    assert res.forces.shape == (np.asarray(p).shape[0], 3)
+    assert np.all(np.isfinite(res.forces))

@@ -4,11 +4,14 @@ import dataclasses
 import typing
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
 from steepwalk.estimation.config import EstimatorConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.experiments.config import (
+    SECTIONS,
     ConfigError,
     ControllerConfig,
     GaitConfig,
@@ -16,6 +19,7 @@ from steepwalk.experiments.config import (
     apply_overrides,
     available_scenarios,
     load_scenario,
+    scenario_from_dict,
 )
 
 
@@ -127,12 +131,15 @@ CONTROLLER_KEYS = (
     "f_min_n f_max_n solver kp_stance_nm_rad kd_stance_nms_rad kp_swing_nm_rad kd_swing_nms_rad "
     "pd_load_ramp_n kp_joint_pd_nm_rad kd_joint_pd_nms_rad kp_pd_gravity_nm_rad "
     "kd_pd_gravity_nms_rad contact_threshold_n foot_compliance_mm_per_kn foot_rolling "
-    "friction_pyramid friction_facets leg_gravity"
+    "friction_pyramid friction_facets leg_gravity estimator contact_hysteresis_n "
+    "fused_attitude_gain_hz fused_gravity_gain_hz fused_gyro_bias_gain fused_torque_cutoff_hz "
+    "fused_accel_noise_m_s2 fused_foot_position_noise_m fused_foot_velocity_noise_m_s "
+    "fused_foot_drift_m_sqrt_s"
 ).split()
 
 
 def test_controller_section_is_flat_in_its_order_and_split_by_concern():
-    """[controller] keeps its 37 keys in order; each is a field of one part, same type/default."""
+    """[controller] keeps its 47 keys in order; each is a field of one part, same type/default."""
     flat = ControllerConfig()
     assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
     assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS
@@ -158,3 +165,60 @@ def test_controller_parts_name_their_flat_keys():
             load_scenario("groove50", [f"controller.{key}={value}"])
     with pytest.raises(ConfigError, match="valid keys of \\[controller\\] are kind, mu, rate_hz,"):
         load_scenario("groove50", ["controller.nope=1"])
+
+
+# -- fuzzing: any input gets a ConfigError with a message, never another exception -------------
+
+_FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+_SECTION_KEYS = [(s, f.name) for s, cls in SECTIONS.items() for f in dataclasses.fields(cls)]
+_VALUE_TEXT = st.one_of(
+    st.text(max_size=12),
+    st.sampled_from(["nan", "inf", "-inf", "1e400", "-0", "", "[]", "[1,2", "1,2,3", "true", "on"]),
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.integers(min_value=-(10**30), max_value=10**30).map(str),
+)
+_TOML_VALUE = st.recursive(
+    st.one_of(st.none(), st.booleans(), st.integers(), st.floats(), st.text(max_size=8)),
+    lambda inner: (
+        st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=5), inner, max_size=3)
+    ),
+    max_leaves=8,
+)
+
+
+def _valid_or_config_error(build) -> None:
+    try:
+        build()
+    except ConfigError as exc:
+        assert str(exc), "a ConfigError must say what is wrong"
+
+
+@_FUZZ
+@given(key=st.sampled_from(_SECTION_KEYS), value=_VALUE_TEXT)
+def test_fuzzed_set_values_give_a_scenario_or_a_config_error(key, value):
+    """Any value for any real section.key builds a scenario or raises a ConfigError."""
+    section, name = key
+    _valid_or_config_error(lambda: apply_overrides(Scenario(), [f"{section}.{name}={value}"]))
+
+
+@_FUZZ
+@given(text=st.text(max_size=40))
+def test_fuzzed_set_text_gives_a_scenario_or_a_config_error(text):
+    """Any --set text at all builds a scenario or raises a ConfigError."""
+    _valid_or_config_error(lambda: apply_overrides(Scenario(), [text]))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    data=st.dictionaries(
+        st.sampled_from([*SECTIONS, "name", "bogus"]),
+        st.one_of(
+            st.dictionaries(st.sampled_from([k for _, k in _SECTION_KEYS] + ["x"]), _TOML_VALUE),
+            _TOML_VALUE,
+        ),
+        max_size=4,
+    )
+)
+def test_fuzzed_scenario_tables_give_a_scenario_or_a_config_error(data):
+    """Any TOML-shaped table builds a scenario or raises a ConfigError."""
+    _valid_or_config_error(lambda: scenario_from_dict(data))
