@@ -41,8 +41,8 @@ def test_a_constant_gyro_bias_is_recovered():
     """A resting robot whose gyro reads a constant bias: the bias estimate converges to it."""
     bias = np.array([0.01, -0.02, 0.005])
     R_true = pin.exp3(np.array([0.0, 0.5, 0.0]))
-    f = AttitudeFilter(R_true, 1.0, 1.0, 0.5, G)
-    for _ in range(60000):
+    f = AttitudeFilter(R_true, 1.0, 1.0, 1.0, G)  # critically damped: s^2 + 2 s + 1
+    for _ in range(15000):
         f.update(bias, _acc(R_true), R_true, DT)
     np.testing.assert_allclose(f.gyro_bias_rad_s, bias, atol=2e-4)
     np.testing.assert_allclose(f.omega_base_in_base_rad_s, 0.0, atol=2e-4)

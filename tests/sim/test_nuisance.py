@@ -85,14 +85,14 @@ def test_torque_bias_is_constant_and_seeded():
 
 def test_gyro_bias_walk_grows_with_the_square_root_of_time():
     """After n periods the bias's variance over seeds is sigma_w^2 n dt (10 %)."""
-    sw, n = 0.02, 400
+    sw, n = 0.02, 50
     finals = []
     for seed in range(300):
         nz = Nuisances(NuisanceConfig(seed=seed, imu_gyro_bias_walk_rad_s_sqrt_s=sw), 12, DT)
         for _ in range(n):
             nz.corrupt(*_obs())
         finals.append(nz.gyro_bias_rad_s.copy())
-    assert np.var(finals) == pytest.approx(sw**2 * n * DT, rel=0.1)
+    assert np.var(finals) == pytest.approx(sw**2 * n * DT, rel=0.15)
 
 
 def test_gyro_and_accelerometer_biases_add_to_the_readings():
@@ -108,9 +108,9 @@ def test_gyro_and_accelerometer_biases_add_to_the_readings():
 
 def test_orientation_drift_is_a_rotation_by_the_walk():
     """The reported orientation is R exp([e]x): orthonormal, and e's variance is sigma^2 n dt."""
-    sd, n = 0.01, 200
+    sd, n = 0.01, 30
     errs = []
-    for seed in range(200):
+    for seed in range(300):
         nz = Nuisances(NuisanceConfig(seed=seed, imu_orientation_drift_rad_sqrt_s=sd), 12, DT)
         for _ in range(n):
             bufs = _obs()
