@@ -13,7 +13,7 @@ controller's estimate with the simulator's truth:
   contact by the estimator while the simulator has it in the air, and the false touchdowns
   among them: a swing ended (state SWING/SEARCH -> LOAD) with the foot in the air, so a leg
   in the air is loaded;
-* cycles whose QP was not optimal, the run's outcome.
+* cycles whose QP was not optimal, the run's outcome, its largest stance slip and tilt.
 
 Usage::
 
@@ -96,6 +96,8 @@ def probe(scenario_name: str, overrides: list[str], duration_s: float) -> dict:
         "false_touchdowns": false_touchdown,
         "qp_not_optimal_cycles": not_optimal,
         "loop_faults": dict(stack.guard.counts),
+        "max_stance_slip_mm": 1e3 * stack.metrics.max_stance_slip_m,
+        "max_base_tilt_deg": stack.metrics.max_base_tilt_deg,
     }
 
 
