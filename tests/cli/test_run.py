@@ -174,12 +174,19 @@ _STUB = {
     )
 )
 def test_fuzzed_set_is_a_run_or_exit_2_with_a_message(text, capsys, monkeypatch):
-    """Any --set text either reaches the run or exits 2 with `steepwalk: error: <message>`."""
+    """Any --set text reaches the run or exits 2 with our message or argparse's, no traceback."""
     ran = []
     monkeypatch.setattr(runner, "run_scenario", lambda scenario, **kw: ran.append(1) or _STUB)
-    code = main(["run", "groove50", "--set", text, "-q"])
-    err = capsys.readouterr().err
-    if ran:
-        assert code == 1
-    else:
-        assert code == 2 and err.startswith("steepwalk: error: ") and len(err) > 20
+    for argv in (["run", "groove50", "--set", text, "-q"], ["run", "groove50", f"--set={text}"]):
+        capsys.readouterr()  # hypothesis reuses the fixture: drop the last example's output
+        ran.clear()
+        try:
+            code = main(argv)
+        except SystemExit as exc:  # argparse's own refusal, e.g. `--set -x`
+            assert exc.code == 2 and "error: argument --set" in capsys.readouterr().err
+            continue
+        err = capsys.readouterr().err
+        if ran:
+            assert code == 1
+        else:
+            assert code == 2 and err.startswith("steepwalk: error: ") and len(err) > 20
