@@ -46,7 +46,10 @@ class EstimatorConfig:
         fused_attitude_gain_hz: ``fused``: gain pulling the attitude estimate toward the IMU's
             orientation output, 1/s (the inverse of the time constant).
         fused_gravity_gain_hz: ``fused``: gain pulling the estimated up direction toward the
-            accelerometer's, 1/s (used while ``| |acc| - g | < 1 m/s^2``).
+            accelerometer's, 1/s (used while ``| |acc| - g | < 1 m/s^2``). 0.1: at 1 the
+            trunk's accelerations tilted the estimate by up to 0.2 deg and the walk by 0.47
+            deg (docs/robustness.md); a drift of the IMU's orientation is then corrected with
+            weight 0.1 / 1.1.
         fused_gyro_bias_gain: ``fused``: integral gain of the gyro-bias estimate, 1/s^2 (0: no
             bias estimate).
         fused_torque_cutoff_hz: ``fused``: cut-off of the first-order low-pass on the measured
@@ -67,7 +70,7 @@ class EstimatorConfig:
     estimator: str = "kinematic"
     contact_hysteresis_n: float = 20.0
     fused_attitude_gain_hz: float = 1.0
-    fused_gravity_gain_hz: float = 1.0
+    fused_gravity_gain_hz: float = 0.1
     fused_gyro_bias_gain: float = 0.1
     fused_torque_cutoff_hz: float = 50.0
     fused_accel_noise_m_s2: float = 0.5
