@@ -21,7 +21,9 @@ and the log of what happened until then.
 ``steps_completed``. Beyond the contract, among others: ``com_tracking_rms_m`` (desired CoM
 vs the true one: it includes the drift of leg odometry) and ``com_tracking_rms_est_m``
 (desired vs the controller's own estimate: the tracking the controller is responsible for),
-``odometry_error_m``, ``max_stance_foot_displacement_m``, ``saturated_joint_cycles``.
+``odometry_error_m``, ``max_stance_foot_displacement_m``, ``saturated_joint_cycles``,
+``loop_faults`` (the software faults the loop met and survived,
+:mod:`~steepwalk.experiments.loop_guard`).
 """
 
 from __future__ import annotations
@@ -40,9 +42,11 @@ import numpy as np
 
 from steepwalk.control.controller import Controller
 from steepwalk.control.factory import make_controller
-from steepwalk.estimation.state_estimator import EstimatedState, StateEstimator
+from steepwalk.estimation.factory import Estimator, estimate, make_estimator
+from steepwalk.estimation.state_estimator import EstimatedState
 from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
+from steepwalk.experiments.loop_guard import LoopGuard
 from steepwalk.experiments.metrics import RunMetrics
 from steepwalk.experiments.run_log import RunLog
 from steepwalk.experiments.tasks import Task, make_task
@@ -81,10 +85,9 @@ def true_terrain(scenario: Scenario) -> TerrainGeometry:
 
 def controller_model(scenario: Scenario) -> HyqModel:
     """The controller's model of the robot: its URDF with the scenario's CoM and mass errors."""
+    nz = scenario.nuisance
     return believed_model(
-        scenario.controller.beliefs,
-        scenario.nuisance.trunk_mass_error_kg,
-        scenario.robot.description(),
+        scenario.controller.beliefs, nz.trunk_mass_error_kg, scenario.robot.description(), nz
     )
 
 
@@ -102,30 +105,29 @@ class Stack:
         metrics: the run's verdict from ground truth.
         true_model: the URDF model of the simulated robot (its mass is the summary's).
         start: the nominal stance the robot started from.
+        guard: the software-fault checks between sensors and actuators
+            (:mod:`steepwalk.experiments.loop_guard`; built from the robot's limits if None).
     """
 
     scenario: Scenario
     backend: Backend
-    estimator: StateEstimator
+    estimator: Estimator
     task: Task
     controller: Controller
     metrics: RunMetrics
     true_model: HyqModel
     start: NominalStance
+    guard: LoopGuard | None = None
+
+    def __post_init__(self) -> None:
+        if self.guard is None:
+            n = self.true_model.description.n_joints
+            self.guard = LoopGuard(n, self.scenario.robot.joint_torque_limits_nm(n))
 
     def estimate(self, obs: Observation) -> EstimatedState:
         """The estimated state from one observation and the planner's current intent."""
         ref = self.task.reference
-        return self.estimator.update(
-            obs.time_s,
-            obs.q_joints_rad,
-            obs.qd_joints_rad_s,
-            obs.tau_joints_measured_nm,
-            obs.R_base_to_world,
-            obs.omega_base_in_base_rad_s,
-            ref.stance,
-            ref.normals_in_world,
-        )
+        return estimate(self.estimator, obs, ref.stance, ref.normals_in_world)
 
     def control(self) -> tuple[EstimatedState, MotionReference, np.ndarray]:
         """Sensors to torques for one period: observe, estimate, plan, control.
@@ -134,9 +136,11 @@ class Stack:
             ``(est, ref, tau)``: the estimate, the reference and the torques (12,) to apply.
         """
         obs = self.backend.observe()
+        if not self.guard.accept(obs):  # a NaN or stale observation: hold the last command
+            return self.estimator.state, self.task.reference, self.guard.held_torques()
         est = self.estimate(obs)
         ref = self.task.update(obs.time_s, est)
-        return est, ref, self.controller.update(est, ref)
+        return est, ref, self.guard.torques(self.controller.update(est, ref))
 
     def judge(self, ref: MotionReference) -> tuple[GroundTruth, str | None]:
         """Ground truth after a step and the metrics' verdict (``fell``, ``slipped`` or None)."""
@@ -180,15 +184,12 @@ def build_stack(scenario: Scenario) -> Stack:
     backend.reset(start.p_base_in_world, start.R_base_to_world, start.q_joints_rad)
 
     model = controller_model(scenario)
-    est_cfg = scenario.controller.estimator
-    estimator = StateEstimator(
+    estimator = make_estimator(
+        scenario.controller.estimation,
         controller_model(scenario),
         start.p_base_in_world,
         start.q_joints_rad,
         start.R_base_to_world,
-        est_cfg.contact_threshold_n,
-        foot_compliance_m_per_n=est_cfg.foot_compliance_m_per_n,
-        foot_rolling=est_cfg.foot_rolling,
     )
     task = make_task(
         scenario, believed, LegKinematics(model.model, model.description), model, start
@@ -570,6 +571,7 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "odometry_error_m": _odometry_error(log),
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
         "qp_counts": ctrl.qp_counts(),
+        "loop_faults": dict(stack.guard.counts),
         "mass_kg": stack.true_model.mass_kg,
         "config": scenario.to_dict(),
     }
