@@ -44,8 +44,10 @@ def test_nuisance_model_errors_reach_the_controller_model():
     """nuisance.model_mass_error_rel perturbs the believed model's links; zero leaves them."""
     from steepwalk.sim.config import NuisanceConfig
 
-    plain = believed_model(BeliefErrors(), 0.0, NuisanceConfig())
-    wrong = believed_model(BeliefErrors(), 0.0, NuisanceConfig(model_mass_error_rel=0.1, seed=1))
+    plain = believed_model(BeliefErrors(), 0.0, nuisance=NuisanceConfig())
+    wrong = believed_model(
+        BeliefErrors(), 0.0, nuisance=NuisanceConfig(model_mass_error_rel=0.1, seed=1)
+    )
     np.testing.assert_array_equal(plain.body_inertias, HyqModel().body_inertias)
     r = wrong.body_inertias[:, 0] / plain.body_inertias[:, 0]
     assert np.all(np.abs(r - 1) <= 0.1) and np.any(r != 1)
