@@ -124,6 +124,7 @@ def test_sigterm_also_leaves_summary_and_log(tmp_path):
     import time
 
     out = tmp_path / "run"
+    # 600 s of simulation: still running when the signal comes, however fast the loop is.
     proc = subprocess.Popen(
         [
             sys.executable,
@@ -132,7 +133,7 @@ def test_sigterm_also_leaves_summary_and_log(tmp_path):
             "run",
             "stand50",
             "--duration",
-            "60",
+            "600",
             "--out",
             str(out),
             "-q",
@@ -148,7 +149,7 @@ def test_sigterm_also_leaves_summary_and_log(tmp_path):
     proc.wait(timeout=120)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"] == "timeout" and "interrupted" in summary["outcome_reason"]
-    assert 0 < summary["sim_time_s"] < 60 and log.exists()
+    assert 0 < summary["sim_time_s"] < 600 and log.exists()
 
 
 def _progress_text(scenario, duration_s, sim_time_s, distance_m):
