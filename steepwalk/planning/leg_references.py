@@ -28,6 +28,9 @@ import numpy as np
 from numba import njit
 
 from steepwalk.robot import leg_kinematics as _lk
+from steepwalk.robot.legs import LEGS
+
+_N_LEGS = len(LEGS)
 
 
 @njit(cache=True, inline="always")
@@ -193,4 +196,21 @@ def legs_kernel(
     rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd)
 
 
-__all__ = ["hypot", "leg_constants", "legs_kernel", "rates_kernel"]
+class LegScratch:
+    """The compiled leg numerics' inputs and outputs, allocated once per planner."""
+
+    def __init__(self, kinematics: _lk.LegKinematics) -> None:
+        self.consts = leg_constants(kinematics)
+        self.R = np.eye(3).reshape(-1).copy()  # R_des, row-major
+        self.base = np.zeros(3)
+        self.feet = np.zeros((_N_LEGS, 3))
+        self.v_swing = np.zeros(3)
+        self.in_base = np.zeros(3 * _N_LEGS)
+        self.q = np.zeros(3 * _N_LEGS)
+        self.qd = np.zeros(3 * _N_LEGS)
+        self.ok = np.zeros(_N_LEGS, dtype=bool)
+        self.J = np.zeros((_N_LEGS, 9))
+        self.M = np.zeros((_N_LEGS, 6))
+
+
+__all__ = ["LegScratch", "hypot", "leg_constants", "legs_kernel", "rates_kernel"]

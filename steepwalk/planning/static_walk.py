@@ -65,7 +65,7 @@ import numpy as np
 
 from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
-from steepwalk.planning.leg_references import leg_constants, legs_kernel, rates_kernel
+from steepwalk.planning.leg_references import LegScratch, legs_kernel, rates_kernel
 from steepwalk.planning.motion_reference import MotionReference, bind_buffers
 from steepwalk.planning.spline import QuinticSpline, min_jerk
 from steepwalk.planning.support import com_target, project_xy, support_triangle
@@ -88,23 +88,6 @@ def _level(R: np.ndarray) -> np.ndarray:
     yaw = np.arctan2(x[1], x[0])
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-class _LegScratch:
-    """The compiled leg numerics' inputs and outputs, allocated once per planner."""
-
-    def __init__(self, kinematics: LegKinematics) -> None:
-        self.consts = leg_constants(kinematics)
-        self.R = np.eye(3).reshape(-1).copy()  # R_des, row-major
-        self.base = np.zeros(3)
-        self.feet = np.zeros((N_LEGS, 3))
-        self.v_swing = np.zeros(3)
-        self.in_base = np.zeros(3 * N_LEGS)
-        self.q = np.zeros(3 * N_LEGS)
-        self.qd = np.zeros(3 * N_LEGS)
-        self.ok = np.zeros(N_LEGS, dtype=bool)
-        self.J = np.zeros((N_LEGS, 9))
-        self.M = np.zeros((N_LEGS, 6))
 
 
 class _HeldReferences:
@@ -249,7 +232,7 @@ class StaticWalkPlanner:
         self._qd_scratch = np.zeros(N_JOINTS)
         self.plan = PhasePlan()
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
-        self._legs = _LegScratch(kinematics)
+        self._legs = LegScratch(kinematics)
         # Below the 1 kHz control rate the expensive references are held between evaluations.
         self._held = None if gait.reference_rate_hz >= 1000.0 else _HeldReferences(
             1.0 / gait.reference_rate_hz)  # fmt: skip
@@ -706,44 +689,4 @@ class StaticWalkPlanner:
         return self._cb_val
 
 
-def run_open_loop(
-    planner: StaticWalkPlanner,
-    duration_s: float,
-    dt_s: float,
-    true_terrain: TerrainGeometry | None = None,
-    t0_s: float = 0.0,
-) -> list[MotionReference]:
-    """Run the planner on its own references as the "estimate", for checks and plots.
-
-    Contact of a foot is detected when its reference centre is within ``foot_radius_m -
-    penetration_m`` (+ 0.1 mm) of ``true_terrain`` (default: the planner's terrain). The planner
-    must have been :meth:`StaticWalkPlanner.reset`; the walk is started at ``t0_s``.
-
-    Returns:
-        A copy of the reference at every cycle, the first at ``t0_s``.
-    """
-    terrain = true_terrain or planner.terrain
-    threshold = planner.foot_radius_m - planner.penetration_m + 1e-4
-    planner.start(t0_s)
-    out = []
-    t = t0_s
-    r = planner.ref
-    n_steps = int(round(duration_s / dt_s))
-    for k in range(n_steps + 1):
-        t = t0_s + k * dt_s
-        contact = np.array([terrain.signed_distance(p) <= threshold for p in r.p_feet_des_in_world])
-        planner.update(
-            t,
-            r.p_base_in_world.copy(),
-            r.R_base_to_world_des.copy(),
-            r.com_in_world.copy(),
-            r.p_feet_des_in_world.copy(),
-            contact,
-        )
-        out.append(r.copy())
-        if r.state is State.DONE:
-            break
-    return out
-
-
-__all__ = ["Event", "MotionReference", "PhasePlan", "StaticWalkPlanner", "run_open_loop"]
+__all__ = ["Event", "MotionReference", "PhasePlan", "StaticWalkPlanner"]

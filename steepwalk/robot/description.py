@@ -1,9 +1,9 @@
 """The robot boundary: what the controller and the planner may know of a robot's build.
 
 A :class:`RobotDescription` names the legs, the joints and the feet, and carries the numbers
-read from the robot's URDF (through Pinocchio and :func:`steepwalk.robot.mjcf.parse_urdf`) that
-the layers above use instead of HyQ constants: joint order, position and torque limits, the foot
-spheres' radius and centres, the hips, the leg lengths, the mass.
+read from the robot's URDF (through Pinocchio and :func:`steepwalk.robot.urdf_parse.parse_urdf`)
+that the layers above use instead of HyQ constants: joint order, position and torque limits, the
+foot spheres' radius and centres, the hips, the leg lengths, the mass.
 
 Every robot of :data:`ROBOTS` is a quadruped of ``example-robot-data`` whose legs are chains of
 three revolute joints (HAA, HFE, KFE) ending in a foot. A :class:`RobotSpec` says only how its
@@ -267,7 +267,7 @@ def foot_sphere(urdf: Path, link: str) -> tuple[float, np.ndarray]:
     Raises:
         ValueError: if the link has neither a collision sphere nor a collision mesh.
     """
-    from steepwalk.robot.mjcf import parse_urdf
+    from steepwalk.robot.urdf_parse import parse_urdf
 
     links, _ = parse_urdf(urdf)
     shapes = links[link].collisions

@@ -39,8 +39,6 @@ Conventions, converted here and nowhere else:
 
 from __future__ import annotations
 
-import math
-
 import mujoco
 import numpy as np
 from numba import njit
@@ -51,6 +49,7 @@ from steepwalk.robot.legs import JOINT_NAMES, N_JOINTS, N_LEGS
 from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.sim.config import NuisanceConfig, SimConfig
+from steepwalk.sim.frames import exp_so3, quat_wxyz_from_rotation, rotation_from_quat_wxyz
 from steepwalk.sim.nuisance import Nuisances
 from steepwalk.sim.world import build_mjcf
 from steepwalk.smallmath import dot3, dot3_gemv
@@ -72,79 +71,6 @@ class SimulationDivergedError(BackendError, RuntimeError):
 
 
 # -- convention conversions (the only place that knows MuJoCo's layouts) -----------------------
-def quat_wxyz_from_xyzw(q_xyzw: np.ndarray) -> np.ndarray:
-    """Reorder a Pinocchio ``(x, y, z, w)`` quaternion into MuJoCo's ``(w, x, y, z)``."""
-    q = np.asarray(q_xyzw, dtype=float)
-    return np.array([q[3], q[0], q[1], q[2]])
-
-
-def quat_xyzw_from_wxyz(q_wxyz: np.ndarray) -> np.ndarray:
-    """Reorder a MuJoCo ``(w, x, y, z)`` quaternion into Pinocchio's ``(x, y, z, w)``."""
-    q = np.asarray(q_wxyz, dtype=float)
-    return np.array([q[1], q[2], q[3], q[0]])
-
-
-def mujoco_qpos_from_pinocchio(q: np.ndarray) -> np.ndarray:
-    """MuJoCo ``qpos`` (19,) of a Pinocchio configuration ``q`` (19,)."""
-    q = np.asarray(q, dtype=float)
-    return np.concatenate([q[:3], quat_wxyz_from_xyzw(q[3:7]), q[7:]])
-
-
-def pinocchio_q_from_mujoco(qpos: np.ndarray) -> np.ndarray:
-    """Pinocchio ``q`` (19,) of a MuJoCo ``qpos`` (19,)."""
-    qpos = np.asarray(qpos, dtype=float)
-    return np.concatenate([qpos[:3], quat_xyzw_from_wxyz(qpos[3:7]), qpos[7:]])
-
-
-def rotation_from_quat_wxyz(q_wxyz: np.ndarray) -> np.ndarray:
-    """Rotation matrix (3, 3) of a MuJoCo quaternion."""
-    R = np.empty(9)
-    mujoco.mju_quat2Mat(R, np.asarray(q_wxyz, dtype=float))
-    return R.reshape(3, 3)
-
-
-def quat_wxyz_from_rotation(R: np.ndarray) -> np.ndarray:
-    """MuJoCo quaternion of a rotation matrix."""
-    q = np.empty(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, dtype=float).ravel())
-    return q
-
-
-def velocity_map_pinocchio_to_mujoco(R_base_to_world: np.ndarray) -> np.ndarray:
-    """The matrix ``T`` (18, 18) with ``qvel_mujoco = T v_pinocchio`` (see the module doc)."""
-    T = np.eye(6 + N_JOINTS)
-    T[:3, :3] = R_base_to_world
-    return T
-
-
-def mujoco_qvel_from_pinocchio(R_base_to_world: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """MuJoCo ``qvel`` (18,) of a Pinocchio velocity ``v`` (18,) at base orientation ``R``."""
-    out = np.array(v, dtype=float)
-    out[:3] = R_base_to_world @ out[:3]
-    return out
-
-
-def pinocchio_v_from_mujoco(R_base_to_world: np.ndarray, qvel: np.ndarray) -> np.ndarray:
-    """Pinocchio ``v`` (18,) of a MuJoCo ``qvel`` (18,) at base orientation ``R``."""
-    out = np.array(qvel, dtype=float)
-    out[:3] = R_base_to_world.T @ out[:3]
-    return out
-
-
-def _hat(w: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
-def _exp_so3(w: np.ndarray) -> np.ndarray:
-    """Rodrigues' formula."""
-    theta = float(np.linalg.norm(w))
-    K = _hat(w)
-    if theta < 1e-12:
-        return np.eye(3) + K
-    return np.eye(3) + math.sin(theta) / theta * K + (1 - math.cos(theta)) / theta**2 * (K @ K)
-
-
-# -- compiled bookkeeping (ground truth for the metrics and the log) ----------------------------
 @njit(cache=True)
 def _all_finite(x: np.ndarray) -> bool:
     """True when every entry of ``x`` is finite."""
@@ -652,7 +578,7 @@ class MujocoBackend(Backend):
                 self._tau += self._rng.normal(0.0, nz.torque_noise_nm, N_JOINTS)
             if nz.imu_orientation_noise_rad > 0:
                 w = self._rng.normal(0.0, nz.imu_orientation_noise_rad, 3)
-                self._R_base_obs[:] = self._R_base_obs @ _exp_so3(w)
+                self._R_base_obs[:] = self._R_base_obs @ exp_so3(w)
             if nz.imu_gyro_noise_rad_s > 0:
                 self._omega += self._rng.normal(0.0, nz.imu_gyro_noise_rad_s, 3)
         if self._nuisances is not None:

@@ -36,7 +36,7 @@ from steepwalk.control.friction import contact_tangents, pyramid_rows
 from steepwalk.experiments.run_log import load_log
 from steepwalk.planning.gait import State
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEGS
-from steepwalk.robot.mjcf import parse_urdf
+from steepwalk.robot.urdf_parse import parse_urdf
 from steepwalk.sim.world import TERRAIN_MARGIN_M, TERRAIN_WALL_WIDTH_M
 from steepwalk.terrain import TerrainGeometry
 

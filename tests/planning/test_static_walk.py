@@ -10,7 +10,8 @@ import pytest
 from steepwalk.experiments.config import load_scenario
 from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, State
-from steepwalk.planning.static_walk import StaticWalkPlanner, run_open_loop
+from steepwalk.planning.open_loop import run_open_loop
+from steepwalk.planning.static_walk import StaticWalkPlanner
 from steepwalk.planning.support import margin, project_xy, support_triangle
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_rotation
 from steepwalk.robot.legs import LEG_INDEX, LEGS

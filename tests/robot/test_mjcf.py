@@ -13,12 +13,12 @@ from steepwalk.robot.mjcf import (
     TRUNK_BODY,
     foot_geom_names,
     matrix_to_quat_wxyz,
-    rpy_to_matrix,
     urdf_effort_limits_nm,
 )
 from steepwalk.robot.model import HyqModel
+from steepwalk.robot.urdf_parse import rpy_to_matrix
 from steepwalk.sim.config import SimConfig
-from steepwalk.sim.mujoco_backend import (
+from steepwalk.sim.frames import (
     mujoco_qpos_from_pinocchio,
     velocity_map_pinocchio_to_mujoco,
 )

@@ -10,13 +10,13 @@ from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_JOINTS
 from steepwalk.robot.model import HyqModel
 from steepwalk.sim.config import NuisanceConfig, SimConfig
-from steepwalk.sim.mujoco_backend import (
-    MujocoBackend,
+from steepwalk.sim.frames import (
     mujoco_qpos_from_pinocchio,
     mujoco_qvel_from_pinocchio,
     pinocchio_q_from_mujoco,
     pinocchio_v_from_mujoco,
 )
+from steepwalk.sim.mujoco_backend import MujocoBackend
 from steepwalk.terrain import TerrainGeometry
 
 FLAT = TerrainGeometry.from_degrees("flat", 0.0)

@@ -9,7 +9,7 @@ import pytest
 
 from steepwalk.control.friction import pyramid_rows
 from steepwalk.robot.legs import FOOT_LINKS, LEGS
-from steepwalk.robot.mjcf import parse_urdf
+from steepwalk.robot.urdf_parse import parse_urdf
 from steepwalk.terrain import TerrainGeometry
 from steepwalk.viz import scene as sc
 
