@@ -334,47 +334,53 @@ def _collision_geoms(
             **common,
         )
     elif role == "shank":
-        link, pose = body.links[0]
-        foot, foot_pose = next((ln, p) for ln, p in body.links if ln in roles.feet)
-        centre = foot_pose.pos + foot_pose.R @ desc.foot_centre_in_link_m[roles.feet[foot]]
-        length = float(np.linalg.norm(centre - pose.pos))
-        foot_r = desc.foot_radius_m
-        outline = _long_primitive(body, links, length)
-        if outline is not None and outline[0].kind == "cylinder":
-            # The URDF's shin cylinder (HyQ, ANYmal's foot adapter), shortened at its +axis end.
-            cyl, link_pose = outline
-            radius, cyl_length = cyl.size
-            p = link_pose.compose(cyl.pose)
-            axis = p.R[:, 2]
-            start = p.pos - 0.5 * cyl_length * axis + radius * axis
-            end = p.pos + (0.5 * cyl_length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
-        else:
-            # KFE to the foot centre, clear of the foot sphere (a box's or the default radius).
-            radius = (
-                SHIN_RADIUS_PER_FOOT_RADIUS * foot_r if outline is None else _radius(outline[0])
-            )
-            axis = (centre - pose.pos) / length
-            start = pose.pos + radius * axis
-            end = pose.pos + (length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
-        set_attrs(
-            ET.SubElement(body_el, "geom"),
-            name=f"{link}_shin",
-            type="capsule",
-            size=fmt([radius]),
-            fromto=fmt(np.concatenate([start, end])),
-            **common,
-        )
-        set_attrs(
-            ET.SubElement(body_el, "geom"),
-            name=foot,
-            type="sphere",
-            size=fmt([foot_r]),
-            pos=fmt(centre),
-            contype="1",
-            conaffinity="0",
-            group="1",
-            rgba="0.08 0.08 0.08 1",
-        )
+        _shank_geoms(body_el, body, links, roles, common)
+
+
+def _shank_geoms(
+    body_el: ET.Element, body: _Body, links: dict[str, _Link], roles: _Roles, common: dict
+) -> None:
+    """The shin capsule and the foot sphere of a shank body (:func:`_collision_geoms`)."""
+    desc = roles.desc
+    link, pose = body.links[0]
+    foot, foot_pose = next((ln, p) for ln, p in body.links if ln in roles.feet)
+    centre = foot_pose.pos + foot_pose.R @ desc.foot_centre_in_link_m[roles.feet[foot]]
+    length = float(np.linalg.norm(centre - pose.pos))
+    foot_r = desc.foot_radius_m
+    outline = _long_primitive(body, links, length)
+    if outline is not None and outline[0].kind == "cylinder":
+        # The URDF's shin cylinder (HyQ, ANYmal's foot adapter), shortened at its +axis end.
+        cyl, link_pose = outline
+        radius, cyl_length = cyl.size
+        p = link_pose.compose(cyl.pose)
+        axis = p.R[:, 2]
+        start = p.pos - 0.5 * cyl_length * axis + radius * axis
+        end = p.pos + (0.5 * cyl_length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
+    else:
+        # KFE to the foot centre, clear of the foot sphere (a box's or the default radius).
+        radius = SHIN_RADIUS_PER_FOOT_RADIUS * foot_r if outline is None else _radius(outline[0])
+        axis = (centre - pose.pos) / length
+        start = pose.pos + radius * axis
+        end = pose.pos + (length - foot_r - radius - SHIN_FOOT_CLEARANCE_M) * axis
+    set_attrs(
+        ET.SubElement(body_el, "geom"),
+        name=f"{link}_shin",
+        type="capsule",
+        size=fmt([radius]),
+        fromto=fmt(np.concatenate([start, end])),
+        **common,
+    )
+    set_attrs(
+        ET.SubElement(body_el, "geom"),
+        name=foot,
+        type="sphere",
+        size=fmt([foot_r]),
+        pos=fmt(centre),
+        contype="1",
+        conaffinity="0",
+        group="1",
+        rgba="0.08 0.08 0.08 1",
+    )
 
 
 def _visual_geoms(

@@ -37,6 +37,45 @@ def _rotation_z_to(u: np.ndarray) -> np.ndarray:
     return np.column_stack([x, np.cross(u, x), u])
 
 
+def _copy_frames(
+    parsed: pin.Model,
+    model: pin.Model,
+    rot: dict[int, np.ndarray],
+    new_id: dict[int, int],
+    description: RobotDescription,
+) -> None:
+    """Copy the parsed model's frames into the rebuilt ``model``; add the foot-centre frames.
+
+    Each frame is re-expressed in its joint's rotated frame (``rot``: Ru of each parsed joint;
+    ``new_id``: parsed joint id -> new id); a ``<foot link>_centre`` frame goes at each foot
+    sphere's centre where the description needs one (:func:`build_pinocchio_model`).
+    """
+    frames = description.foot_frames
+    frame_id = {0: 0}
+    for fid in range(1, len(parsed.frames)):
+        f = parsed.frames[fid]
+        j = f.parentJoint
+        placement = f.placement
+        if f.type != pin.FrameType.JOINT:
+            placement = pin.SE3(rot[j], np.zeros(3)).actInv(f.placement)
+        frame_id[fid] = model.addFrame(
+            pin.Frame(f.name, new_id[j], frame_id[f.parentFrame], placement, f.type, f.inertia),
+            False,
+        )
+    for i, leg in enumerate(description.legs):
+        link = description.foot_links[leg]
+        if frames[leg] != link:
+            parent = model.getFrameId(link)
+            f = model.frames[parent]
+            centre = pin.SE3(np.eye(3), np.asarray(description.foot_centre_in_link_m[i]))
+            model.addFrame(
+                pin.Frame(
+                    frames[leg], f.parentJoint, parent, f.placement * centre, pin.FrameType.OP_FRAME
+                ),
+                False,
+            )
+
+
 def build_pinocchio_model(description: RobotDescription) -> pin.Model:
     """The robot's free-flyer Pinocchio model in steepwalk's joint order, every leg joint RZ.
 
@@ -97,29 +136,7 @@ def build_pinocchio_model(description: RobotDescription) -> pin.Model:
         model.upperPositionLimit[jq : jq + nq] = parsed.upperPositionLimit[iq : iq + nq]
         model.effortLimit[jv : jv + nv] = parsed.effortLimit[iv : iv + nv]
         model.velocityLimit[jv : jv + nv] = parsed.velocityLimit[iv : iv + nv]
-    frame_id = {0: 0}
-    for fid in range(1, len(parsed.frames)):
-        f = parsed.frames[fid]
-        j = f.parentJoint
-        placement = f.placement
-        if f.type != pin.FrameType.JOINT:
-            placement = pin.SE3(rot[j], np.zeros(3)).actInv(f.placement)
-        frame_id[fid] = model.addFrame(
-            pin.Frame(f.name, new_id[j], frame_id[f.parentFrame], placement, f.type, f.inertia),
-            False,
-        )
-    for i, leg in enumerate(description.legs):
-        link = description.foot_links[leg]
-        if frames[leg] != link:
-            parent = model.getFrameId(link)
-            f = model.frames[parent]
-            centre = pin.SE3(np.eye(3), np.asarray(description.foot_centre_in_link_m[i]))
-            model.addFrame(
-                pin.Frame(
-                    frames[leg], f.parentJoint, parent, f.placement * centre, pin.FrameType.OP_FRAME
-                ),
-                False,
-            )
+    _copy_frames(parsed, model, rot, new_id, description)
     return model
 
 
