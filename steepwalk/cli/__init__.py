@@ -5,6 +5,8 @@ Commands (module):
     run SCENARIO         one simulation: summary.json, log.npz, plots, optionally a video (run)
     bench                timing of the GRF QP and the controller cycle; --loop: the loop (bench)
     sweep SCENARIO       parameter sweeps on Ray (or in-process), resumable (sweep)
+    robustness SCENARIO  success rates with 95 % intervals under a campaign's nuisances,
+                         over seeds, on the sweep machinery (robustness)
     sweep-plot DIR       feasibility map and success rates of a sweep (sweep_plot)
     identify-com         CoM identification from static poses, section 5.2 (identify_com)
     identify-foot RUN    the feet's sink per unit load, fitted from a run (identify_foot)
@@ -35,6 +37,7 @@ from steepwalk.cli import (
     identify_com,
     identify_foot,
     list_scenarios,
+    robustness,
     run,
     sweep,
     sweep_plot,
@@ -49,6 +52,7 @@ COMMANDS = (
     run,
     bench,
     sweep,
+    robustness,
     sweep_plot,
     identify_com,
     identify_foot,
