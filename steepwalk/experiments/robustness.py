@@ -227,7 +227,8 @@ def condition_specs(
     if not (isinstance(seeds, int) and seeds >= 1):
         raise ConfigError(f"--seeds {seeds} is invalid: must be >= 1")
     # make_spec wants something to sweep: one seed is a sweep of one run here.
-    make_spec(scenario, seeds=max(seeds, 2), fixed=fixed, duration_s=duration_s)
+    base = make_spec(scenario, seeds=max(seeds, 2), fixed=fixed, duration_s=duration_s)
+    validate(expand(dataclasses.replace(base, seeds=1)))  # a bad --set is not a condition's
     out = []
     for cond in campaign.conditions:
         try:
@@ -355,7 +356,7 @@ def plot(report: dict[str, Any], path: Path) -> None:
             ha="center",
             fontsize=8,
         )
-    ax.axhline(0.95, color="grey", ls="--", lw=0.8, label="95 %")
+    ax.axhline(0.95, color="grey", ls="--", lw=0.8, label="goal: 95 %")
     ax.set_xticks(range(len(names)), names, rotation=30, ha="right")
     ax.set_xlim(-0.6, len(names) - 0.4)
     ax.set_ylim(-0.02, 1.1)
