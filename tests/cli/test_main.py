@@ -20,12 +20,13 @@ def _subcommands() -> list[str]:
 
 
 def test_the_commands_in_their_order():
-    """`steepwalk --help` lists the twelve commands in the order of the README."""
+    """`steepwalk --help` lists the thirteen commands in the order of the README."""
     assert _subcommands() == [
         "list",
         "run",
         "bench",
         "sweep",
+        "robustness",
         "sweep-plot",
         "identify-com",
         "identify-foot",
