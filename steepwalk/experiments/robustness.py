@@ -26,7 +26,8 @@ Each run is judged (:func:`judge`):
   that neither fell nor slipped (outcome ``completed``, or ``timeout`` at the simulated time
   limit) -- :func:`success_rule` says which rule applied, and the outputs repeat it;
 * **failure**: any other outcome of the simulation (``fell``, ``slipped``, a walk's
-  ``timeout`` at its own time limit), counted by outcome and by ``outcome_reason``;
+  ``timeout`` at its own time limit), counted by outcome and by the class of its
+  ``outcome_reason`` (:func:`reason_class`: the reason without its numbers);
 * **software defect**: the run raised (outcome ``error``), counted apart and not in the rate;
 * **wall-time limit**: the run exceeded ``--run-timeout`` (recorded ``failed`` with outcome
   ``timeout``): neither a success nor a failure of the robot, counted apart too.
@@ -262,13 +263,24 @@ def default_campaign_dir(
     return Path("robustness") / f"{Path(scenario).stem}-{stem}-{h}"
 
 
+def reason_class(outcome: str, reason: str | None) -> str:
+    """A failure's class: its outcome and its reason with the time and the numbers as ``#``.
+
+    ``fell`` with ``t=83.10s: trunk dropped 0.120 m, tilted 30.0 deg`` is
+    ``fell: trunk dropped # m, tilted # deg``, so that failures of one kind count together.
+    """
+    text = re.sub(r"^t=[-+\d.eE]+s: ", "", (reason or "").strip())
+    text = re.sub(r"[-+]?\d+(\.\d+)?([eE][-+]?\d+)?", "#", text)
+    return f"{outcome}: {text or 'no reason given'}"
+
+
 def summarise_condition(
     cond: Condition, records: list[dict[str, Any]], seeds: int, shortened: bool
 ) -> dict[str, Any]:
     """One condition's row: counts, the rate and its Wilson 95 % interval, failures, defects."""
     verdicts = [(judge(r, shortened), r) for r in records]
     kinds = Counter(v for v, _ in verdicts)
-    failures = [r["summary"] for v, r in verdicts if v == "failure"]
+    failures = [r for v, r in verdicts if v == "failure"]
     judged = kinds["success"] + kinds["failure"]
     rate = kinds["success"] / judged if judged else None
     interval = list(wilson_interval(kinds["success"], judged)) if judged else None
@@ -282,10 +294,26 @@ def summarise_condition(
         "failures": kinds["failure"],
         "success_rate": rate,
         "wilson95": interval,
-        "failures_by_outcome": dict(sorted(Counter(s["outcome"] for s in failures).items())),
-        "failures_by_reason": dict(
-            sorted(Counter(f"{s['outcome']}: {s.get('outcome_reason')}" for s in failures).items())
+        "failures_by_outcome": dict(
+            sorted(Counter(r["summary"]["outcome"] for r in failures).items())
         ),
+        "failures_by_reason": dict(
+            sorted(
+                Counter(
+                    reason_class(r["summary"]["outcome"], r["summary"].get("outcome_reason"))
+                    for r in failures
+                ).items()
+            )
+        ),
+        "failed_runs": [
+            {
+                "run_id": r["run_id"],
+                "seed": r["seed"],
+                "outcome": r["summary"]["outcome"],
+                "reason": r["summary"].get("outcome_reason"),
+            }
+            for r in failures
+        ],
         "software_defects": kinds["defect"],
         "defects": [
             {"run_id": r["run_id"], "seed": r["seed"], "reason": r["summary"].get("outcome_reason")}
@@ -300,6 +328,10 @@ def _pct(x: float | None) -> str:
     return "-" if x is None else f"{100 * x:.1f} %"
 
 
+def _duration_text(duration_s: float | None) -> str:
+    return "the scenario's own" if duration_s is None else f"{duration_s:g} s"
+
+
 def markdown(report: dict[str, Any]) -> str:
     """``robustness.md``: the rule, then one table row per condition."""
     lines = [
@@ -307,8 +339,7 @@ def markdown(report: dict[str, Any]) -> str:
         "",
         f"{report['seeds']} seeds per condition (`nuisance.seed` = 0..{report['seeds'] - 1}); "
         f"fixed overrides: {', '.join(f'`{t}`' for t in report['fixed']) or 'none'}; "
-        f"duration: {'the scenario own' if report['duration_s'] is None else report['duration_s']}"
-        f"{'' if report['duration_s'] is None else ' s'}.",
+        f"duration: {_duration_text(report['duration_s'])}.",
         "",
         f"{report['success_rule']}. Runs that raised (outcome `error`) are software defects and "
         "runs over the wall-time limit are not judged: both are counted apart, outside the rate. "
@@ -460,6 +491,7 @@ __all__ = [
     "load_campaign",
     "markdown",
     "plot",
+    "reason_class",
     "run_campaign",
     "success_rule",
     "summarise_condition",

@@ -17,7 +17,7 @@ def _fake_run(scenario, out_dir=None, **kwargs):
     if noise >= 2.0 and seed == 2:
         raise RuntimeError("a bug in the controller")
     outcome, reason = (
-        ("fell", "trunk tilted 30 deg")
+        ("fell", "t=0.12s: trunk dropped 0.100 m, tilted 31.5 deg")
         if noise >= 2.0 and seed == 1
         else (
             "timeout",
@@ -117,6 +117,14 @@ def test_a_condition_is_the_sweep_of_its_overrides_times_the_seeds():
     assert "condition" not in str(exc.value)
 
 
+def test_a_reason_class_drops_the_time_and_the_numbers():
+    """Failures of one kind at different times and sizes fall into one class."""
+    a = rb.reason_class("slipped", "t=83.10s: a stance foot moved 0.051 m")
+    b = rb.reason_class("slipped", "t=7.00s: a stance foot moved 1.2e-01 m")
+    assert a == b == "slipped: a stance foot moved # m"
+    assert rb.reason_class("timeout", "") == "timeout: no reason given"
+
+
 def test_judging_a_record():
     """completed succeeds; a sim-time timeout only when shortened; error and wall limit apart."""
 
@@ -150,7 +158,8 @@ def test_counts_defects_apart_and_a_second_call_runs_nothing(tmp_path):
     assert (noisy["runs"], noisy["successes"], noisy["failures"]) == (3, 1, 1)
     assert noisy["judged"] == 2 and noisy["success_rate"] == 0.5
     assert noisy["software_defects"] == 1 and noisy["defects"][0]["seed"] == 2
-    assert noisy["failures_by_reason"] == {"fell: trunk tilted 30 deg": 1}
+    assert noisy["failures_by_reason"] == {"fell: trunk dropped # m, tilted # deg": 1}
+    assert noisy["failed_runs"][0]["seed"] == 1
     assert noisy["wilson95"] == pytest.approx(list(wilson_interval(1, 2)))
     assert "shortened duration of 0.2 s" in res.report["success_rule"]
     on_disk = json.loads((tmp_path / rb.JSON_FILE).read_text())
