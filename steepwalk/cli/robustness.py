@@ -33,7 +33,7 @@ def register(subparsers) -> None:
         "robustness",
         help="success rates of a scenario under nuisances, over seeds (Ray)",
         description="Run a scenario under each condition of a campaign file, over seeds, as "
-        "sweep runs (resumable); write per condition the success rate with its Wilson 95 %% "
+        "sweep runs (resumable); write per condition the success rate with its Wilson 95 % "
         "interval, the failures by outcome and reason, the software defects apart, and a "
         "figure. See docs/robustness.md.",
     )
