@@ -495,25 +495,29 @@ class _Run:
     def _timed_loop(self, progress: RunProgress, loop_wall0: float, phase_ns: np.ndarray) -> None:
         """:meth:`_loop` with a clock read between its phases (the benchmark's variant).
 
-        The same calls in the same order as :meth:`_loop` (``Stack.control`` spelled out), so
-        the run is the same; the plain loop stays free of the timers. Fills ``phase_ns[step]``
-        with the wall time of each of :data:`LOOP_PHASES`, ns.
+        The same calls in the same order as :meth:`_loop` (``Stack.control`` spelled out, its
+        loop guard included), so the run is the same; the plain loop stays free of the timers.
+        Fills ``phase_ns[step]`` with the wall time of each of :data:`LOOP_PHASES`, ns.
         """
         stack, log_every, cycle_us = self.stack, self.log_every, self.cycle_us
         backend, task, ctrl, metrics = stack.backend, stack.task, stack.controller, stack.metrics
-        recorder, view, log = self.recorder, self.view, self.log
+        recorder, view, log, guard = self.recorder, self.view, self.log, stack.guard
         clock = time.perf_counter_ns
         for step in range(self.n_steps):
             self.step = step
             t0 = clock()
             obs = backend.observe()
             t1 = clock()
-            est = stack.estimate(obs)
-            t2 = clock()
-            ref = task.update(obs.time_s, est)
-            t3 = clock()
-            tau = ctrl.update(est, ref)
-            t4 = clock()
+            if not guard.accept(obs):  # as Stack.control: hold the last command
+                est, ref, tau = stack.estimator.state, task.reference, guard.held_torques()
+                t2 = t3 = t4 = clock()
+            else:
+                est = stack.estimate(obs)
+                t2 = clock()
+                ref = task.update(obs.time_s, est)
+                t3 = clock()
+                tau = guard.torques(ctrl.update(est, ref))
+                t4 = clock()
             cycle_us[step] = (t4 - t0) * 1e-3
             backend.step(tau)
             t5 = clock()
