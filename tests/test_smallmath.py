@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from steepwalk.smallmath import cross, dot3, dot3_einsum, dot3_gemv, fma
+from steepwalk.smallmath import cross, dot3, dot3_einsum, dot3_gemv, fma, rotate_by_exp
 
 
 def test_cross_matches_numpy_with_broadcasting():
@@ -42,3 +42,15 @@ def test_dot3_agrees_with_numpy_dot_matmul_and_einsum():
             assert dot3_einsum(*a[i], *b[i]) == pytest.approx(rows[i], rel=1e-15, abs=1e-300)
         for i in range(3):
             assert dot3_gemv(*a[i], *b[0]) == pytest.approx(Ax[i], rel=1e-15, abs=1e-300)
+
+
+def test_rotate_by_exp_matches_rodrigues():
+    """rotate_by_exp(R, e) equals R times Pinocchio's SO(3) exponential of e."""
+    import pinocchio as pin
+
+    e = np.array([0.3, -0.2, 0.5])
+    R = pin.exp3(np.array([-0.2, 0.0, 0.1]))
+    out = np.empty((3, 3))
+    for vec in (e, np.zeros(3), np.array([1e-13, 0, 0])):
+        rotate_by_exp(R, vec, out)
+        np.testing.assert_allclose(out, R @ pin.exp3(vec), atol=1e-12)

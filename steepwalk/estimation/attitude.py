@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from steepwalk.sim.nuisance import rotate_by_exp
+from steepwalk.smallmath import rotate_by_exp
 
 
 class AttitudeFilter:

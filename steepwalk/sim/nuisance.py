@@ -30,32 +30,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from steepwalk.sim.config import NuisanceConfig
+from steepwalk.smallmath import rotate_by_exp
 
 STREAM = 0x5E4E
 """Second entropy word of this class's generator: ``default_rng([seed, STREAM])``."""
-
-
-@njit(cache=True)
-def rotate_by_exp(R: np.ndarray, e: np.ndarray, out: np.ndarray) -> None:
-    """``out = R exp([e]x)`` (Rodrigues' formula), for a rotation vector ``e`` (3,), rad."""
-    th = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
-    if th < 1e-12:
-        a, b = 1.0, 0.5
-    else:
-        a, b = math.sin(th) / th, (1.0 - math.cos(th)) / (th * th)
-    x, y, z = e[0], e[1], e[2]
-    # exp = I + a K + b K^2, K = [e]x
-    E00, E01, E02 = 1.0 - b * (y * y + z * z), -a * z + b * x * y, a * y + b * x * z
-    E10, E11, E12 = a * z + b * x * y, 1.0 - b * (x * x + z * z), -a * x + b * y * z
-    E20, E21, E22 = -a * y + b * x * z, a * x + b * y * z, 1.0 - b * (x * x + y * y)
-    for r in range(3):
-        r0, r1, r2 = R[r, 0], R[r, 1], R[r, 2]
-        out[r, 0] = r0 * E00 + r1 * E10 + r2 * E20
-        out[r, 1] = r0 * E01 + r1 * E11 + r2 * E21
-        out[r, 2] = r0 * E02 + r1 * E12 + r2 * E22
 
 
 class Nuisances:
@@ -167,4 +147,4 @@ class Nuisances:
         return ring[self._head]  # the oldest entry: written delay_steps calls ago
 
 
-__all__ = ["STREAM", "Nuisances", "rotate_by_exp"]
+__all__ = ["STREAM", "Nuisances"]

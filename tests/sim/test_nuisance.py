@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from steepwalk.sim.config import NuisanceConfig
-from steepwalk.sim.nuisance import Nuisances, rotate_by_exp
+from steepwalk.sim.nuisance import Nuisances
 
 DT = 0.001
 
@@ -122,18 +122,6 @@ def test_orientation_drift_is_a_rotation_by_the_walk():
         assert angle == pytest.approx(np.linalg.norm(e), abs=1e-9)
         errs.append(e.copy())
     assert np.var(errs) == pytest.approx(sd**2 * n * DT, rel=0.15)
-
-
-def test_rotate_by_exp_matches_rodrigues():
-    """rotate_by_exp(R, e) equals R times Pinocchio's SO(3) exponential of e."""
-    import pinocchio as pin
-
-    e = np.array([0.3, -0.2, 0.5])
-    R = pin.exp3(np.array([-0.2, 0.0, 0.1]))
-    out = np.empty((3, 3))
-    for vec in (e, np.zeros(3), np.array([1e-13, 0, 0])):
-        rotate_by_exp(R, vec, out)
-        np.testing.assert_allclose(out, R @ pin.exp3(vec), atol=1e-12)
 
 
 def test_reset_reproduces_the_same_errors():
