@@ -101,6 +101,14 @@ class Terrain(Protocol):
     def face_index(self, p_in_world: np.ndarray) -> int:
         """Index in :attr:`faces` of the face closest to (or under) a point (3,), m."""
 
+    def face_at(self, p_in_world: np.ndarray) -> Face:
+        """The plane the terrain is locally under a point (3,), m: its face, or its tangent plane.
+
+        The planner places footholds and swings on it; on a piecewise-planar terrain it is
+        ``faces[face_index(p)]``, on a curved or rough one the tangent plane at the surface
+        point under ``p``.
+        """
+
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
         """Unit normal (3,) of the face under a point (3,), m, pointing into free space."""
 
@@ -160,6 +168,10 @@ class TerrainGeometry:
         if self.kind != "groove":
             return 0
         return 0 if p_in_world[1] >= 0.0 else 1
+
+    def face_at(self, p_in_world: np.ndarray) -> Face:
+        """The face under a point: ``faces[face_index(p)]``."""
+        return self.faces[self.face_index(p_in_world)]
 
     @functools.cached_property
     def face_normals(self) -> np.ndarray:

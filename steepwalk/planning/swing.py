@@ -119,10 +119,10 @@ def foothold(
         raise ValueError(f"hip_projection = {hip_projection!r}: must be one of {HIP_PROJECTIONS}")
     hip = np.asarray(hip_in_world, dtype=float)
     if p_lift_in_world is None:
-        face = terrain.faces[terrain.face_index(hip)]
+        face = terrain.face_at(hip)
     else:
         lift = np.asarray(p_lift_in_world, dtype=float)
-        face = terrain.faces[terrain.face_index(lift)]
+        face = terrain.face_at(lift)
     if plane not in FOOTHOLD_PLANES:
         raise ValueError(f"plane = {plane!r}: must be one of {FOOTHOLD_PLANES}")
     normal = face.normal

@@ -642,7 +642,7 @@ def nominal_stance(
         x = base_x_m + sx * (hip_x[i] + foot_x_offset_m)
         y = sy * stance_width_m
         probe = np.array([x, y, terrain.height_at(x, y)])
-        face = terrain.faces[terrain.face_index(probe)]
+        face = terrain.face_at(probe)
         n = face.normal
         target = face.offset_m + foot_radius_m - foot_penetration_m
         z = (target - n[0] * x - n[1] * y) / n[2]
