@@ -196,9 +196,7 @@ def static_ratio(name: str, theta_deg: float, mu: float = 1.0) -> StaticResult:
                 )
             except ValueError:
                 continue
-            normals = np.array(
-                [terrain.face_at(p).normal for p in st.p_feet_in_world]
-            )
+            normals = np.array([terrain.face_at(p).normal for p in st.p_feet_in_world])
             worst, worst_joint = 0.0, -1
             for swing in range(4):
                 stance = tuple(i for i in range(4) if i != swing)
