@@ -16,7 +16,7 @@ def register(subparsers) -> None:
         "replay",
         help="write RUN_DIR/replay.html, a self-contained 3D replay of a run",
         description="Write one self-contained HTML page (no network, no server) that plays a "
-        "run in a browser: HyQ's meshes, the terrain, each stance foot's measured force and "
+        "run in a browser: the robot's meshes, the terrain, each stance foot's measured force and "
         "friction pyramids, the CoM and its target, the gait state, a time slider. "
         "See docs/replay.md.",
     )

@@ -29,7 +29,6 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.viz.scene import (
     FORCE_SCALE_M_PER_N,
     GAIT_STATE_NAMES,
@@ -171,7 +170,8 @@ class _Writer:
             )
             for v in s.visuals
         ]
-        size = m.Vector3(x=2 * FOOT_RADIUS_M, y=2 * FOOT_RADIUS_M, z=2 * FOOT_RADIUS_M)
+        d = 2 * s.foot_radius_m
+        size = m.Vector3(x=d, y=d, z=d)
         robot += [
             self.entity(
                 t,

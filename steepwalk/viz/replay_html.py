@@ -27,7 +27,6 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.viz.scene import (
     FORCE_SCALE_M_PER_N,
     GAIT_STATE_NAMES,
@@ -140,7 +139,8 @@ def page_meta(scene: ReplayScene, layout: dict[str, dict]) -> dict:
             for v in scene.visuals
         ],
         "mesh_cell_m": MESH_CELL_M,
-        "foot_radius_m": FOOT_RADIUS_M,
+        "foot_radius_m": scene.foot_radius_m,
+        "robot": scene.robot,
         "force_scale_m_per_n": FORCE_SCALE_M_PER_N,
         "pyramid_height_m": PYRAMID_HEIGHT_M,
         "n_faces": len(p.true_normals),

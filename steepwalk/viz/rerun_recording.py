@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.viz.scene import (
     FORCE_SCALE_M_PER_N,
     GAIT_STATE_NAMES,
@@ -159,7 +158,9 @@ def _log_static(rr, rec, scene: ReplayScene, summary: dict) -> None:
             static=True,
         )
     rec.log(
-        "world/feet", rr.Points3D.from_fields(radii=FOOT_RADIUS_M, colors=[32, 32, 32]), static=True
+        "world/feet",
+        rr.Points3D.from_fields(radii=scene.foot_radius_m, colors=[32, 32, 32]),
+        static=True,
     )
     rec.log("world/com", rr.Points3D.from_fields(radii=0.03, colors=_GREEN), static=True)
     rec.log("world/com_target", rr.Points3D.from_fields(radii=0.045, colors=_ORANGE), static=True)

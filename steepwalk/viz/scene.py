@@ -3,8 +3,9 @@
 A run directory holds ``summary.json`` (with the whole configuration under ``config``) and
 ``log.npz`` (one row every 10 ms, :mod:`steepwalk.experiments.run_log`). Nothing else is needed:
 
-* **Robot.** HyQ's visual meshes (the URDF's COLLADA files, converted by
-  :mod:`steepwalk.robot.meshes`, decimated by vertex clustering, :func:`cluster_mesh`) placed at
+* **Robot.** The run's robot (``robot.name``, HyQ by default): its visual meshes (the URDF's
+  COLLADA files, converted by :mod:`steepwalk.robot.meshes`, decimated by vertex clustering,
+  :func:`cluster_mesh`) placed at
   each link's frame by Pinocchio's forward kinematics of the logged base pose
   (``p_base_true_in_world`` and ``rpy_true_rad``, ZYX) and joint angles (``q_rad``). The log has
   no base quaternion: it is rebuilt from the roll, pitch and yaw (:func:`quat_xyzw_from_rpy`),
@@ -35,6 +36,7 @@ import numpy as np
 from steepwalk.control.friction import contact_tangents, pyramid_rows
 from steepwalk.experiments.run_log import load_log
 from steepwalk.planning.gait import State
+from steepwalk.robot.description import RobotDescription, robot_description
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEGS
 from steepwalk.robot.urdf_parse import parse_urdf
 from steepwalk.sim.world import TERRAIN_MARGIN_M, TERRAIN_WALL_WIDTH_M
@@ -154,6 +156,8 @@ class ReplayScene:
         com_in_world: (n, 3) the true CoM, m.
         com_des_in_world: (n, 3) its target, m.
         gait_state: (n,) int, index in :data:`GAIT_STATE_NAMES`.
+        robot: the robot's name (``robot.name``).
+        foot_radius_m: radius of its spherical feet, m.
     """
 
     run_dir: Path
@@ -180,6 +184,8 @@ class ReplayScene:
     com_in_world: np.ndarray
     com_des_in_world: np.ndarray
     gait_state: np.ndarray
+    robot: str = "hyq"
+    foot_radius_m: float = FOOT_RADIUS_M
 
     @property
     def n_frames(self) -> int:
@@ -402,24 +408,32 @@ def terrain_mesh(terrain: TerrainGeometry) -> tuple[np.ndarray, np.ndarray, np.n
     return np.array(vertices), np.array(triangles, dtype=np.uint32), np.array(segments)
 
 
-def robot_meshes(cell_m: float = MESH_CELL_M) -> tuple[tuple[MeshAsset, ...], tuple[Visual, ...]]:
-    """HyQ's visual meshes (decimated) and where each link carries one.
+def robot_meshes(
+    cell_m: float = MESH_CELL_M, description: RobotDescription | None = None
+) -> tuple[tuple[MeshAsset, ...], tuple[Visual, ...]]:
+    """A robot's visual meshes (decimated) and where each link carries one.
 
     Args:
         cell_m: vertex-clustering cell of :func:`cluster_mesh`, m.
+        description: the robot; HyQ's if None.
     """
     from steepwalk.robot.meshes import ensure_stl, read_binary_stl
 
-    links, _ = parse_urdf()
+    links, _ = parse_urdf(None if description is None else description.urdf_path)
     assets: dict[str, MeshAsset] = {}
+    names: dict[str, str] = {}  # mesh URI -> asset name: the file's stem, unless two files share it
     visuals = []
     for link in links.values():
         for shape in link.visuals:
             if shape.kind != "mesh":
                 continue
-            name = Path(shape.mesh_uri).stem
+            uri = shape.mesh_uri
+            if uri not in names:
+                stem = Path(uri).stem
+                names[uri] = stem if stem not in names.values() else ensure_stl(uri).stem
+            name = names[uri]
             if name not in assets:
-                corners, _ = read_binary_stl(ensure_stl(shape.mesh_uri))
+                corners, _ = read_binary_stl(ensure_stl(uri))
                 vertices, triangles = cluster_mesh(corners, cell_m)
                 assets[name] = MeshAsset(name, vertices, triangles, PART_RGBA.get(name, _GREY))
             pose = np.eye(4)
@@ -433,14 +447,16 @@ def visual_poses(
     p_base_in_world: np.ndarray,
     rpy_base_rad: np.ndarray,
     q_joints_rad: np.ndarray,
+    description: RobotDescription | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """World poses of the visuals by Pinocchio's forward kinematics of HyQ, frame by frame.
+    """World poses of the visuals by Pinocchio's forward kinematics of the robot, frame by frame.
 
     Args:
-        visuals: from :func:`robot_meshes`.
+        visuals: from :func:`robot_meshes` (of the same robot).
         p_base_in_world: (n, 3) base positions, m.
         rpy_base_rad: (n, 3) base roll, pitch, yaw (ZYX), rad.
         q_joints_rad: (n, 12) joint angles, rad, steepwalk's joint order.
+        description: the robot; HyQ's if None.
 
     Returns:
         ``(p, quat)``: (n, V, 3) positions, m, and (n, V, 4) quaternions ``(x, y, z, w)``.
@@ -449,7 +465,7 @@ def visual_poses(
 
     from steepwalk.robot.model import HyqModel
 
-    model = HyqModel().model
+    model = HyqModel(description=description).model
     data = model.createData()
     frame_ids = [model.getFrameId(v.link) for v in visuals]
     n, nv = len(p_base_in_world), len(visuals)
@@ -513,9 +529,10 @@ def load_scene(
     terrain = TerrainGeometry.from_degrees(t["kind"], float(t["theta_deg"]), float(t["length_m"]))
     rows = slice(None, None, stride)
     sel = {k: np.asarray(v[rows], dtype=float) for k, v in log.items()}
-    meshes, visuals = robot_meshes(mesh_cell_m)
+    robot = robot_description(str(config.get("robot", {}).get("name") or "hyq"))
+    meshes, visuals = robot_meshes(mesh_cell_m, robot)
     p_vis, quat_vis = visual_poses(
-        visuals, sel["p_base_true_in_world"], sel["rpy_true_rad"], sel["q_rad"]
+        visuals, sel["p_base_true_in_world"], sel["rpy_true_rad"], sel["q_rad"], robot
     )
     feet = sel["p_feet_true_in_world"]
     normals = terrain.normals_at(feet.reshape(-1, 3))
@@ -538,7 +555,7 @@ def load_scene(
         p_visual_in_world=p_vis,
         quat_visual_xyzw=quat_vis,
         p_feet_in_world=feet,
-        p_contact_in_world=feet - FOOT_RADIUS_M * normals.reshape(feet.shape),
+        p_contact_in_world=feet - robot.foot_radius_m * normals.reshape(feet.shape),
         f_meas_in_world=sel["f_meas_in_world"],
         f_des_in_world=sel["f_des_in_world"],
         stance=sel["stance_true"] > 0.5,
@@ -546,6 +563,8 @@ def load_scene(
         com_in_world=sel["com_true_in_world"],
         com_des_in_world=sel["com_des_in_world"],
         gait_state=np.rint(sel["gait_state"]).astype(int),
+        robot=robot.name,
+        foot_radius_m=robot.foot_radius_m,
     )
 
 

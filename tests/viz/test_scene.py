@@ -8,6 +8,9 @@ import pinocchio as pin
 import pytest
 
 from steepwalk.control.friction import pyramid_rows
+from steepwalk.experiments.config import load_scenario
+from steepwalk.experiments.runner import run_scenario
+from steepwalk.robot.description import robot_description
 from steepwalk.robot.legs import FOOT_LINKS, LEGS
 from steepwalk.robot.urdf_parse import parse_urdf
 from steepwalk.terrain import TerrainGeometry
@@ -188,3 +191,52 @@ def test_pyramid_polylines_close_the_rim():
     np.testing.assert_allclose(lines[-1][0], lines[-1][-1])
     np.testing.assert_allclose([line[-1][2] for line in lines[:4]], 0.2)
     assert len(sc.pyramid_polylines(np.tile(edges, (8, 1)), 0.2, every=4)) == 8 + 1
+
+
+@pytest.fixture(scope="module")
+def go2_scene(tmp_path_factory):
+    """The scene of 0.5 s of Go2 standing in the 50 deg groove."""
+    out = tmp_path_factory.mktemp("viz-go2")
+    cfg = load_scenario("stand50", ["robot.name=go2"])
+    run_scenario(cfg, out_dir=out, duration_s=0.5, progress=False, plots=False)
+    return sc.load_scene(out)
+
+
+def test_another_robot_is_drawn_with_its_own_meshes_and_feet(go2_scene):
+    """A Go2 run is drawn with Go2's meshes and foot radius; its feet sit on the true terrain."""
+    go2 = robot_description("go2")
+    links, _ = parse_urdf(go2.urdf_path)
+    n_meshes = sum(s.kind == "mesh" for link in links.values() for s in link.visuals)
+    assert go2_scene.robot == "go2" and go2_scene.foot_radius_m == go2.foot_radius_m
+    assert len(go2_scene.visuals) == n_meshes and "calf" in {m.name for m in go2_scene.meshes}
+    d = go2_scene.terrain.signed_distances(go2_scene.p_contact_in_world[go2_scene.stance])
+    assert go2_scene.stance.any() and np.all(np.abs(d) < 3e-3)
+
+
+def test_another_robots_link_poses_carry_its_logged_feet(go2_scene):
+    """Go2's rebuilt lower-leg poses carry the logged foot centres at the URDF's offset (0.1 mm)."""
+    go2 = robot_description("go2")
+    _, joints = parse_urdf(go2.urdf_path)
+    feet = {link: leg for leg, link in go2.foot_links.items()}
+    offsets = {  # foot-sphere centre in the frame of the link that carries the foot
+        j.parent: (
+            j.pose.pos + j.pose.R @ go2.foot_centre_in_link_m[go2.legs.index(feet[j.child])],
+            go2.legs.index(feet[j.child]),
+        )
+        for j in joints
+        if j.child in feet
+    }
+    checked = 0
+    for j, visual in enumerate(go2_scene.visuals):
+        if visual.link not in offsets:
+            continue
+        offset, leg = offsets[visual.link]
+        q = go2_scene.quat_visual_xyzw[:, j]
+        R = np.array([pin.Quaternion(w[3], *w[:3]).toRotationMatrix() for w in q])
+        local = np.einsum(
+            "nji,nj->ni", R, go2_scene.p_feet_in_world[:, leg] - go2_scene.p_visual_in_world[:, j]
+        )
+        expected = np.linalg.inv(visual.pose_in_link) @ np.append(offset, 1.0)
+        np.testing.assert_allclose(local, np.tile(expected[:3], (go2_scene.n_frames, 1)), atol=1e-4)
+        checked += 1
+    assert checked == 4
