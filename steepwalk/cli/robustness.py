@@ -60,7 +60,7 @@ def register(subparsers) -> None:
     s.add_argument(
         "--duration",
         type=float,
-        help="simulated time limit of each run, s (then success = neither fell nor slipped)",
+        help="simulated time limit of each run, s (then success = neither fell nor slipped, and walked min_progress of the reference condition's distance)",
     )
     s.add_argument(
         "--workers",

@@ -24,10 +24,13 @@ Each run is judged (:func:`judge`):
 
 * **success**: outcome ``completed``; with a shortened duration (``duration_s`` given) a run
   that neither fell nor slipped (outcome ``completed``, or ``timeout`` at the simulated time
-  limit) -- :func:`success_rule` says which rule applied, and the outputs repeat it;
+  limit) and walked at least ``min_progress`` (default 0.8) of the median distance of the
+  campaign's ``reference`` condition (``none`` when there is one: the nuisance-free runs of
+  the same duration) -- :func:`success_rule` says which rule applied, and the outputs repeat it;
 * **failure**: any other outcome of the simulation (``fell``, ``slipped``, a walk's
-  ``timeout`` at its own time limit), counted by outcome and by the class of its
-  ``outcome_reason`` (:func:`reason_class`: the reason without its numbers);
+  ``timeout`` at its own time limit, and ``stalled``: a shortened run short of that distance),
+  counted by outcome and by the class of its ``outcome_reason`` (:func:`reason_class`: the
+  reason without its numbers);
 * **software defect**: the run raised (outcome ``error``), counted apart and not in the rate;
 * **wall-time limit**: the run exceeded ``--run-timeout`` (recorded ``failed`` with outcome
   ``timeout``): neither a success nor a failure of the robot, counted apart too.
@@ -70,7 +73,9 @@ CAMPAIGN_FILE = "campaign.json"
 JSON_FILE = "robustness.json"
 MD_FILE = "robustness.md"
 FIGURE_FILE = "robustness.png"
-_TOP_KEYS = ("description", "conditions")
+_TOP_KEYS = ("description", "conditions", "reference", "min_progress")
+DEFAULT_MIN_PROGRESS = 0.8
+"""A shortened run that neither falls nor slips needs this fraction of the reference's distance."""
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 
 
@@ -95,11 +100,18 @@ class Campaign:
         conditions: the conditions, in the file's order.
         description: free text.
         source: the file read (None when built in code).
+        reference: the condition whose median distance a shortened run's progress is measured
+            against (the nuisance-free one; ``none`` in the default campaign); None: no
+            progress criterion.
+        min_progress: the fraction of the reference's median distance that a shortened run
+            must walk to count as a success (a stall is a failure), in (0, 1].
     """
 
     conditions: tuple[Condition, ...]
     description: str = ""
     source: str | None = None
+    reference: str | None = None
+    min_progress: float = DEFAULT_MIN_PROGRESS
 
 
 def _value_text(where: str, value: Any) -> str:
@@ -167,7 +179,21 @@ def campaign_from_dict(data: dict[str, Any], source: str | None = None) -> Campa
     if not isinstance(description, str):
         raise ConfigError(f"description = {description!r} is invalid: must be a string")
     conds = tuple(_condition(str(n), t) for n, t in conditions.items())
-    return Campaign(conds, description, source)
+    names = [c.name for c in conds]
+    reference = data.get("reference", "none" if "none" in names else None)
+    if reference is not None and reference not in names:
+        raise ConfigError(
+            f"reference = {reference!r} is not a condition of the campaign; its conditions are "
+            f"{', '.join(names)}"
+        )
+    min_progress = data.get("min_progress", DEFAULT_MIN_PROGRESS)
+    if (
+        isinstance(min_progress, bool)
+        or not isinstance(min_progress, int | float)
+        or not 0.0 < min_progress <= 1.0
+    ):
+        raise ConfigError(f"min_progress = {min_progress!r} is invalid: must be a number in (0, 1]")
+    return Campaign(conds, description, source, reference, float(min_progress))
 
 
 def load_campaign(path: str | Path) -> Campaign:
@@ -190,26 +216,69 @@ def load_campaign(path: str | Path) -> Campaign:
         raise ConfigError(f"--campaign {str(path)!r}: {exc}") from None
 
 
-def success_rule(duration_s: float | None) -> str:
+def success_rule(
+    duration_s: float | None, min_distance_m: float | None = None, campaign: Campaign | None = None
+) -> str:
     """The rule that makes a run a success, in words (repeated in every output)."""
     if duration_s is None:
         return "success = outcome `completed` (the scenario's own duration)"
-    return (
+    rule = (
         f"success = neither fell nor slipped in the shortened duration of {duration_s:g} s "
         "(outcome `completed`, or `timeout` at the simulated time limit)"
     )
+    if min_distance_m is None:
+        return rule + "; no progress criterion (the campaign has no reference condition)"
+    return rule + (
+        f" and walked at least {min_distance_m:.3f} m ({campaign.min_progress:g} of condition "
+        f"`{campaign.reference}`'s median distance: a stall is a failure)"
+    )
 
 
-def judge(record: dict[str, Any], shortened: bool) -> str:
-    """``success``, ``failure``, ``defect`` (the run raised) or ``wall_timeout`` of a record."""
-    outcome = record["summary"].get("outcome")
+STALLED = "stalled"
+"""The outcome class of a shortened run that neither fell nor slipped but did not progress."""
+
+
+def judge(record: dict[str, Any], shortened: bool, min_distance_m: float | None = None) -> str:
+    """``success``, ``failure``, ``defect`` (the run raised) or ``wall_timeout`` of a record.
+
+    Args:
+        record: a sweep record (``summary``, ``failed``).
+        shortened: the campaign ran a shortened duration, so ``timeout`` can be a success.
+        min_distance_m: with ``shortened``, the least ``distance_m`` of a success (a run that
+            timed out short of it stalled: a failure); None: no progress criterion.
+    """
+    summary = record["summary"]
+    outcome = summary.get("outcome")
     if outcome == "error":
         return "defect"
     if record.get("failed"):
         return "wall_timeout"
-    if outcome == "completed" or (shortened and outcome == "timeout"):
+    if outcome == "completed":
         return "success"
+    if shortened and outcome == "timeout":
+        distance = summary.get("distance_m")
+        if min_distance_m is None or (distance is not None and distance >= min_distance_m):
+            return "success"
     return "failure"
+
+
+def failure_outcome(record: dict[str, Any], shortened: bool) -> str:
+    """The outcome a failure is counted under: a shortened run's ``timeout`` is ``stalled``."""
+    outcome = record["summary"]["outcome"]
+    return STALLED if shortened and outcome == "timeout" else outcome
+
+
+def reference_distance_m(records: list[dict[str, Any]]) -> float | None:
+    """Median ``distance_m`` of a reference condition's runs that did not raise (None if none)."""
+    d = sorted(
+        r["summary"]["distance_m"]
+        for r in records
+        if r["summary"].get("outcome") != "error" and r["summary"].get("distance_m") is not None
+    )
+    if not d:
+        return None
+    n = len(d)
+    return float(d[n // 2]) if n % 2 else 0.5 * float(d[n // 2 - 1] + d[n // 2])
 
 
 def condition_specs(
@@ -275,10 +344,17 @@ def reason_class(outcome: str, reason: str | None) -> str:
 
 
 def summarise_condition(
-    cond: Condition, records: list[dict[str, Any]], seeds: int, shortened: bool
+    cond: Condition,
+    records: list[dict[str, Any]],
+    seeds: int,
+    shortened: bool,
+    min_distance_m: float | None = None,
 ) -> dict[str, Any]:
-    """One condition's row: counts, the rate and its Wilson 95 % interval, failures, defects."""
-    verdicts = [(judge(r, shortened), r) for r in records]
+    """One condition's row: counts, the rate and its Wilson 95 % interval, failures, defects.
+
+    ``min_distance_m``: the progress criterion of :func:`judge` (shortened runs only).
+    """
+    verdicts = [(judge(r, shortened, min_distance_m), r) for r in records]
     kinds = Counter(v for v, _ in verdicts)
     failures = [r for v, r in verdicts if v == "failure"]
     judged = kinds["success"] + kinds["failure"]
@@ -295,12 +371,14 @@ def summarise_condition(
         "success_rate": rate,
         "wilson95": interval,
         "failures_by_outcome": dict(
-            sorted(Counter(r["summary"]["outcome"] for r in failures).items())
+            sorted(Counter(failure_outcome(r, shortened) for r in failures).items())
         ),
         "failures_by_reason": dict(
             sorted(
                 Counter(
-                    reason_class(r["summary"]["outcome"], r["summary"].get("outcome_reason"))
+                    reason_class(
+                        failure_outcome(r, shortened), _failure_reason(r, shortened, min_distance_m)
+                    )
                     for r in failures
                 ).items()
             )
@@ -309,8 +387,8 @@ def summarise_condition(
             {
                 "run_id": r["run_id"],
                 "seed": r["seed"],
-                "outcome": r["summary"]["outcome"],
-                "reason": r["summary"].get("outcome_reason"),
+                "outcome": failure_outcome(r, shortened),
+                "reason": _failure_reason(r, shortened, min_distance_m),
             }
             for r in failures
         ],
@@ -322,6 +400,16 @@ def summarise_condition(
         ],
         "wall_timeouts": kinds["wall_timeout"],
     }
+
+
+def _failure_reason(
+    record: dict[str, Any], shortened: bool, min_distance_m: float | None
+) -> str | None:
+    """A failure's reason; a stall's says how far it walked of the distance it needed."""
+    if failure_outcome(record, shortened) == STALLED and min_distance_m is not None:
+        walked = record["summary"].get("distance_m")
+        return f"walked {walked:.3f} m of the {min_distance_m:.3f} m needed"
+    return record["summary"].get("outcome_reason")
 
 
 def _pct(x: float | None) -> str:
@@ -450,7 +538,7 @@ def run_campaign(
     }
     (out_dir / CAMPAIGN_FILE).write_text(json.dumps(asked, indent=2) + "\n")
     sweeps: dict[str, SweepResult] = {}
-    rows = []
+    records: dict[str, list[dict[str, Any]]] = {}
     for cond, spec in specs:
         sub = out_dir / CONDITIONS_DIR / cond.name
         if progress:
@@ -465,9 +553,24 @@ def run_campaign(
             progress=progress,
         )
         wanted = {r.run_id for r in expand(spec)}
-        records = [r for r in load_results(sub) if r["run_id"] in wanted]
-        rows.append(summarise_condition(cond, records, seeds, duration_s is not None))
-    report = {**asked, "success_rule": success_rule(duration_s), "conditions": rows}
+        records[cond.name] = [r for r in load_results(sub) if r["run_id"] in wanted]
+    shortened = duration_s is not None
+    min_distance_m = None
+    if shortened and campaign.reference is not None:
+        ref = reference_distance_m(records[campaign.reference])
+        min_distance_m = None if ref is None else campaign.min_progress * ref
+    rows = [
+        summarise_condition(cond, records[cond.name], seeds, shortened, min_distance_m)
+        for cond, _ in specs
+    ]
+    report = {
+        **asked,
+        "success_rule": success_rule(duration_s, min_distance_m, campaign),
+        "reference": campaign.reference,
+        "min_progress": campaign.min_progress,
+        "min_distance_m": min_distance_m,
+        "conditions": rows,
+    }
     (out_dir / JSON_FILE).write_text(json.dumps(report, indent=2) + "\n")
     (out_dir / MD_FILE).write_text(markdown(report))
     plot(report, out_dir / FIGURE_FILE)
@@ -475,6 +578,8 @@ def run_campaign(
 
 
 __all__ = [
+    "DEFAULT_MIN_PROGRESS",
+    "STALLED",
     "CAMPAIGN_FILE",
     "CONDITIONS_DIR",
     "DEFAULT_CAMPAIGN",
@@ -487,11 +592,13 @@ __all__ = [
     "campaign_from_dict",
     "condition_specs",
     "default_campaign_dir",
+    "failure_outcome",
     "judge",
     "load_campaign",
     "markdown",
     "plot",
     "reason_class",
+    "reference_distance_m",
     "run_campaign",
     "success_rule",
     "summarise_condition",

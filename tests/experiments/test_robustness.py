@@ -140,6 +140,58 @@ def test_judging_a_record():
     assert rb.judge(rec("timeout", True), shortened=True) == "wall_timeout"
 
 
+def test_a_shortened_run_short_of_the_reference_distance_stalled():
+    """With a progress criterion a timeout short of the distance fails, one past it succeeds."""
+
+    def rec(outcome, distance_m):
+        return {"summary": {"outcome": outcome, "distance_m": distance_m}, "failed": False}
+
+    assert rb.judge(rec("timeout", 0.05), shortened=True, min_distance_m=0.2) == "failure"
+    assert rb.judge(rec("timeout", 0.25), shortened=True, min_distance_m=0.2) == "success"
+    assert rb.judge(rec("completed", 0.05), shortened=True, min_distance_m=0.2) == "success"
+    assert rb.failure_outcome(rec("timeout", 0.05), shortened=True) == rb.STALLED
+    assert rb.failure_outcome(rec("timeout", 0.05), shortened=False) == "timeout"
+    records = [rec("timeout", d) for d in (0.30, 0.10, 0.20)] + [rec("error", 9.0)]
+    assert rb.reference_distance_m(records) == pytest.approx(0.20)
+
+
+def _walking_run(scenario, out_dir=None, **kwargs):
+    """An instant run: the nuisance-free runs walk 0.30 m, torque noise makes seed 1 stall."""
+    stalls = scenario.nuisance.torque_noise_nm > 0.0 and scenario.nuisance.seed == 1
+    return {f: 0.0 for f in sw.SUMMARY_FIELDS} | {
+        "scenario": scenario.name,
+        "outcome": "timeout",
+        "outcome_reason": "",
+        "distance_m": 0.05 if stalls else 0.30,
+        "config": scenario.to_dict(),
+    }
+
+
+def test_a_campaign_counts_a_stall_as_a_failure(tmp_path):
+    """The reference condition sets the distance; a noisy run that walks 0.05 m of it stalled."""
+    res = rb.run_campaign(
+        "stand50", CAMPAIGN, tmp_path, seeds=2, duration_s=0.2, workers=0,
+        run_fn=_walking_run, progress=False,
+    )  # fmt: skip
+    none, noisy = res.report["conditions"]
+    assert res.report["reference"] == "none" and res.report["min_distance_m"] == pytest.approx(0.24)
+    assert (none["successes"], noisy["successes"], noisy["failures"]) == (2, 1, 1)
+    assert noisy["failures_by_outcome"] == {rb.STALLED: 1}
+    assert noisy["failed_runs"][0]["reason"] == "walked 0.050 m of the 0.240 m needed"
+    assert "a stall is a failure" in res.report["success_rule"]
+
+
+def test_campaign_reference_and_min_progress_are_checked():
+    """A reference that is no condition and a min_progress outside (0, 1] are rejected."""
+    conds = {"none": {}, "noisy": {"nuisance.torque_noise_nm": 2.0}}
+    with pytest.raises(ConfigError, match="reference = 'calm' is not a condition"):
+        rb.campaign_from_dict({"conditions": conds, "reference": "calm"})
+    with pytest.raises(ConfigError, match=r"min_progress = 1.5 is invalid: must be a number in"):
+        rb.campaign_from_dict({"conditions": conds, "min_progress": 1.5})
+    no_ref = rb.campaign_from_dict({"conditions": {"noisy": conds["noisy"]}})
+    assert no_ref.reference is None and CAMPAIGN.reference == "none"
+
+
 def test_counts_defects_apart_and_a_second_call_runs_nothing(tmp_path):
     """Failures by reason, a raising run as a defect outside the rate; resuming runs nothing."""
     res = rb.run_campaign(
