@@ -60,7 +60,10 @@ def register(subparsers) -> None:
     s.add_argument(
         "--duration",
         type=float,
-        help="simulated time limit of each run, s (then success = neither fell nor slipped, and walked min_progress of the reference condition's distance)",
+        help=(
+            "simulated time limit of each run, s (then success = neither fell nor slipped, and "
+            "walked the campaign's min_progress of its reference condition's median distance)"
+        ),
     )
     s.add_argument(
         "--workers",
