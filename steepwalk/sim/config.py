@@ -52,6 +52,12 @@ class NuisanceConfig:
         push_force_n: push on the trunk (world frame, N), applied from ``push_time_s`` for
             ``push_duration_s``.
         push_time_s, push_duration_s: when and how long, s.
+        push_random_window_s: with > 0, a random push: its start is drawn at every reset,
+            uniform in ``[push_time_s, push_time_s + push_random_window_s]``, seeded by ``seed``
+            (a stream of its own: the other noises keep theirs).
+        push_random_direction: draw the push's direction at every reset, uniform in the
+            horizontal plane (the magnitude is ``|push_force_n|``; its vertical part is
+            dropped), seeded as the start time.
         delay_ms: control latency, ms, a whole number of 1 ms control periods: the torques a
             controller commands act this much later (:class:`~steepwalk.sim.nuisance.Nuisances`
             holds them in a ring buffer; until the first command has aged, the first command
@@ -91,6 +97,8 @@ class NuisanceConfig:
     push_force_n: tuple[float, float, float] = (0.0, 0.0, 0.0)
     push_time_s: float = 0.0
     push_duration_s: float = 0.0
+    push_random_window_s: float = 0.0
+    push_random_direction: bool = False
     delay_ms: float = 0.0
     encoder_noise_rad: float = 0.0
     encoder_resolution_rad: float = 0.0
@@ -116,6 +124,9 @@ class NuisanceConfig:
             fail(p + "push_force_n", self.push_force_n, "must be 3 finite numbers (N)")
         check_range(p + "push_time_s", self.push_time_s, 0.0, 1e5)
         check_range(p + "push_duration_s", self.push_duration_s, 0.0, 1e5)
+        check_range(p + "push_random_window_s", self.push_random_window_s, 0.0, 1e5)
+        if not isinstance(self.push_random_direction, bool):
+            fail(p + "push_random_direction", self.push_random_direction, "must be true or false")
         check_range(p + "delay_ms", self.delay_ms, 0.0, 100.0)
         if not float(self.delay_ms).is_integer():
             fail(p + "delay_ms", self.delay_ms, "must be a whole number of 1 ms control periods")

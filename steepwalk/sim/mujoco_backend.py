@@ -50,7 +50,7 @@ from steepwalk.robot.mjcf import IMU_SITE, TRUNK_BODY, foot_geom_names
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.sim.config import NuisanceConfig, SimConfig
 from steepwalk.sim.frames import exp_so3, quat_wxyz_from_rotation, rotation_from_quat_wxyz
-from steepwalk.sim.nuisance import Nuisances
+from steepwalk.sim.nuisance import Nuisances, random_push
 from steepwalk.sim.world import build_mjcf
 from steepwalk.smallmath import dot3, dot3_gemv
 from steepwalk.terrain import TerrainGeometry
@@ -382,6 +382,7 @@ class MujocoBackend(Backend):
         self._in_contact = np.zeros(N_LEGS, dtype=bool)
         self._push = np.array(self.nuisance.push_force_n, dtype=float)
         self._push_on = bool(np.any(self._push != 0.0)) and self.nuisance.push_duration_s > 0
+        self._push_t0 = self.nuisance.push_time_s
         self._rng = np.random.default_rng(self.nuisance.seed)
         self._noisy = (
             self.nuisance.torque_noise_nm > 0
@@ -449,6 +450,7 @@ class MujocoBackend(Backend):
         self._rng = np.random.default_rng(self.nuisance.seed)
         if self._nuisances is not None:
             self._nuisances.reset()
+        self._push, self._push_t0 = random_push(self.nuisance)
         mujoco.mj_forward(m, d)
         self._contact_forces()
         self._measure()
@@ -473,7 +475,7 @@ class MujocoBackend(Backend):
         if not _all_finite(ctrl):
             raise ValueError(f"tau_joints_nm must be finite, got {tau_joints_nm}")
         if self._push_on:
-            t0 = self.nuisance.push_time_s
+            t0 = self._push_t0
             active = t0 <= d.time < t0 + self.nuisance.push_duration_s
             d.xfrc_applied[self._trunk, :3] = self._push if active else 0.0
         m = self.model

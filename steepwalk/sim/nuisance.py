@@ -147,4 +147,30 @@ class Nuisances:
         return ring[self._head]  # the oldest entry: written delay_steps calls ago
 
 
-__all__ = ["STREAM", "Nuisances"]
+PUSH_STREAM = 0x9054
+"""Second entropy word of the random push's generator: ``default_rng([seed, PUSH_STREAM])``."""
+
+
+def random_push(config: NuisanceConfig) -> tuple[np.ndarray, float]:
+    """The push of one run: its force (3,), N, world, and its start time, s.
+
+    Without ``push_random_window_s`` and ``push_random_direction`` it is ``push_force_n`` at
+    ``push_time_s``, as configured. With them, the start is uniform in ``[push_time_s,
+    push_time_s + push_random_window_s]`` and the direction uniform in the horizontal plane with
+    the magnitude of ``push_force_n``: two draws of a generator seeded by ``[seed,
+    PUSH_STREAM]``, so a seed gives one push whatever the other nuisances are.
+    """
+    force = np.array(config.push_force_n, dtype=float)
+    t0 = float(config.push_time_s)
+    if config.push_random_window_s <= 0.0 and not config.push_random_direction:
+        return force, t0
+    rng = np.random.default_rng([config.seed, PUSH_STREAM])
+    u_time, u_angle = rng.random(2)
+    t0 += u_time * config.push_random_window_s
+    if config.push_random_direction:
+        angle = 2.0 * np.pi * u_angle
+        force = float(np.linalg.norm(force)) * np.array([np.cos(angle), np.sin(angle), 0.0])
+    return force, t0
+
+
+__all__ = ["PUSH_STREAM", "STREAM", "Nuisances", "random_push"]

@@ -17,6 +17,7 @@ from steepwalk.sim.frames import (
     pinocchio_v_from_mujoco,
 )
 from steepwalk.sim.mujoco_backend import MujocoBackend
+from steepwalk.sim.nuisance import random_push
 from steepwalk.terrain import TerrainGeometry
 
 FLAT = TerrainGeometry.from_degrees("flat", 0.0)
@@ -234,3 +235,30 @@ def test_sensor_hook_off_is_bit_identical_and_on_changes_the_readings():
         b.step(np.zeros(N_JOINTS))
     diff = biased.observe().tau_joints_measured_nm - plain.observe().tau_joints_measured_nm
     np.testing.assert_allclose(diff, biased._nuisances.torque_bias_nm, atol=1e-9)
+
+
+def test_a_random_push_acts_at_its_drawn_time_with_its_drawn_direction():
+    """A random push's impulse has the drawn horizontal direction and starts at the drawn time."""
+    nz = NuisanceConfig(
+        seed=5,
+        push_force_n=(500.0, 0.0, 0.0),
+        push_time_s=0.01,
+        push_duration_s=0.02,
+        push_random_window_s=0.02,
+        push_random_direction=True,
+    )
+    force, t0 = random_push(nz)
+    b = _backend(nuisance=nz)
+    b.reset(np.array([0.0, 0.0, 3.0]), np.eye(3), Q_STAND)
+    trunk = b.model.body("trunk").id
+    started = None
+    for k in range(60):
+        b.step(np.zeros(N_JOINTS))
+        if started is None and np.any(b.data.xfrc_applied[trunk, :3] != 0.0):
+            started = k * 1e-3  # the push is set at the start of the step at time k ms
+    assert started == pytest.approx(math.ceil(t0 * 1e3 - 1e-9) * 1e-3)
+    mujoco.mj_subtreeVel(b.model, b.data)
+    v_com = b.data.subtree_linvel[trunk]
+    expected = force / HyqModel().mass_kg * 0.02 + np.array([0.0, 0.0, -9.81 * 0.06])
+    np.testing.assert_allclose(v_com, expected, atol=1e-3)
+    assert abs(force[2]) == 0.0 and np.linalg.norm(force) == pytest.approx(500.0)

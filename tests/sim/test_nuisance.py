@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from steepwalk.sim.config import NuisanceConfig
-from steepwalk.sim.nuisance import Nuisances
+from steepwalk.sim.nuisance import Nuisances, random_push
 
 DT = 0.001
 
@@ -135,3 +135,27 @@ def test_reset_reproduces_the_same_errors():
     nz.corrupt(*b)
     np.testing.assert_array_equal(a[0], b[0])
     np.testing.assert_array_equal(a[2], b[2])
+
+
+def test_a_fixed_push_is_the_configured_one():
+    """Without the random keys the push is push_force_n at push_time_s."""
+    c = NuisanceConfig(push_force_n=(0.0, 80.0, 0.0), push_time_s=20.0, push_duration_s=0.2)
+    force, t0 = random_push(c)
+    assert force.tolist() == [0.0, 80.0, 0.0] and t0 == 20.0
+
+
+def test_random_pushes_are_seeded_horizontal_and_inside_their_window():
+    """Over seeds: start times fill the window, directions the circle, magnitudes kept."""
+    base = dict(push_force_n=(0.0, 80.0, 0.0), push_time_s=20.0, push_duration_s=0.2,
+                push_random_window_s=10.0, push_random_direction=True)  # fmt: skip
+    draws = [random_push(NuisanceConfig(seed=s, **base)) for s in range(400)]
+    forces = np.array([f for f, _ in draws])
+    times = np.array([t for _, t in draws])
+    np.testing.assert_allclose(np.linalg.norm(forces, axis=1), 80.0)
+    assert np.all(forces[:, 2] == 0.0)
+    assert np.all((20.0 <= times) & (times <= 30.0)) and abs(times.mean() - 25.0) < 0.5
+    angles = np.arctan2(forces[:, 1], forces[:, 0])
+    assert np.histogram(angles, bins=4, range=(-np.pi, np.pi))[0].min() > 70  # ~100 each
+    again = random_push(NuisanceConfig(seed=7, torque_noise_nm=2.0, **base))
+    np.testing.assert_array_equal(again[0], forces[7])  # other nuisances do not move it
+    assert again[1] == times[7]
