@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from steepwalk.cli import checks
+from steepwalk.errors import ConfigError
 from steepwalk.experiments.robustness import (
     CONDITIONS_DIR,
     DEFAULT_CAMPAIGN,
@@ -22,7 +23,7 @@ from steepwalk.experiments.robustness import (
     load_campaign,
     run_campaign,
 )
-from steepwalk.experiments.sweep import RayUnavailableError
+from steepwalk.experiments.sweep import RUNS_DIR, RayUnavailableError
 
 DEFAULT_SEEDS = 40
 
@@ -74,6 +75,11 @@ def register(subparsers) -> None:
     s.add_argument("--out", help="campaign directory (default robustness/<scenario>-<hash>/)")
     s.add_argument("--run-timeout", type=float, help="wall-time limit of each run, s")
     s.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    s.add_argument(
+        "--record",
+        action="store_true",
+        help="also write each run's rerun recording, conditions/<name>/runs/<id>/run.rrd ([viz])",
+    )
     s.set_defaults(func=handle)
 
 
@@ -87,7 +93,7 @@ def check(args: argparse.Namespace) -> None:
     Raises:
         ConfigError: ``--seeds`` < 1, a negative ``--workers``, a ``--duration`` or
             ``--run-timeout`` that is not > 0, an ``--out`` that is a file, an empty
-            ``--address``.
+            ``--address``, ``--record`` without the extra ``[viz]``.
     """
     checks.at_least("--seeds", args.seeds, 1)
     checks.at_least("--workers", args.workers, 0)
@@ -98,6 +104,13 @@ def check(args: argparse.Namespace) -> None:
         checks.fail(
             "--address", repr(args.address), "must be a Ray address, e.g. auto or host:6379"
         )
+    if getattr(args, "record", False):
+        from steepwalk.viz.rerun_recording import require_rerun
+
+        try:
+            require_rerun()
+        except ValueError as exc:  # the install hint, naming --record
+            raise ConfigError(str(exc)) from exc
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -140,6 +153,11 @@ def handle(args: argparse.Namespace) -> int:
         )
         return 130
     print((out / MD_FILE).read_text(), end="")
+    if getattr(args, "record", False):
+        from steepwalk.viz.rerun_recording import record_runs
+
+        n = sum(record_runs(d / RUNS_DIR) for d in sorted((out / CONDITIONS_DIR).glob("*")))
+        print(f"rerun recordings: {n} written under {out / CONDITIONS_DIR}/*/{RUNS_DIR}/")
     n_conds = len(res.report["conditions"])
     print(
         f"\n{n_conds} conditions x {args.seeds} seeds: {res.ran} runs now, the rest already "

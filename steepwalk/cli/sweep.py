@@ -98,25 +98,6 @@ def check(args: argparse.Namespace) -> None:
             raise ConfigError(str(exc)) from exc
 
 
-def record_runs(out: Path) -> int:
-    """Write ``run.rrd`` beside every stored run of the sweep in ``out`` that lacks one.
-
-    The recordings are made from each run's ``log.npz`` after the sweep (nothing is added to
-    the runs themselves), so a resumed or an already finished sweep can be recorded too.
-
-    Returns:
-        The number of recordings written.
-    """
-    from steepwalk.viz.rerun_recording import RRD_FILE, write_rrd
-
-    n = 0
-    for run_dir in sorted((out / RUNS_DIR).glob("*")):
-        if (run_dir / "log.npz").is_file() and not (run_dir / RRD_FILE).is_file():
-            write_rrd(run_dir)
-            n += 1
-    return n
-
-
 def handle(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep and print its outcome counts.
 
@@ -168,5 +149,7 @@ def handle(args: argparse.Namespace) -> int:
     print("outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     print(f"results in {out / RESULTS_FILE}; plot with: steepwalk sweep-plot {out}")
     if args.record:
-        print(f"rerun recordings: {record_runs(out)} written under {out / RUNS_DIR}/")
+        from steepwalk.viz.rerun_recording import record_runs
+
+        print(f"rerun recordings: {record_runs(out / RUNS_DIR)} written under {out / RUNS_DIR}/")
     return 0

@@ -282,3 +282,23 @@ def write_rrd(run_dir: str | Path, out: str | Path | None = None) -> Path:
     rec.disconnect()
     tmp.replace(out)
     return out
+
+
+def record_runs(runs_dir: str | Path) -> int:
+    """Write ``run.rrd`` in every run directory under ``runs_dir`` that lacks one.
+
+    Made from each run's ``log.npz`` after the runs (nothing is added to the runs themselves),
+    so a resumed or an already finished sweep or campaign can be recorded too.
+
+    Args:
+        runs_dir: a folder of run directories (a sweep's ``runs/``).
+
+    Returns:
+        The number of recordings written.
+    """
+    n = 0
+    for run_dir in sorted(Path(runs_dir).glob("*")):
+        if (run_dir / "log.npz").is_file() and not (run_dir / RRD_FILE).is_file():
+            write_rrd(run_dir)
+            n += 1
+    return n

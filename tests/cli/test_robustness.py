@@ -74,3 +74,24 @@ def test_the_command_prints_the_table_and_writes_the_files(tmp_path, campaign, c
     assert "neither fell nor slipped" in text
     assert json.loads((out / rb.JSON_FILE).read_text())["seeds"] == 2
     assert (out / rb.FIGURE_FILE).is_file()
+
+
+def test_record_writes_a_rerun_recording_beside_every_campaign_run(tmp_path, campaign, capsys):
+    """--record: each condition's runs/<id>/ holds a run.rrd after a 2-seed in-process campaign."""
+    pytest.importorskip("rerun", reason="rerun-sdk is the optional extra [viz]")
+    from steepwalk import cli
+
+    out = tmp_path / "o"
+    argv = ["robustness", "stand50", "--campaign", campaign, "--seeds", "2", "--duration", "0.2"]
+    assert cli.main([*argv, "--workers", "0", "--out", str(out), "-q", "--record"]) == 0
+    assert "rerun recordings: 2 written" in capsys.readouterr().out
+    run_dirs = sorted((out / rb.CONDITIONS_DIR / "noisy" / "runs").glob("*"))
+    assert len(run_dirs) == 2 and all((d / "run.rrd").stat().st_size > 0 for d in run_dirs)
+
+
+def test_record_without_the_extra_is_refused_before_the_campaign(
+    cli_error, no_run, campaign, monkeypatch
+):
+    """Without rerun-sdk, --record exits 2 with the install hint and runs nothing."""
+    monkeypatch.setitem(sys.modules, "rerun", None)
+    assert "--record" in cli_error(["robustness", "stand50", "--campaign", campaign, "--record"])
