@@ -21,6 +21,11 @@ INSTALL_HINT = (
 )
 
 
+LOST_WORKER_RETRIES = 2
+"""Resubmissions of a run whose worker process or node died under it (SIGKILL, OOM, a lost node):
+the run is not at fault, and nothing of it was kept (its files travel back with its result)."""
+
+
 class RayUnavailableError(SweepError, RuntimeError):
     """Ray is not installed but the sweep was asked to use it."""
 
@@ -46,8 +51,11 @@ def run_on_ray(ray, todo, workers, address, run_timeout_s, run_fn, finish) -> No
     """Run ``todo`` as Ray tasks, at most ``workers`` at once; ``finish`` each as it ends.
 
     Ray is initialised here (on ``address``, or a local instance with every CPU) unless it
-    already is, and shut down again if it was started here. A lost worker is a failed run; a
-    run that ignores its in-task alarm is cancelled after twice its wall-time limit plus 60 s.
+    already is, and shut down again if it was started here. A run whose worker died under it
+    (``WorkerCrashedError``, ``NodeDiedError``) is submitted again, up to
+    :data:`LOST_WORKER_RETRIES` times, then recorded as a failed run; any other task error is a
+    failed run at once. Each run is finished (recorded) exactly once. A run that ignores its
+    in-task alarm is cancelled after twice its wall-time limit plus 60 s.
 
     Args:
         ray: the ``ray`` module (:func:`import_ray`).
@@ -79,6 +87,8 @@ def run_on_ray(ray, todo, workers, address, run_timeout_s, run_fn, finish) -> No
         hard_s = None if run_timeout_s is None else 2.0 * run_timeout_s + 60.0
         pending = deque(todo)
         inflight: dict[Any, tuple[Run, float]] = {}
+        lost = (ray.exceptions.WorkerCrashedError, ray.exceptions.NodeDiedError)
+        losses: dict[str, int] = {}  # run id -> resubmissions after a lost worker
         try:
             while pending or inflight:
                 while pending and len(inflight) < cap:
@@ -90,7 +100,15 @@ def run_on_ray(ray, todo, workers, address, run_timeout_s, run_fn, finish) -> No
                     run, t_sub = inflight.pop(ref)
                     try:
                         record, files = ray.get(ref)
-                    except Exception as exc:  # noqa: BLE001 - a lost worker is a failed run
+                    except lost as exc:
+                        if losses.get(run.run_id, 0) < LOST_WORKER_RETRIES:
+                            losses[run.run_id] = losses.get(run.run_id, 0) + 1
+                            pending.appendleft(run)  # its worker died: run it again, next
+                            continue
+                        msg = f"Ray task failed: {type(exc).__name__}: {exc}"
+                        s = failure_summary(run, "error", msg, time.monotonic() - t_sub)
+                        record, files = make_record(run, s, failed=True), {}
+                    except Exception as exc:  # noqa: BLE001 - any other task error: failed run
                         msg = f"Ray task failed: {type(exc).__name__}: {exc}"
                         s = failure_summary(run, "error", msg, time.monotonic() - t_sub)
                         record, files = make_record(run, s, failed=True), {}
@@ -117,4 +135,4 @@ def run_on_ray(ray, todo, workers, address, run_timeout_s, run_fn, finish) -> No
             ray.shutdown()
 
 
-__all__ = ["INSTALL_HINT", "RayUnavailableError", "import_ray", "run_on_ray"]
+__all__ = ["INSTALL_HINT", "LOST_WORKER_RETRIES", "RayUnavailableError", "import_ray", "run_on_ray"]

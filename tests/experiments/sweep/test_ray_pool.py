@@ -80,3 +80,52 @@ def test_a_killed_sweep_resumes_with_only_the_missing_runs(ray_cluster, tmp_path
     recs = lines(tmp_path)
     assert len(recs) == 6 and len({r["run_id"] for r in recs}) == 6
     assert {r["run_id"] for r in recs} == {r.run_id for r in sw.expand(spec)}
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_campaign_loses_and_repeats_nothing(ray_cluster, tmp_path):
+    """SIGKILL of the Ray worker running a campaign's run: every run recorded once, none failed."""
+    import threading
+    from pathlib import Path
+
+    from steepwalk.experiments import robustness as rb
+
+    starts = tmp_path / "starts"
+    starts.mkdir()
+
+    def slow_run(scenario, out_dir=None, **kwargs):  # pickled by value into the workers
+        seed = scenario.nuisance.seed
+        Path(starts, f"{seed}-{os.getpid()}-{time.monotonic_ns()}").write_text("")
+        time.sleep(2.0)
+        return {f: 0.0 for f in sw.SUMMARY_FIELDS} | {
+            "scenario": scenario.name, "outcome": "timeout", "outcome_reason": "",
+            "distance_m": 0.3, "config": scenario.to_dict(),
+        }  # fmt: skip
+
+    campaign = rb.campaign_from_dict({"conditions": {"none": {}}})
+    out = tmp_path / "c"
+    done: dict = {}
+
+    def drive():
+        done["res"] = rb.run_campaign(
+            "stand50", campaign, out, seeds=4, duration_s=0.2, workers=2,
+            address=ray_cluster, run_fn=slow_run, progress=False,
+        )  # fmt: skip
+
+    driver = threading.Thread(target=drive)
+    driver.start()
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline and not any(starts.iterdir()):
+        time.sleep(0.05)
+    first = next(starts.iterdir()).name
+    os.kill(int(first.split("-")[1]), signal.SIGKILL)  # the worker running that run
+    driver.join(timeout=180.0)
+    assert not driver.is_alive()
+    recs = sw.load_results(out / rb.CONDITIONS_DIR / "none")
+    assert sorted(r["seed"] for r in recs) == [0, 1, 2, 3]  # each run exactly once
+    assert not any(r.get("failed") for r in recs)
+    killed_seed = int(first.split("-")[0])
+    runs_of = [int(p.name.split("-")[0]) for p in starts.iterdir()]
+    assert runs_of.count(killed_seed) == 2 and len(runs_of) == 5  # only the killed one again
+    (row,) = done["res"].report["conditions"]
+    assert (row["successes"], row["judged"], row["software_defects"]) == (4, 4, 0)
