@@ -2,8 +2,13 @@
 
 MuJoCo cannot read COLLADA, so each ``.dae`` the URDF references (trunk, hip assembly, upper
 leg, lower leg) is converted once to binary STL in a cache folder and reused while it is newer
-than its source. The conversion reads the ``.dae`` with coal's assimp-based ``MeshLoader``
-(coal ships with the ``pin`` wheel, so nothing else is needed).
+than its source (and was written by this converter, :data:`CONVERTER_VERSION`). The conversion
+reads the ``.dae`` with coal's assimp-based ``MeshLoader`` (coal ships with the ``pin`` wheel).
+coal returns the triangles of a file with several sub-meshes indexing only the first
+sub-mesh's vertices (Go2's ``thigh.dae``: 3037 vertices, triangle indices up to 2088), so a
+file whose triangles leave vertices unused is read again with ``pycollada``, every sub-mesh
+with its own vertices and its node transforms (:func:`load_dae_submeshes`); HyQ's files are
+not among them (their conversion is coal's, as before).
 
 Frames and units: the HyQ ``.dae`` files declare ``<unit meter="1"/>`` and ``Z_UP``; coal's
 loader bakes every COLLADA node transform into the vertices (the trunk mesh is made of seven
@@ -30,7 +35,13 @@ from steepwalk.robot.urdf import resolve_package_uri
 CACHE_ENV_VAR = "STEEPWALK_CACHE"
 """Environment variable overriding the cache root (meshes go in ``$STEEPWALK_CACHE/meshes``)."""
 
-_STL_HEADER = b"steepwalk: HyQ visual mesh converted from COLLADA (metres, URDF link frame)"
+CONVERTER_VERSION = 2
+"""Version of the conversion, in each STL's header: a cached STL of another version is redone
+(version 2 reads sub-meshes with pycollada where coal's indices are wrong)."""
+
+_STL_HEADER = (
+    f"steepwalk v{CONVERTER_VERSION}: visual mesh converted from COLLADA (metres, URDF link frame)"
+).encode()
 
 
 def cache_dir() -> Path:
@@ -71,7 +82,42 @@ def load_dae(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
         ).reshape(-1, 3)
     if len(triangles) == 0:
         raise RuntimeError(f"coal read no triangles from {path}")
+    if int(triangles.max()) + 1 < len(vertices):  # sub-meshes indexed as the first: coal's bug
+        return load_dae_submeshes(path)
     return vertices, triangles
+
+
+def load_dae_submeshes(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
+    """Read every triangle sub-mesh of a COLLADA file with pycollada, node transforms applied.
+
+    Polygons and polylists are triangulated by pycollada; lines and points are skipped.
+
+    Returns:
+        ``(vertices, triangles)`` as :func:`load_dae`, the sub-meshes' vertices stacked.
+
+    Raises:
+        RuntimeError: if the file has no triangles.
+    """
+    import collada
+
+    with warnings.catch_warnings():  # pycollada builds numpy.matrix transforms
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        doc = collada.Collada(str(path))
+        bound = [list(g.primitives()) for g in doc.scene.objects("geometry")]
+    vertices, triangles, offset = [], [], 0
+    for prims in bound:  # bound geometries: the node transforms are applied
+        for prim in prims:
+            if isinstance(prim, collada.polylist.BoundPolylist | collada.polygons.BoundPolygons):
+                prim = prim.triangleset()
+            if not isinstance(prim, collada.triangleset.BoundTriangleSet) or prim.vertex is None:
+                continue
+            v = np.asarray(prim.vertex, dtype=float).reshape(-1, 3)
+            vertices.append(v)
+            triangles.append(np.asarray(prim.vertex_index, dtype=np.int64).reshape(-1, 3) + offset)
+            offset += len(v)
+    if not triangles:
+        raise RuntimeError(f"pycollada read no triangles from {path}")
+    return np.vstack(vertices), np.vstack(triangles).astype(np.int32)
 
 
 def read_mesh_vertices(path: str | os.PathLike) -> np.ndarray:
@@ -188,11 +234,22 @@ def ensure_stl(uri: str, folder: Path | None = None) -> Path:
     """
     src = resolve_package_uri(uri)
     dst = stl_path_for(uri, folder)
-    if dst.is_file() and dst.stat().st_size > 84 and dst.stat().st_mtime >= src.stat().st_mtime:
+    if (
+        dst.is_file()
+        and dst.stat().st_size > 84
+        and dst.stat().st_mtime >= src.stat().st_mtime
+        and _converted_here(dst)
+    ):
         return dst
     vertices, triangles = load_dae(src)
     write_binary_stl(dst, *decimate(vertices, triangles))
     return dst
+
+
+def _converted_here(stl: Path) -> bool:
+    """The STL's header says this version of the converter wrote it."""
+    with open(stl, "rb") as f:
+        return f.read(80).rstrip(b" ") == _STL_HEADER[:80]
 
 
 def ensure_meshes(uris: list[str] | tuple[str, ...], folder: Path | None = None) -> dict[str, Path]:

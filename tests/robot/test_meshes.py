@@ -1,4 +1,4 @@
-"""COLLADA -> STL conversion of HyQ's visual meshes, and its cache."""
+"""COLLADA -> STL conversion of the robots' visual meshes, and its cache."""
 
 import os
 
@@ -89,3 +89,42 @@ def test_other_robots_meshes_go_in_their_packages_folder(tmp_path):
     go1 = "package://example-robot-data/robots/go1_description/meshes/trunk.dae"
     assert stl_path_for(hyq, tmp_path) == tmp_path / "leg_upperleg.stl"
     assert stl_path_for(go1, tmp_path) == tmp_path / "go1_description" / "meshes_trunk.stl"
+
+
+def test_a_file_of_several_sub_meshes_keeps_every_sub_mesh():
+    """Go2's thigh: the triangles span the file's whole extent, sub-mesh after sub-mesh."""
+    from steepwalk.robot.urdf import resolve_package_uri
+
+    path = resolve_package_uri(
+        "package://example-robot-data/robots/go2_description/visuals/thigh.dae"
+    )
+    vertices, triangles = meshes.load_dae(path)
+    assert int(triangles.max()) + 1 == len(vertices)  # the last sub-mesh's vertices are used
+    corners = vertices[triangles].reshape(-1, 3)
+    np.testing.assert_allclose(corners.min(0), vertices.min(0))
+    np.testing.assert_allclose(corners.max(0), vertices.max(0))
+    assert vertices[:, 2].min() < -0.2  # the thigh reaches down to the knee (coal's: -0.048 m)
+
+
+def test_hyqs_meshes_are_read_by_coal_alone(monkeypatch):
+    """HyQ's files have no misindexed sub-meshes: the pycollada path is never taken for them."""
+
+    def fail(path):
+        raise AssertionError(f"pycollada was asked for {path}")
+
+    monkeypatch.setattr(meshes, "load_dae_submeshes", fail)
+    from steepwalk.robot.urdf import resolve_package_uri
+
+    for uri in mesh_uris():
+        meshes.load_dae(resolve_package_uri(uri))
+
+
+def test_an_stl_of_another_converter_version_is_redone(cache):
+    """A cached STL whose header is not this converter version's is converted again."""
+    uri = mesh_uris()[0]
+    path = meshes.ensure_stl(uri)
+    raw = bytearray(path.read_bytes())
+    raw[:80] = b"steepwalk: an older converter".ljust(80, b" ")
+    path.write_bytes(bytes(raw))
+    meshes.ensure_stl(uri)
+    assert path.read_bytes()[:80].rstrip(b" ") == meshes._STL_HEADER
