@@ -39,8 +39,9 @@ def test_table_1_values_are_hyqs_defaults_through_the_rules():
     assert c.wrench_weights == (5, 5, 10, 10, 10, 10) and c.alpha == 0.01
 
 
-def test_go2_is_scaled_by_dimension():
+def test_go2_is_scaled_by_dimension(monkeypatch, tmp_path):
     """Go2: lengths by kL, times by kL^1/2, forces by kM, gains as m w^2, m w, I w^2, I w."""
+    monkeypatch.setattr(scaling, "ROBOT_OVERRIDES_DIR", tmp_path)  # the rules alone
     hyq, go2 = load_scenario("groove50"), load_scenario("groove50", ["robot.name=go2"])
     k = Scale.of(robot_description("go2"))
     kl, km = k.length, k.mass
@@ -55,6 +56,17 @@ def test_go2_is_scaled_by_dimension():
     assert go2.task.distance_goal_m == pytest.approx(2.5 * kl)
     assert (go2.gait.stance_width_m, go2.gait.height_m) == pytest.approx((0.2684, 0.2935), abs=1e-4)
     assert go2.controller.mu == hyq.controller.mu and go2.terrain == hyq.terrain
+
+
+@pytest.mark.parametrize(("name", "height_m"), [("go2", 0.25), ("go1", 0.25), ("a1", 0.23)])
+def test_the_shipped_overrides_lower_the_unitree_robots(name, height_m):
+    """configs/robots/ sets the Unitree trunk heights; the other scaled values stay the rules'."""
+    s = load_scenario("groove50", [f"robot.name={name}"])
+    assert s.gait.height_m == height_m
+    assert scaling.robot_overrides(name) == {"gait": {"height_m": height_m}}
+    assert (
+        load_scenario("groove50", [f"robot.name={name}", "gait.height_m=0.2"]).gait.height_m == 0.2
+    )
 
 
 @pytest.mark.parametrize("name", ROBOT_NAMES)
