@@ -48,16 +48,17 @@ def test_wilson_interval_matches_known_values(k, n, lo, hi):
 
 
 def test_the_shipped_default_campaign_loads_and_validates():
-    """configs/campaigns/default.toml has the issue's nine conditions, each a valid run."""
+    """configs/campaigns/default.toml has the eleven conditions, each a valid run."""
     c = rb.load_campaign(rb.DEFAULT_CAMPAIGN)
     names = [x.name for x in c.conditions]
-    assert names[0] == "none" and "combined" in names and len(names) == 9
+    assert names[0] == "none" and "combined" in names and len(names) == 11
+    assert {"com_error", "com_identified"} <= set(names)
     assert (
         "nuisance.push_force_n=0.0,80.0,0.0"
         in dict((x.name, x) for x in c.conditions)["push"].overrides
     )
     specs = rb.condition_specs("groove50", c, seeds=3)
-    assert [s.seeds for _, s in specs] == [3] * 9
+    assert [s.seeds for _, s in specs] == [3] * 11
 
 
 @pytest.mark.parametrize(
