@@ -380,21 +380,7 @@ class MujocoBackend(Backend):
         self._acc = np.zeros(3)
         self._f_feet = np.zeros((N_LEGS, 3))
         self._in_contact = np.zeros(N_LEGS, dtype=bool)
-        self._push = np.array(self.nuisance.push_force_n, dtype=float)
-        self._push_on = bool(np.any(self._push != 0.0)) and self.nuisance.push_duration_s > 0
-        self._push_t0 = self.nuisance.push_time_s
-        self._rng = np.random.default_rng(self.nuisance.seed)
-        self._noisy = (
-            self.nuisance.torque_noise_nm > 0
-            or self.nuisance.imu_orientation_noise_rad > 0
-            or self.nuisance.imu_gyro_noise_rad_s > 0
-        )
-        # Latency and the sensor errors beyond the noises above (None when all are off).
-        self._nuisances = (
-            Nuisances(self.nuisance, N_JOINTS, CONTROL_PERIOD_S)
-            if self.nuisance.sensor_nuisances_on
-            else None
-        )
+        self._nuisance_setup()
         self._warn_badqacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
         self._closed = False
         self._obs: Observation | None = None
@@ -404,6 +390,23 @@ class MujocoBackend(Backend):
         mujoco.mj_forward(m, self.data)
         self._contact_forces()
         self._measure()
+
+    def _nuisance_setup(self) -> None:
+        """The push, the noise generator and the sensor nuisances of ``self.nuisance``."""
+        nz = self.nuisance
+        self._push = np.array(nz.push_force_n, dtype=float)
+        self._push_on = bool(np.any(self._push != 0.0)) and nz.push_duration_s > 0
+        self._push_t0 = nz.push_time_s
+        self._rng = np.random.default_rng(nz.seed)
+        self._noisy = (
+            nz.torque_noise_nm > 0
+            or nz.imu_orientation_noise_rad > 0
+            or nz.imu_gyro_noise_rad_s > 0
+        )
+        # Latency and the sensor errors beyond the noises above (None when all are off).
+        self._nuisances = (
+            Nuisances(nz, N_JOINTS, CONTROL_PERIOD_S) if nz.sensor_nuisances_on else None
+        )
 
     def _views(self, m: mujoco.MjModel) -> None:
         """Views of MjData's arrays (kept: each attribute read builds a new view), and buffers."""

@@ -47,6 +47,26 @@ def _ray_task(run: dict, run_timeout_s: float | None, run_fn: RunFn | None):
     return execute_run(run, run_timeout_s, run_fn)
 
 
+def _result(ray, ref, run: Run, t_sub: float, lost: tuple, losses: dict[str, int]):
+    """A finished task's ``(record, files)``; None when its worker died and it runs again.
+
+    A run whose worker died (``lost``) is resubmitted up to :data:`LOST_WORKER_RETRIES` times
+    (``losses`` counts them per run id); then, or on any other task error, it is a failed run.
+    """
+    try:
+        return ray.get(ref)
+    except lost as exc:
+        if losses.get(run.run_id, 0) < LOST_WORKER_RETRIES:
+            losses[run.run_id] = losses.get(run.run_id, 0) + 1
+            return None
+        error = exc
+    except Exception as exc:  # noqa: BLE001 - any other task error: a failed run
+        error = exc
+    msg = f"Ray task failed: {type(error).__name__}: {error}"
+    s = failure_summary(run, "error", msg, time.monotonic() - t_sub)
+    return make_record(run, s, failed=True), {}
+
+
 def run_on_ray(ray, todo, workers, address, run_timeout_s, run_fn, finish) -> None:
     """Run ``todo`` as Ray tasks, at most ``workers`` at once; ``finish`` each as it ends.
 
@@ -98,21 +118,11 @@ def run_on_ray(ray, todo, workers, address, run_timeout_s, run_fn, finish) -> No
                 ready, _ = ray.wait(list(inflight), num_returns=1, timeout=1.0)
                 for ref in ready:
                     run, t_sub = inflight.pop(ref)
-                    try:
-                        record, files = ray.get(ref)
-                    except lost as exc:
-                        if losses.get(run.run_id, 0) < LOST_WORKER_RETRIES:
-                            losses[run.run_id] = losses.get(run.run_id, 0) + 1
-                            pending.appendleft(run)  # its worker died: run it again, next
-                            continue
-                        msg = f"Ray task failed: {type(exc).__name__}: {exc}"
-                        s = failure_summary(run, "error", msg, time.monotonic() - t_sub)
-                        record, files = make_record(run, s, failed=True), {}
-                    except Exception as exc:  # noqa: BLE001 - any other task error: failed run
-                        msg = f"Ray task failed: {type(exc).__name__}: {exc}"
-                        s = failure_summary(run, "error", msg, time.monotonic() - t_sub)
-                        record, files = make_record(run, s, failed=True), {}
-                    finish(run, record, files)
+                    result = _result(ray, ref, run, t_sub, lost, losses)
+                    if result is None:
+                        pending.appendleft(run)  # its worker died: run it again, next
+                    else:
+                        finish(run, *result)
                 if hard_s is not None:
                     now = time.monotonic()
                     for ref, (run, t_sub) in list(inflight.items()):
