@@ -20,6 +20,9 @@ SECTION = "controller."
 CONTROLLER_KINDS: tuple[str, ...] = ("wbc", "joint_pd", "wbc_flat", "pd_gravity")
 """The valid ``controller.kind`` values (see :class:`ControlConfig`)."""
 
+F_MAX_READINGS: tuple[str, ...] = ("10mg", "10m")
+"""The valid ``controller.f_max_reading`` values (see :class:`WbcConfig`)."""
+
 
 @dataclass(frozen=True)
 class WbcConfig:
@@ -49,7 +52,14 @@ class WbcConfig:
         torque_limit_margin_nm: headroom left for the joint PD under the QP's torque rows:
             the rows bound the feedforward torques by the limit minus this, Nm.
         f_min_n: lower bound on each stance foot's normal force, N.
-        f_max_n: nominal upper bound on each normal force, N (the paper: 10 m g).
+        f_max_n: nominal upper bound on each normal force, N (the paper: 10 m g), with
+            ``f_max_reading = "10mg"``.
+        f_max_reading: how section 3.2's nominal bound "10m" is read. ``10mg`` (default):
+            ``f_max_n`` (8500 N, ten times HyQ's weight), which the unload/load spline crosses
+            only in its last tenth. ``10m``: ten times the controller model's mass in kg, as
+            newtons (868 N for HyQ, about its weight), the paper's words taken literally, so
+            that the spline bounds the foot's force over the whole phase; ``f_max_n`` is then
+            not used (see :meth:`nominal_f_max_n`, docs/reproduction.md).
         solver: QP solver, ``daqp`` or ``quadprog``.
         kp_stance_nm_rad, kd_stance_nms_rad: joint PD gains of stance legs, eq. (12). Table 1
             does not give them (the paper says "low"); with 30 / 2 the trunk rolled over in the
@@ -87,6 +97,7 @@ class WbcConfig:
     torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0
     f_max_n: float = 8500.0
+    f_max_reading: str = "10mg"
     solver: str = "daqp"
     kp_stance_nm_rad: float = 300.0
     kd_stance_nms_rad: float = 6.0
@@ -122,6 +133,7 @@ class WbcConfig:
             fail(
                 p + "f_min_n", self.f_min_n, f"must not exceed controller.f_max_n = {self.f_max_n}"
             )
+        check_choice(p + "f_max_reading", self.f_max_reading, F_MAX_READINGS)
         check_choice(p + "solver", self.solver, ("daqp", "quadprog"))
         for name in (
             "kp_stance_nm_rad",
@@ -131,6 +143,20 @@ class WbcConfig:
         ):
             check_range(p + name, getattr(self, name), 0.0, 1e5)
         check_range(p + "pd_load_ramp_n", self.pd_load_ramp_n, 0.0, 1e5)
+
+    def nominal_f_max_n(self, mass_kg: float) -> float:
+        """The nominal upper bound of each normal force, N: what f_max is splined from and to.
+
+        Args:
+            mass_kg: mass of the controller's model of the robot, kg.
+
+        Returns:
+            ``f_max_n`` for the ``10mg`` reading; ``10 * mass_kg`` (read as newtons) for
+            ``10m``, section 3.2's "10m, where m is the mass of the robot" word for word.
+        """
+        if self.f_max_reading == "10m":
+            return 10.0 * float(mass_kg)
+        return self.f_max_n
 
 
 @dataclass(frozen=True)
@@ -177,4 +203,4 @@ class ControlConfig:
         check_choice(SECTION + "kind", self.kind, CONTROLLER_KINDS)
 
 
-__all__ = ["CONTROLLER_KINDS", "BaselineGains", "ControlConfig", "WbcConfig"]
+__all__ = ["CONTROLLER_KINDS", "F_MAX_READINGS", "BaselineGains", "ControlConfig", "WbcConfig"]

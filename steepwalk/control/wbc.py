@@ -227,6 +227,7 @@ class WholeBodyController(Controller):
         self._kd = np.empty(3 * N_LEGS)
         self._stance_data: dict[int, StanceData] = {}
         self._no_penalty = not cfg.transition_tangential_weight > 0
+        self._f_max_nominal_n = cfg.nominal_f_max_n(mass_kg)
         self.last_result = None
 
     def _stance_feet(self, stance: np.ndarray) -> StanceFeet:
@@ -256,7 +257,7 @@ class WholeBodyController(Controller):
         if not k > 0:
             return W
         f_max, normals = data.f_max_n, data.normals
-        loading = f_max < self.cfg.f_max_n
+        loading = f_max < self._f_max_nominal_n
         if loading.any():
             # A foot being loaded or unloaded carries little normal force, so a few newtons of
             # difference between the QP's force and the contact's make a large |f_t|/f_n: keep

@@ -88,6 +88,7 @@ class ControllerConfig:
     torque_limit_margin_nm: float = WbcConfig.torque_limit_margin_nm
     f_min_n: float = WbcConfig.f_min_n
     f_max_n: float = WbcConfig.f_max_n
+    f_max_reading: str = WbcConfig.f_max_reading
     solver: str = WbcConfig.solver
     kp_stance_nm_rad: float = WbcConfig.kp_stance_nm_rad
     kd_stance_nms_rad: float = WbcConfig.kd_stance_nms_rad

@@ -70,7 +70,7 @@ def _planner_at_start(
         believed,
         kinematics,
         com_in_base=com_in_base,
-        f_max_nominal_n=scenario.controller.wbc.f_max_n,
+        f_max_nominal_n=scenario.controller.wbc.nominal_f_max_n(model.mass_kg),
         foot_radius_m=model.description.foot_radius_m,
         penetration_m=scenario.sim.foot_penetration_m,
         normals_terrain=normals,

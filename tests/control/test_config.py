@@ -28,3 +28,11 @@ def test_kind_and_baseline_gains_are_checked():
         ControlConfig(kind="mpc")
     with pytest.raises(ConfigError, match=r"controller.kp_joint_pd_nm_rad = -1.0 is invalid"):
         BaselineGains(kp_joint_pd_nm_rad=-1.0)
+
+
+def test_f_max_reading_gives_the_nominal_bound():
+    """10mg keeps f_max_n; 10m is ten times the model's mass in kg read as newtons."""
+    assert WbcConfig().nominal_f_max_n(86.8) == 8500.0
+    assert WbcConfig(f_max_reading="10m").nominal_f_max_n(86.8) == pytest.approx(868.0)
+    with pytest.raises(ConfigError, match=r"controller.f_max_reading = '10g' is invalid: must be"):
+        WbcConfig(f_max_reading="10g")

@@ -79,3 +79,11 @@ def test_shift_visits_every_support_triangle_with_margin():
         t += 0.05
     assert task.done and task.steps_completed == len(s.gait.sequence)
     assert task.outcome_at_time_limit() == "completed"
+
+
+def test_literal_f_max_reading_bounds_every_stance_foot_by_ten_times_the_mass():
+    """controller.f_max_reading=10m: the planner's nominal f_max is 10 x the model's kg, in N."""
+    s, terrain, kin, model, start = _setup("groove50", ["controller.f_max_reading=10m"])
+    task = WalkTask(s, terrain, kin, model, start)
+    assert task.planner.f_max_nominal_n == 10.0 * model.mass_kg
+    np.testing.assert_allclose(task.reference.f_max_n, 10.0 * model.mass_kg)
