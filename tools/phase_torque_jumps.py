@@ -9,10 +9,12 @@ state. Writes ``torque_jumps.json`` beside the summary:
   ``max_j |tau_j(k) - tau_j(k-1)|``, Nm, within ``--window-ms`` of one of them (with the time,
   s, and the joint);
 * ``elsewhere_nm``: the same largest change over the periods outside every window;
+* ``by_state``: the largest change within each gait state (with its time and joint);
 * ``peak_ratio``: the largest ``max_j |tau_j| / tau_max_j`` of the run;
 
 and ``torque_trace.npz``: per 10 ms, the time, the largest ``|tau_j| / tau_max_j`` in it and
-the gait state (the figure of docs/torque-frontier.md).
+the largest per-cycle change in it, Nm, and the gait state (the figure of
+docs/torque-frontier.md).
 
 Usage::
 
@@ -87,6 +89,13 @@ def jumps(tau: np.ndarray, state: np.ndarray, names: dict, window: int, limit: n
         if dmax[i] >= entry["max_nm"]:
             entry.update(max_nm=float(dmax[i]), t_s=round((i + 1) * 1e-3, 3),
                          joint=JOINT_NAMES[int(np.argmax(d[i]))])  # fmt: skip
+    within: dict[str, dict] = {}
+    for code, name in names.items():
+        mask = state[1:] == code  # the change into period k+1, counted in k+1's state
+        if mask.any():
+            i = int(np.flatnonzero(mask)[np.argmax(dmax[mask])])
+            within[name] = {"max_nm": float(dmax[i]), "t_s": round((i + 1) * 1e-3, 3),
+                            "joint": JOINT_NAMES[int(np.argmax(d[i]))]}  # fmt: skip
     far = dmax[~near]
     finite = np.isfinite(limit)
     ratio = np.abs(tau[:, finite]) / limit[finite] if finite.any() else np.zeros((len(tau), 1))
@@ -94,6 +103,7 @@ def jumps(tau: np.ndarray, state: np.ndarray, names: dict, window: int, limit: n
         "window_ms": window,
         "by_transition": out,
         "elsewhere_nm": float(far.max()) if far.size else 0.0,
+        "by_state": within,
         "peak_ratio": float(ratio.max()) if ratio.size else 0.0,
     }
 
@@ -127,6 +137,9 @@ def main() -> None:
         args.out / "torque_trace.npz",
         time_s=np.arange(m // 10) * 0.01,
         peak_ratio=ratio.reshape(-1, 10, 12).max(axis=(1, 2)),
+        max_jump_nm=np.r_[0.0, np.abs(np.diff(tau[:m], axis=0)).max(axis=1)]
+        .reshape(-1, 10)
+        .max(axis=1),
         state=state[:m:10],
         state_names=json.dumps(rec.names),
     )

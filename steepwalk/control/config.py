@@ -49,6 +49,10 @@ class WbcConfig:
             the forces jump by up to 80 Nm of joint torque at the ends of unload and load, where
             the rows and the vanishing f_max meet in a weakly regularised QP
             (docs/results.md).
+        torque_limit_rows_gravity: with ``torque_limit_rows``, the rows bound the whole
+            feedforward torque of eq. (11), the legs' own gravity torques included
+            (``|g_i - J_i^T f_i| <= tau_max``, with ``leg_gravity``); off: ``|J_i^T f_i|``
+            alone, as the rows were first written (docs/torque-frontier.md).
         torque_limit_margin_nm: headroom left for the joint PD under the QP's torque rows:
             the rows bound the feedforward torques by the limit minus this, Nm.
         f_min_n: lower bound on each stance foot's normal force, N.
@@ -94,6 +98,7 @@ class WbcConfig:
     tangential_weights: tuple[float, float] = (10.0, 10.0)
     transition_tangential_weight: float = 0.0
     torque_limit_rows: bool = False
+    torque_limit_rows_gravity: bool = False
     torque_limit_margin_nm: float = 15.0
     f_min_n: float = 10.0
     f_max_n: float = 8500.0

@@ -6,6 +6,7 @@ frame, N, the force of the ground on the robot::
     minimise    (A f - b)^T S (A f - b) + alpha f^T W f
     subject to  the friction pyramid and normal bounds of eq. (10)  (friction.py)
                 optionally  -tau_max <= -J_leg,i^T f_i <= tau_max   (hard joint-torque limits)
+                or          -tau_max <= g_i - J_leg,i^T f_i <= tau_max  (with the legs' gravity)
 
 with ``A = [I ... I; [p_1 x] ... [p_c x]]`` (6, 3c) of eq. (7): ``A f`` is the net force and the
 net moment about the CoM, ``p_i`` the foot position minus the CoM, world frame. ``b`` is the
@@ -45,7 +46,12 @@ from typing import Any
 import numpy as np
 
 from steepwalk.control.friction import DEFAULT_FACETS, check_facets
-from steepwalk.control.grf_workspace import GrfWorkspace, WrenchWeights, normal_force_lower_bound
+from steepwalk.control.grf_workspace import (
+    GrfWorkspace,
+    TorqueBounds,
+    WrenchWeights,
+    normal_force_lower_bound,
+)
 from steepwalk.control.qp_solvers import QpSolution, QpSolver, make_solver
 
 DEFAULT_S = np.array([5.0, 5.0, 10.0, 10.0, 10.0, 10.0])
@@ -318,7 +324,9 @@ class GrfQp:
             W: optional (3c, 3c) regulariser weight (default identity).
             J_legs: optional (c, 3, 3) leg Jacobians (joint rates to foot velocity, world axes);
                 with ``tau_max`` adds the rows ``-tau_max <= -J_i^T f_i <= tau_max``.
-            tau_max: joint torque limits, Nm, scalar, (3,) or (c, 3).
+            tau_max: joint torque limits, Nm, scalar, (3,) or (c, 3), or the rows' own
+                :class:`~steepwalk.control.grf_workspace.TorqueBounds` (e.g. around the legs'
+                gravity torques).
             stance: key of the stance for the fallback's last good solution (default: c).
 
         Returns:
@@ -429,6 +437,7 @@ def solve_grf(
     *,
     J_legs: Any = None,
     tau_max: Any = None,
+    g_legs: Any = None,
     solver: str = "daqp",
     wrench_rtol: float = WRENCH_RTOL,
     wrench_atol: float = WRENCH_ATOL,
@@ -455,6 +464,8 @@ def solve_grf(
         J_legs: optional (c, 3, 3) leg Jacobians (joint rates to foot velocity, world axes) for
             hard joint-torque limits ``|J_i^T f_i| <= tau_max`` (eq. 11 torques).
         tau_max: joint torque limits, Nm, > 0, scalar, (3,) per joint or (c, 3).
+        g_legs: optional (c, 3) the stance legs' own gravity torques, Nm (eq. 11's added
+            term): the rows then bound the whole feedforward, ``|g_i - J_i^T f_i| <= tau_max``.
         solver: ``"daqp"`` or ``"quadprog"``.
         wrench_rtol: relative S-weighted residual above which the result is ``best_effort``.
         wrench_atol: absolute S-weighted residual allowance.
@@ -488,6 +499,11 @@ def solve_grf(
             f"alpha must be a finite number > 0 (H must be positive definite), got {alpha}"
         )
     J, tau = _check_torque(J_legs, tau_max, c)
+    if g_legs is not None:
+        g = np.asarray(g_legs, dtype=float)
+        if J is None or g.shape != (c, 3) or not np.all(np.isfinite(g)):
+            raise ValueError(f"g_legs must be a finite ({c}, 3) array, Nm, with J_legs, tau_max")
+        tau = TorqueBounds.around(tau, g)
     if solver not in ("daqp", "quadprog"):
         raise ValueError(f"solver={solver!r} is unknown; valid solvers are daqp, quadprog")
     facets = check_facets(facets)

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -151,6 +151,27 @@ def _residual_kernel(A, x, b, s_diag, wrench, residual) -> float:
     return r2
 
 
+class TorqueBounds(NamedTuple):
+    """Per-joint bounds of the torque rows ``lower <= -J_i^T f_i <= upper``, Nm, (c, 3) each.
+
+    :meth:`around` makes the rows bound the whole feedforward torque of eq. (11) with the legs'
+    own gravity torques, ``|g_i - J_i^T f_i| <= tau_max``, instead of ``|J_i^T f_i|`` alone.
+    """
+
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @classmethod
+    def around(cls, tau_max: Any, g_legs: np.ndarray) -> TorqueBounds:
+        """The bounds of ``-tau_max <= g_legs - J_i^T f_i <= tau_max``.
+
+        Args:
+            tau_max: joint torque limits, Nm, > 0, scalar, (3,) or (c, 3).
+            g_legs: (c, 3) the stance legs' own gravity torques (eq. 11's added term), Nm.
+        """
+        return cls(-tau_max - g_legs, tau_max - g_legs)
+
+
 def _bound_key(value: Any) -> Any:
     """A cheap equality key of a scalar or per-contact bound (the value, or dtype and bytes)."""
     if type(value) is float or type(value) is int:
@@ -273,7 +294,8 @@ class GrfWorkspace:
             f_max: upper normal-force bounds, N, scalar or (c,).
             W: (3c, 3c) regulariser weight, or None for the identity.
             J_legs: (c, 3, 3) leg Jacobians (world axes) of the torque rows, or None.
-            tau_max: the torque rows' limits, Nm, scalar, (3,) or (c, 3).
+            tau_max: the torque rows' limits, Nm, scalar, (3,) or (c, 3) (``+-tau_max``), or a
+                :class:`TorqueBounds`.
         """
         if weights is not self.weights:
             self.use_weights(weights)
@@ -326,6 +348,12 @@ class GrfWorkspace:
                 np.negative(J_legs.transpose(0, 2, 1), out=self.torque_view)  # tau = -J^T f
                 self.key_J = key_J
                 self.problem.C_revision += 1
+            if type(tau_max) is TorqueBounds:  # changes with the posture: every cycle
+                self.tau_lo[...] = tau_max.lower
+                self.tau_up[...] = tau_max.upper
+                self.key_tau = None
+                self.problem.bounds_revision += 1
+                return
             key_tau = _bound_key(tau_max)
             if key_tau != self.key_tau:
                 self.tau_up[...] = tau_max
@@ -395,4 +423,4 @@ class GrfWorkspace:
         return fn[:, None] * normals + f1[:, None] * self.t1 + f2[:, None] * self.t2
 
 
-__all__ = ["GrfWorkspace", "WrenchWeights", "normal_force_lower_bound"]
+__all__ = ["GrfWorkspace", "TorqueBounds", "WrenchWeights", "normal_force_lower_bound"]

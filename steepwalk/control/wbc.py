@@ -25,6 +25,7 @@ from steepwalk.control.centroidal_pd import CentroidalPD, wrench_kernel
 from steepwalk.control.config import WbcConfig
 from steepwalk.control.controller import Controller
 from steepwalk.control.grf_qp import GrfQp, GrfStatus
+from steepwalk.control.grf_workspace import TorqueBounds
 from steepwalk.control.regularisers import (
     TORQUE_WEIGHT_EPS,
     _torque_weight_kernel,
@@ -271,6 +272,18 @@ class WholeBodyController(Controller):
                 W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] += k * (np.eye(3) - np.outer(n, n))
         return W
 
+    def _torque_bounds(self, legs: np.ndarray, est) -> np.ndarray | TorqueBounds:
+        """The stance legs' torque-row bounds: on ``-J^T f``, or on ``g - J^T f`` (eq. 11).
+
+        ``+-tau_max`` bounds the rows ``-J_i^T f_i`` by default; with
+        ``torque_limit_rows_gravity`` the bounds move by the legs' gravity torques ``g_i`` so
+        that the whole feedforward of eq. (11) stays within ``+-tau_max``.
+        """
+        tau_max = self.tau_max[legs]
+        if self.cfg.torque_limit_rows_gravity and self.leg_gravity:
+            return TorqueBounds.around(tau_max, est.g_joints_nm.reshape(N_LEGS, 3)[legs])
+        return tau_max
+
     def _solve_forces(self, est, ref) -> None:
         """The desired wrench, the QP over the stance feet, eq. (11)'s feedforward torques."""
         legs, key = self._stance_feet(ref.stance)
@@ -298,7 +311,7 @@ class WholeBodyController(Controller):
                 data.f_max_n,
                 W=self._regulariser(data),
                 J_legs=data.J_legs if torque_rows else None,
-                tau_max=self.tau_max[legs] if torque_rows else None,
+                tau_max=self._torque_bounds(legs, est) if torque_rows else None,
                 stance=key,
             )
             self.last_result = res

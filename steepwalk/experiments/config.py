@@ -85,6 +85,7 @@ class ControllerConfig:
     tangential_weights: tuple[float, float] = WbcConfig.tangential_weights
     transition_tangential_weight: float = WbcConfig.transition_tangential_weight
     torque_limit_rows: bool = WbcConfig.torque_limit_rows
+    torque_limit_rows_gravity: bool = WbcConfig.torque_limit_rows_gravity
     torque_limit_margin_nm: float = WbcConfig.torque_limit_margin_nm
     f_min_n: float = WbcConfig.f_min_n
     f_max_n: float = WbcConfig.f_max_n

@@ -449,3 +449,50 @@ def test_fuzzed_arguments_give_a_result_or_a_value_error(
         return
     assert res.forces.shape == (np.asarray(p).shape[0], 3)
     assert np.all(np.isfinite(res.forces))
+
+
+def _rnea_joint_torques(hyq, q, forces):
+    """Joint torques that hold ``q`` at rest with ``forces`` (4, 3), world, on the feet: RNEA."""
+    import pinocchio as pin
+
+    model, data = hyq.model, hyq.data
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    for fid, f in zip(hyq.foot_frame_ids, forces, strict=True):
+        jid = model.frames[fid].parentJoint
+        p = data.oMf[fid].translation
+        fext[jid] += data.oMi[jid].actInv(pin.Force(f, np.cross(p, f)))
+    zero = np.zeros(model.nv)
+    return pin.rnea(model, data, q, zero, zero, fext)[6:].copy()
+
+
+def test_gravity_torque_rows_hold_on_random_stances_by_rnea():
+    """With g_legs the torques holding each random stance (Pinocchio RNEA) are within tau_max."""
+    from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
+    from steepwalk.robot.model import HyqModel
+    from steepwalk.terrain import TerrainGeometry
+
+    hyq = HyqModel()
+    groove = TerrainGeometry.from_degrees("groove", 50.0)
+    st = nominal_stance(LegKinematics(hyq.model), groove, foot_x_offset_m=0.0,
+                        stance_width_m=0.45, height_m=0.6, foot_penetration_m=0.0)  # fmt: skip
+    rng = np.random.default_rng(17)
+    active = 0
+    for _ in range(8):
+        q_j = st.q_joints_rad + rng.normal(0.0, 0.08, 12)
+        q = hyq.configuration(np.zeros(3), np.eye(3), q_j)
+        hyq.update(q)
+        p = hyq.foot_positions_in_world() - hyq.com_in_world()
+        J_full = hyq.foot_jacobians_in_world()
+        J = np.stack([J_full[i][:, 6 + 3 * i : 9 + 3 * i] for i in range(4)])
+        g = hyq.gravity_torques(q)[6:].reshape(4, 3)
+        free = solve_grf(p, N_GROOVE, B_GRAVITY, 0.5, 10, 8500, facets=8)
+        tau_free = g - np.einsum("ikj,ik->ij", J, free.forces)
+        tau_max = 0.85 * np.abs(tau_free).max()
+        res = solve_grf(p, N_GROOVE, B_GRAVITY, 0.5, 10, 8500, J_legs=J, tau_max=tau_max,
+                        g_legs=g, facets=8)  # fmt: skip
+        assert res.status != GrfStatus.FALLBACK
+        tau = _rnea_joint_torques(hyq, q, res.forces)
+        assert np.abs(tau).max() <= tau_max + 1e-4
+        active += np.isclose(np.abs(tau).max(), tau_max, atol=1e-4)
+        assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.5, 10, 8500) < 1e-6)
+    assert active == 8  # the rows bind in every trial (tau_max below the free optimum's peak)

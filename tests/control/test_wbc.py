@@ -281,3 +281,17 @@ def test_controller_equals_the_numpy_reference_to_the_bit(overrides):
         np.testing.assert_array_equal(tau, wbc.tau_cmd_nm)
         assert wbc.last_result.status == res_ref.status
     assert wbc.qp.n_fallback == 0
+
+
+def test_gravity_torque_rows_bound_the_whole_feedforward():
+    """torque_limit_rows_gravity: |tau_ff| = |g - J^T f| (eq. 11) stays within limit - margin."""
+    wbc, est, ref, model = _setup(WbcConfig(friction_facets=8))
+    wbc.update(est, ref)
+    peak = np.abs(wbc.tau_ff_nm).max()
+    cfg = WbcConfig(friction_facets=8, torque_limit_rows=True, torque_limit_rows_gravity=True)
+    limit = 0.9 * peak + cfg.torque_limit_margin_nm
+    tight = WholeBodyController(cfg, model.mass_kg, np.full(12, limit))
+    tight.update(est, ref)
+    assert tight.last_result.status != "fallback"
+    assert np.abs(tight.tau_ff_nm).max() <= 0.9 * peak + 1e-5
+    assert np.abs(tight.tau_ff_nm).max() >= 0.9 * peak - 1e-5  # a row binds
