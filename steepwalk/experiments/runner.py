@@ -48,6 +48,7 @@ from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
 from steepwalk.experiments.loop_guard import LoopGuard
 from steepwalk.experiments.metrics import RunMetrics
+from steepwalk.experiments.posture import apply_posture
 from steepwalk.experiments.run_log import RunLog
 from steepwalk.experiments.tasks import Task, make_task
 from steepwalk.physics import GRAVITY_M_S2
@@ -159,8 +160,14 @@ class Stack:
 
 
 def build_stack(scenario: Scenario) -> Stack:
-    """Build the world, the estimator, the planner and the controller for ``scenario``."""
+    """Build the world, the estimator, the planner and the controller for ``scenario``.
+
+    With ``gait.posture = "min_torque"`` the stack's scenario is the one whose gait posture
+    :func:`~steepwalk.experiments.posture.apply_posture` optimised.
+    """
     from steepwalk.sim.mujoco_backend import MujocoBackend
+
+    scenario = apply_posture(scenario)
 
     world = true_terrain(scenario)
     believed = controller_terrain(scenario)

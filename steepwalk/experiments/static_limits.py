@@ -146,10 +146,16 @@ def three_foot_ratio(
     return float(ratios.max()), int(np.argmax(ratios)), forces.reshape(k, 3)
 
 
-def _shift_com_over(model, kin, st, stance, iterations: int = 8) -> np.ndarray | None:
-    """The configuration with the CoM above the centroid of the ``stance`` feet; None if not."""
+def _shift_com_over(
+    model, kin, st, stance, iterations: int = 8, target_xy: np.ndarray | None = None
+) -> np.ndarray | None:
+    """The configuration with the CoM above a point, the stance feet kept; None if not reached.
+
+    The base is translated until the whole-body CoM is above ``target_xy`` (world x, y, m;
+    default the centroid of the ``stance`` feet).
+    """
     p_feet = st.p_feet_in_world
-    target = p_feet[list(stance), :2].mean(axis=0)
+    target = p_feet[list(stance), :2].mean(axis=0) if target_xy is None else target_xy
     p_base = st.p_base_in_world.copy()
     R = st.R_base_to_world
     q = st.q_joints_rad.copy()

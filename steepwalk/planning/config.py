@@ -7,6 +7,9 @@ from dataclasses import dataclass
 from steepwalk.robot.legs import LEGS
 from steepwalk.validation import check_choice, check_range, fail
 
+POSTURES: tuple[str, ...] = ("given", "min_torque")
+"""The valid ``gait.posture`` values (see :class:`GaitConfig`)."""
+
 
 @dataclass(frozen=True)
 class GaitConfig:
@@ -52,6 +55,11 @@ class GaitConfig:
             blend exact), while the splines the controller's wrench and bounds follow (CoM,
             ``f_max``) are still evaluated every cycle and every phase change evaluates all at
             once (:mod:`steepwalk.planning.static_walk`).
+        posture: where ``height_m``, ``stance_width_m``, ``trunk_pitch_deg`` and
+            ``foot_x_offset_m`` come from: ``given`` (the values above, the default) or
+            ``min_torque`` (replaced, before the run, by the posture that minimises the peak
+            ``|tau| / tau_max`` of static equilibrium in every support of the walk, from the
+            values above: :mod:`steepwalk.experiments.posture`, docs/torque-frontier.md).
     """
 
     sequence: tuple[str, ...] = ("RH", "RF", "LH", "LF")
@@ -72,6 +80,7 @@ class GaitConfig:
     swing_touchdown_fraction: float = 0.3
     n_cycles: int = 0
     reference_rate_hz: float = 1000.0
+    posture: str = "given"
 
     def __post_init__(self) -> None:
         p = "gait."
@@ -100,6 +109,7 @@ class GaitConfig:
         check_range(p + "swing_touchdown_fraction", self.swing_touchdown_fraction, 0.05, 0.95)
         check_range(p + "n_cycles", self.n_cycles, 0, 10_000)
         check_range(p + "reference_rate_hz", self.reference_rate_hz, 1.0, 1e6)
+        check_choice(p + "posture", self.posture, POSTURES)
 
 
-__all__ = ["GaitConfig"]
+__all__ = ["POSTURES", "GaitConfig"]

@@ -14,6 +14,7 @@ from steepwalk.control.friction import pyramid_violation
 from steepwalk.control.grf_qp import GrfQp, GrfStatus, solve_grf
 from steepwalk.control.qp_solvers import QpSolution, QpSolver
 from tests.control.reference_grf import reference_build
+from tests.statics import rnea_torques
 
 MASS_KG = 86.8  # the example-robot-data HyQ (READING.md), not the paper's 75 kg
 G = 9.81
@@ -451,20 +452,6 @@ def test_fuzzed_arguments_give_a_result_or_a_value_error(
     assert np.all(np.isfinite(res.forces))
 
 
-def _rnea_joint_torques(hyq, q, forces):
-    """Joint torques that hold ``q`` at rest with ``forces`` (4, 3), world, on the feet: RNEA."""
-    import pinocchio as pin
-
-    model, data = hyq.model, hyq.data
-    fext = [pin.Force.Zero() for _ in range(model.njoints)]
-    for fid, f in zip(hyq.foot_frame_ids, forces, strict=True):
-        jid = model.frames[fid].parentJoint
-        p = data.oMf[fid].translation
-        fext[jid] += data.oMi[jid].actInv(pin.Force(f, np.cross(p, f)))
-    zero = np.zeros(model.nv)
-    return pin.rnea(model, data, q, zero, zero, fext)[6:].copy()
-
-
 def test_gravity_torque_rows_hold_on_random_stances_by_rnea():
     """With g_legs the torques holding each random stance (Pinocchio RNEA) are within tau_max."""
     from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance
@@ -491,7 +478,7 @@ def test_gravity_torque_rows_hold_on_random_stances_by_rnea():
         res = solve_grf(p, N_GROOVE, B_GRAVITY, 0.5, 10, 8500, J_legs=J, tau_max=tau_max,
                         g_legs=g, facets=8)  # fmt: skip
         assert res.status != GrfStatus.FALLBACK
-        tau = _rnea_joint_torques(hyq, q, res.forces)
+        tau = rnea_torques(hyq, q, res.forces)[6:]
         assert np.abs(tau).max() <= tau_max + 1e-4
         active += np.isclose(np.abs(tau).max(), tau_max, atol=1e-4)
         assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.5, 10, 8500) < 1e-6)
