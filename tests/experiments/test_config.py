@@ -127,8 +127,9 @@ def test_apply_overrides_leaves_the_original_untouched():
 CONTROLLER_KEYS = (
     "kind mu rate_hz slope_error_deg normal_error_deg com_offset_x_m com_offset_y_m kp_com_n_m "
     "kd_com_ns_m kp_base_nm_rad kd_base_nms_rad wrench_weights alpha regulariser w_tau "
-    "tangential_weights transition_tangential_weight torque_limit_rows torque_limit_margin_nm "
-    "f_min_n f_max_n solver kp_stance_nm_rad kd_stance_nms_rad kp_swing_nm_rad kd_swing_nms_rad "
+    "tangential_weights transition_tangential_weight torque_limit_rows torque_limit_rows_gravity "
+    "torque_limit_margin_nm f_min_n f_max_n f_max_reading solver kp_stance_nm_rad "
+    "kd_stance_nms_rad kp_swing_nm_rad kd_swing_nms_rad "
     "pd_load_ramp_n kp_joint_pd_nm_rad kd_joint_pd_nms_rad kp_pd_gravity_nm_rad "
     "kd_pd_gravity_nms_rad contact_threshold_n foot_compliance_mm_per_kn foot_rolling "
     "friction_pyramid friction_facets leg_gravity estimator contact_hysteresis_n "
@@ -139,7 +140,7 @@ CONTROLLER_KEYS = (
 
 
 def test_controller_section_is_flat_in_its_order_and_split_by_concern():
-    """[controller] keeps its 47 keys in order; each is a field of one part, same type/default."""
+    """[controller] keeps its 49 keys in order; each is a field of one part, same type/default."""
     flat = ControllerConfig()
     assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
     assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS

@@ -32,6 +32,9 @@ SLOPE_ERRORS_DEG = (-25, -20, -18, -15, -10, -5, 0, 5, 10, 15, 18, 20, 25)
 """Errors of the slope estimate (and of the contact normals alone) swept, deg."""
 CONTROLLER_MUS = (0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
 """Friction coefficients the controller is told in the mu sweep."""
+PAPER_CONTROLLER = ("gait.posture=given", "controller.torque_limit_rows=false")
+"""Overrides that run the paper's controller where a scenario turns the torque-aware one on
+(groove60): the 60 deg claim is about the paper's controller."""
 CAD_COM_ERROR = ("controller.com_offset_x_m=0.02", "controller.com_offset_y_m=0.018")
 """The paper's 2.7 cm CAD error of the CoM in xy (2.69 cm), as controller overrides."""
 
@@ -129,7 +132,7 @@ def make_plan(quick: bool, duration_s: float | None = None) -> Plan:
         walk = short = float(duration_s)
     exps = [
         Experiment("groove50", "run", "groove50", duration_s=walk),
-        Experiment("groove60", "run", "groove60", duration_s=walk),
+        Experiment("groove60", "run", "groove60", overrides=PAPER_CONTROLLER, duration_s=walk),
         Experiment("groove60_nolimits", "run", "groove60-nolimits", duration_s=walk),
         Experiment(
             "theta_sweep",

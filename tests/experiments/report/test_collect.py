@@ -5,7 +5,12 @@ import json
 from steepwalk.experiments.config import load_scenario
 from steepwalk.experiments.report.collect import classify_summary, collect_results
 from steepwalk.experiments.report.data import MANIFEST
-from steepwalk.experiments.report.plan import CAD_COM_ERROR, CONTROLLER_MUS, make_plan
+from steepwalk.experiments.report.plan import (
+    CAD_COM_ERROR,
+    CONTROLLER_MUS,
+    PAPER_CONTROLLER,
+    make_plan,
+)
 from steepwalk.experiments.report.render import render_report
 from steepwalk.experiments.report.text import NOT_RUN
 from tests.experiments.report.synthetic import claims_table, full_data
@@ -23,7 +28,9 @@ def test_summaries_are_classified_by_their_configuration():
         "groove50", ["controller.com_offset_x_m=0.0001", "controller.com_offset_y_m=-0.0002"]
     ).to_dict()
     assert classify_summary({"config": ident}, PLAN) == "com_identified"
-    assert classify_summary({"config": load_scenario("groove60").to_dict()}, PLAN) == "groove60"
+    paper60 = load_scenario("groove60", list(PAPER_CONTROLLER)).to_dict()
+    assert classify_summary({"config": paper60}, PLAN) == "groove60"
+    assert classify_summary({"config": load_scenario("groove60").to_dict()}, PLAN) is None
     other = load_scenario("groove50", ["gait.stability_margin_m=0.15"]).to_dict()
     assert classify_summary({"config": other}, PLAN) is None
     shorter = load_scenario("groove50", ["task.duration_s=30"]).to_dict()
