@@ -334,6 +334,23 @@ def _claims_table(data: ReportData, plan: Plan, data_dir: str) -> list[str]:
     return lines
 
 
+READINGS = (
+    "## Readings of the paper\n\n"
+    '- The unload/load spline (section 3.2: f_max splined "to 10m/0, where m is the mass of '
+    "the robot\"). This report reads the nominal bound as ten times the robot's weight "
+    "(`controller.f_max_n`; `controller.f_max_reading=10mg`, the default), under which the "
+    "spline bounds a foot's force only near the end of an unload; the literal reading, 10 m "
+    "in newtons (about the robot's weight), is `--set controller.f_max_reading=10m`. Both "
+    'were run, whole walks included (docs/torque-frontier.md, "The unload/load spline", '
+    "the numbers and their commands): the groove50 walk completes alike with either, the "
+    "largest per-cycle torque change at a phase change is the same, and the paper's "
+    "controller falls at 60 deg with both. The default stays ten times the weight: the "
+    "measurement does not call for a change, and a change would move every figure of this "
+    "report.\n"
+)
+"""How the report reads what the paper leaves open, and what the measurement said."""
+
+
 NOT_COVERED = (
     "## Not covered by this report\n\n"
     "- Item 9 (Appendix A, acute support triangles from the gait RH, RF, LH, LF with an "
@@ -372,6 +389,7 @@ def render_report(
         _section_compare(data, plan, data_dir),
         _section_friction(data, plan, data_dir),
         _section_timing(data, plan, data_dir),
+        READINGS,
         NOT_COVERED,
     ]
     if data.sources:
@@ -380,4 +398,4 @@ def render_report(
     return "\n".join(head) + "\n" + "\n".join(sections)
 
 
-__all__ = ["NOT_COVERED", "render_report", "sweep_table"]
+__all__ = ["NOT_COVERED", "READINGS", "render_report", "sweep_table"]
