@@ -13,6 +13,8 @@ Commands (module):
     estimate-friction    friction estimation by pushing until a foot slips, section 5.1
                          (estimate_friction)
     compare SCENARIO     the QP controller against the paper's three baselines (compare)
+    feasibility SCENARIO static feasibility: the feasible CoM region, predicted theta_max
+                         (feasibility)
     report               the paper's experiments and docs/reproduction.md (report)
     replay RUN           a self-contained 3D replay page of a run, replay.html (replay)
     export RUN           a run as run.mcap (Foxglove) and/or run.rrd (rerun) (export)
@@ -34,6 +36,7 @@ from steepwalk.cli import (
     bench,
     compare,
     estimate_friction,
+    feasibility,
     identify_com,
     identify_foot,
     list_scenarios,
@@ -58,6 +61,7 @@ COMMANDS = (
     identify_foot,
     estimate_friction,
     compare,
+    feasibility,
     report_cli,
     replay_cli,
     export_cli,

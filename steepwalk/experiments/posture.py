@@ -198,18 +198,26 @@ def optimise_posture(problem: PostureProblem, start: dict[str, float]) -> Postur
     )  # fmt: skip
 
 
-def _optimised(key: tuple, scenario) -> PostureResult:
+def problem_of(scenario) -> PostureProblem:
+    """The controller's posture problem of a scenario.
+
+    Its model of the robot (with the scenario's belief errors), the terrain it is told, the
+    friction coefficient it assumes (``controller.mu``) and the planner's stability margin.
+    """
     c, nz = scenario.controller, scenario.nuisance
     model = believed_model(c.beliefs, nz.trunk_mass_error_kg, scenario.robot.description(), nz)
-    problem = PostureProblem(
+    return PostureProblem(
         model,
         believed_terrain(scenario.terrain, c.beliefs),
-        float(scenario.controller.mu),
+        float(c.mu),
         float(scenario.sim.foot_penetration_m),
         float(scenario.gait.stability_margin_m),
     )
+
+
+def _optimised(key: tuple, scenario) -> PostureResult:
     start = {v: float(getattr(scenario.gait, v)) for v in VARIABLES}
-    return optimise_posture(problem, start)
+    return optimise_posture(problem_of(scenario), start)
 
 
 def scenario_posture(scenario) -> PostureResult:
@@ -264,5 +272,6 @@ __all__ = [
     "PostureResult",
     "apply_posture",
     "optimise_posture",
+    "problem_of",
     "scenario_posture",
 ]

@@ -20,7 +20,7 @@ def _subcommands() -> list[str]:
 
 
 def test_the_commands_in_their_order():
-    """`steepwalk --help` lists the thirteen commands in the order of the README."""
+    """`steepwalk --help` lists the fourteen commands in the order of the README."""
     assert _subcommands() == [
         "list",
         "run",
@@ -32,6 +32,7 @@ def test_the_commands_in_their_order():
         "identify-foot",
         "estimate-friction",
         "compare",
+        "feasibility",
         "report",
         "replay",
         "export",
