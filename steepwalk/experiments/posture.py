@@ -19,8 +19,10 @@ solved by SciPy's SLSQP (finite-difference gradients). It is precomputed once pe
 (cached per robot, beliefs, terrain, friction and start) and applied to the gait before the run
 (:func:`apply_posture`, called by the runner when ``gait.posture = "min_torque"``).
 
-What it does not choose: the trunk roll and a lateral offset (the groove is symmetric and the
-walk visits both sides), the CoM target inside each triangle (the planner's
+The trunk pitch is one of the variables but held at the scenario's value (:data:`HELD`: a
+pitched trunk makes the planner's footholds climb the walls). What it does not choose: the trunk
+roll and a lateral offset (the groove is symmetric and the walk visits both sides), the CoM
+target inside each triangle (the planner's
 ``stability_margin_m`` rule stays), the footholds' heights beyond the stance width.
 """
 
@@ -48,6 +50,13 @@ BOUNDS: dict[str, tuple[float, float]] = {
     "foot_x_offset_m": (-0.08, 0.12),
 }
 """The box the optimiser searches, per variable (HyQ's reachable stances in the groove)."""
+
+HELD: tuple[str, ...] = ("trunk_pitch_deg",)
+"""Variables held at the scenario's value. A pitched trunk (10 deg was the groove60 optimum)
+tilts the heading the planner's footholds step along, so on the groove's walls each step lands
+a little higher: in the whole 60 deg walk the feet climbed from 0.55 to 0.66 m off the
+mid-plane in 44 steps and the robot fell at 491 s (docs/torque-frontier.md). Held until the
+footholds step along the horizontal."""
 
 SCALE: dict[str, float] = {
     "height_m": 0.05,
@@ -163,8 +172,9 @@ def optimise_posture(problem: PostureProblem, start: dict[str, float]) -> Postur
     from scipy.optimize import minimize
 
     scale = np.array([SCALE[v] for v in VARIABLES])
-    lo = np.array([BOUNDS[v][0] for v in VARIABLES]) / scale
-    hi = np.array([BOUNDS[v][1] for v in VARIABLES]) / scale
+    box = {v: (start[v], start[v]) if v in HELD else BOUNDS[v] for v in VARIABLES}
+    lo = np.array([box[v][0] for v in VARIABLES]) / scale
+    hi = np.array([box[v][1] for v in VARIABLES]) / scale
 
     def values_of(z: np.ndarray) -> dict[str, float]:
         x = np.clip(z[:-1], lo, hi) * scale
@@ -267,6 +277,7 @@ def apply_posture(scenario):
 
 __all__ = [
     "BOUNDS",
+    "HELD",
     "VARIABLES",
     "PostureProblem",
     "PostureResult",
