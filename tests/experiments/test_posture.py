@@ -59,7 +59,7 @@ def test_every_support_of_the_posture_is_in_equilibrium_in_the_cones_and_limits(
 def test_apply_posture_replaces_the_gait_posture_only_when_asked(groove60):
     """gait.posture=given keeps the scenario; min_torque writes the optimised values into gait."""
     scenario, _, result = groove60
-    given = load_scenario("groove60")
+    given = load_scenario("groove60", ["gait.posture=given"])
     assert apply_posture(given) is given
     applied = apply_posture(scenario)
     assert {v: getattr(applied.gait, v) for v in VARIABLES} == result.values
