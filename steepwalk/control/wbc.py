@@ -25,6 +25,7 @@ from steepwalk.control.centroidal_pd import CentroidalPD, wrench_kernel
 from steepwalk.control.config import WbcConfig
 from steepwalk.control.controller import Controller
 from steepwalk.control.grf_qp import GrfQp, GrfStatus
+from steepwalk.control.grf_workspace import TorqueBounds
 from steepwalk.control.regularisers import (
     TORQUE_WEIGHT_EPS,
     _torque_weight_kernel,
@@ -227,6 +228,7 @@ class WholeBodyController(Controller):
         self._kd = np.empty(3 * N_LEGS)
         self._stance_data: dict[int, StanceData] = {}
         self._no_penalty = not cfg.transition_tangential_weight > 0
+        self._f_max_nominal_n = cfg.nominal_f_max_n(mass_kg)
         self.last_result = None
 
     def _stance_feet(self, stance: np.ndarray) -> StanceFeet:
@@ -256,7 +258,7 @@ class WholeBodyController(Controller):
         if not k > 0:
             return W
         f_max, normals = data.f_max_n, data.normals
-        loading = f_max < self.cfg.f_max_n
+        loading = f_max < self._f_max_nominal_n
         if loading.any():
             # A foot being loaded or unloaded carries little normal force, so a few newtons of
             # difference between the QP's force and the contact's make a large |f_t|/f_n: keep
@@ -269,6 +271,18 @@ class WholeBodyController(Controller):
                 n = normals[i]
                 W[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] += k * (np.eye(3) - np.outer(n, n))
         return W
+
+    def _torque_bounds(self, legs: np.ndarray, est) -> np.ndarray | TorqueBounds:
+        """The stance legs' torque-row bounds: on ``-J^T f``, or on ``g - J^T f`` (eq. 11).
+
+        ``+-tau_max`` bounds the rows ``-J_i^T f_i`` by default; with
+        ``torque_limit_rows_gravity`` the bounds move by the legs' gravity torques ``g_i`` so
+        that the whole feedforward of eq. (11) stays within ``+-tau_max``.
+        """
+        tau_max = self.tau_max[legs]
+        if self.cfg.torque_limit_rows_gravity and self.leg_gravity:
+            return TorqueBounds.around(tau_max, est.g_joints_nm.reshape(N_LEGS, 3)[legs])
+        return tau_max
 
     def _solve_forces(self, est, ref) -> None:
         """The desired wrench, the QP over the stance feet, eq. (11)'s feedforward torques."""
@@ -297,7 +311,7 @@ class WholeBodyController(Controller):
                 data.f_max_n,
                 W=self._regulariser(data),
                 J_legs=data.J_legs if torque_rows else None,
-                tau_max=self.tau_max[legs] if torque_rows else None,
+                tau_max=self._torque_bounds(legs, est) if torque_rows else None,
                 stance=key,
             )
             self.last_result = res

@@ -85,9 +85,11 @@ class ControllerConfig:
     tangential_weights: tuple[float, float] = WbcConfig.tangential_weights
     transition_tangential_weight: float = WbcConfig.transition_tangential_weight
     torque_limit_rows: bool = WbcConfig.torque_limit_rows
+    torque_limit_rows_gravity: bool = WbcConfig.torque_limit_rows_gravity
     torque_limit_margin_nm: float = WbcConfig.torque_limit_margin_nm
     f_min_n: float = WbcConfig.f_min_n
     f_max_n: float = WbcConfig.f_max_n
+    f_max_reading: str = WbcConfig.f_max_reading
     solver: str = WbcConfig.solver
     kp_stance_nm_rad: float = WbcConfig.kp_stance_nm_rad
     kd_stance_nms_rad: float = WbcConfig.kd_stance_nms_rad
