@@ -424,6 +424,25 @@ def _stateless(solver: str, facets: int, inscribed: bool) -> GrfQp:
     return qp
 
 
+def _check_alpha(alpha: Any) -> None:
+    """``alpha`` must be a finite number > 0 (the QP's Hessian positive definite)."""
+    if not (math.isfinite(alpha) if type(alpha) is float else np.isfinite(alpha)) or alpha <= 0:
+        raise ValueError(
+            f"alpha must be a finite number > 0 (H must be positive definite), got {alpha}"
+        )
+
+
+def _check_torque_with_gravity(J_legs: Any, tau_max: Any, g_legs: Any, c: int):
+    """:func:`_check_torque`, with the bounds moved by the legs' gravity torques when given."""
+    J, tau = _check_torque(J_legs, tau_max, c)
+    if g_legs is None:
+        return J, tau
+    g = np.asarray(g_legs, dtype=float)
+    if J is None or g.shape != (c, 3) or not np.all(np.isfinite(g)):
+        raise ValueError(f"g_legs must be a finite ({c}, 3) array, Nm, with J_legs, tau_max")
+    return J, TorqueBounds.around(tau, g)
+
+
 def solve_grf(
     p_feet_rel_com: Any,
     normals: Any,
@@ -494,16 +513,8 @@ def solve_grf(
         raise ValueError(f"f_min must not exceed f_max for any contact: {fmin_a} > {fmax_a}")
     s_diag, S_full = _check_S(S)
     W_a = _check_W(W, c)
-    if not (math.isfinite(alpha) if type(alpha) is float else np.isfinite(alpha)) or alpha <= 0:
-        raise ValueError(
-            f"alpha must be a finite number > 0 (H must be positive definite), got {alpha}"
-        )
-    J, tau = _check_torque(J_legs, tau_max, c)
-    if g_legs is not None:
-        g = np.asarray(g_legs, dtype=float)
-        if J is None or g.shape != (c, 3) or not np.all(np.isfinite(g)):
-            raise ValueError(f"g_legs must be a finite ({c}, 3) array, Nm, with J_legs, tau_max")
-        tau = TorqueBounds.around(tau, g)
+    _check_alpha(alpha)
+    J, tau = _check_torque_with_gravity(J_legs, tau_max, g_legs, c)
     if solver not in ("daqp", "quadprog"):
         raise ValueError(f"solver={solver!r} is unknown; valid solvers are daqp, quadprog")
     facets = check_facets(facets)
