@@ -18,6 +18,9 @@ SECTION = "controller."
 ESTIMATORS: tuple[str, ...] = ("kinematic", "fused")
 """The valid ``controller.estimator`` values."""
 
+TERRAIN_MODELS: tuple[str, ...] = ("given", "map", "touch")
+"""The valid ``controller.terrain_model`` values (:class:`TerrainBeliefConfig`)."""
+
 
 @dataclass(frozen=True)
 class EstimatorConfig:
@@ -108,4 +111,51 @@ class EstimatorConfig:
         return 1e-6 * self.foot_compliance_mm_per_kn
 
 
-__all__ = ["ESTIMATORS", "EstimatorConfig"]
+@dataclass(frozen=True)
+class TerrainBeliefConfig:
+    """Where the controller's terrain comes from (:mod:`steepwalk.estimation.terrain_belief`).
+
+    Attributes:
+        terrain_model: ``given`` (the scenario's terrain, with ``slope_error_deg`` and
+            ``normal_error_deg``: the paper's, the default), ``map`` (a height map of the true
+            surface, as a depth camera would give it, normals from local plane fits:
+            :class:`~steepwalk.estimation.map_terrain.MapTerrain`) or ``touch``
+            (proprioception: the given terrain as a prior, corrected by plane fits through
+            the touchdown points: :class:`~steepwalk.estimation.touch_terrain.TouchTerrain`).
+        map_resolution_m: ``map``: spacing of the height samples, m.
+        map_noise_m: ``map``: standard deviation of the Gaussian noise on every height
+            sample, m (seeded by ``nuisance.seed``).
+        map_fit_radius_m: ``map``: the samples within this horizontal distance of a cell are
+            fitted with its local plane, m (at least one sample spacing).
+        touch_prior_weight_m2: ``touch``: weight of the prior's normal in each local fit per
+            touch point, as a scatter, m^2: the fit minimises ``n^T (S + N w (I - n0 n0^T)) n``
+            with ``S`` the scatter of its ``N`` touch points, so a direction in which their
+            RMS spread is below ``sqrt(w)`` keeps the prior's tilt (0: the points alone).
+        touch_fit_radius_m: ``touch``: touch points within this horizontal distance of a
+            touchdown (on the same wall: prior normals within 30 deg) enter its fit, m.
+        touch_explore_m: ``touch``: active exploration, m: every other foothold of each leg
+            is moved this far up the face across the walking direction, and the next one
+            back, so that the touch points of a wall walked at constant height are not
+            collinear (0 turns it off).
+    """
+
+    terrain_model: str = "given"
+    map_resolution_m: float = 0.05
+    map_noise_m: float = 0.005
+    map_fit_radius_m: float = 0.1
+    touch_prior_weight_m2: float = 1e-4
+    touch_fit_radius_m: float = 0.5
+    touch_explore_m: float = 0.08
+
+    def __post_init__(self) -> None:
+        p = SECTION
+        check_choice(p + "terrain_model", self.terrain_model, TERRAIN_MODELS)
+        check_range(p + "map_resolution_m", self.map_resolution_m, 0.005, 0.5)
+        check_range(p + "map_noise_m", self.map_noise_m, 0.0, 0.1)
+        check_range(p + "map_fit_radius_m", self.map_fit_radius_m, self.map_resolution_m, 2.0)
+        check_range(p + "touch_prior_weight_m2", self.touch_prior_weight_m2, 0.0, 10.0)
+        check_range(p + "touch_fit_radius_m", self.touch_fit_radius_m, 0.05, 5.0)
+        check_range(p + "touch_explore_m", self.touch_explore_m, 0.0, 0.3)
+
+
+__all__ = ["ESTIMATORS", "TERRAIN_MODELS", "EstimatorConfig", "TerrainBeliefConfig"]

@@ -38,7 +38,7 @@ from typing import Any
 
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
 from steepwalk.errors import ConfigError
-from steepwalk.estimation.config import EstimatorConfig
+from steepwalk.estimation.config import EstimatorConfig, TerrainBeliefConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.planning.config import GaitConfig
 from steepwalk.robot.config import RobotConfig
@@ -64,7 +64,9 @@ class ControllerConfig:
     * :attr:`estimation`: :class:`~steepwalk.estimation.config.EstimatorConfig` (the key
       ``estimator`` is its field: which estimator runs);
     * :attr:`beliefs`: :class:`~steepwalk.experiments.beliefs.BeliefErrors`, the slope, normal
-      and CoM errors of what the controller is told.
+      and CoM errors of what the controller is told;
+    * :attr:`terrain_belief`: :class:`~steepwalk.estimation.config.TerrainBeliefConfig`, where
+      the controller's terrain comes from (``terrain_model``: given, map or touch).
     """
 
     kind: str = ControlConfig.kind
@@ -114,11 +116,25 @@ class ControllerConfig:
     fused_foot_position_noise_m: float = EstimatorConfig.fused_foot_position_noise_m
     fused_foot_velocity_noise_m_s: float = EstimatorConfig.fused_foot_velocity_noise_m_s
     fused_foot_drift_m_sqrt_s: float = EstimatorConfig.fused_foot_drift_m_sqrt_s
+    terrain_model: str = TerrainBeliefConfig.terrain_model
+    map_resolution_m: float = TerrainBeliefConfig.map_resolution_m
+    map_noise_m: float = TerrainBeliefConfig.map_noise_m
+    map_fit_radius_m: float = TerrainBeliefConfig.map_fit_radius_m
+    touch_prior_weight_m2: float = TerrainBeliefConfig.touch_prior_weight_m2
+    touch_fit_radius_m: float = TerrainBeliefConfig.touch_fit_radius_m
+    touch_explore_m: float = TerrainBeliefConfig.touch_explore_m
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).
-        for part in ("control", "beliefs", "estimation"):
+        for part in ("control", "beliefs", "estimation", "terrain_belief"):
             getattr(self, part)
+        if self.terrain_model != "given" and self.normal_error_deg != 0.0:
+            fail(
+                "controller.normal_error_deg",
+                self.normal_error_deg,
+                "must be 0 unless controller.terrain_model = 'given' (with 'map' and 'touch' "
+                f"the normals are estimated; here terrain_model = {self.terrain_model!r})",
+            )
 
     def _part(self, cls: type) -> Any:
         return cls(**{f.name: getattr(self, f.name) for f in fields(cls)})
@@ -142,6 +158,11 @@ class ControllerConfig:
     def estimation(self) -> EstimatorConfig:
         """The state estimator's settings."""
         return self._part(EstimatorConfig)
+
+    @functools.cached_property
+    def terrain_belief(self) -> TerrainBeliefConfig:
+        """Where the controller's terrain comes from (``terrain_model`` and its settings)."""
+        return self._part(TerrainBeliefConfig)
 
     @functools.cached_property
     def beliefs(self) -> BeliefErrors:

@@ -10,20 +10,25 @@ Ground truth is read for the metrics and the log only.
 
 Outputs in the run directory: ``summary.json`` (the contract below), ``log.npz`` (named arrays,
 units in its ``units`` entry, one row every ``LOG_PERIOD_S``), PNG plots, and with ``--video``
-``video.mp4``. An interrupted run (Ctrl-C) or a controller exception still writes the summary
-and the log of what happened until then.
+``video.mp4``; with ``controller.terrain_model = "touch"`` also ``terrain_belief.npz`` (every
+touchdown's plane fit and the true normal there:
+:meth:`~steepwalk.estimation.touch_terrain.TouchTerrain.fits_table`). An interrupted run
+(Ctrl-C) or a controller exception still writes the summary and the log of what happened
+until then.
 
 ``summary.json`` fields (a contract: add, never rename): ``scenario``, ``controller``,
 ``outcome`` (``completed``, ``fell``, ``slipped``, ``timeout``, ``error``), ``distance_m``,
 ``sim_time_s``, ``wall_time_s``, ``realtime_factor``, ``max_stance_slip_m``,
 ``max_base_tilt_deg``, ``feedback_ratio``, ``max_tangential_ratio``,
 ``torque_saturation_fraction``, ``qp_solve_us`` and ``wbc_cycle_us`` (each ``{median, p99}``),
-``steps_completed``. Beyond the contract, among others: ``com_tracking_rms_m`` (desired CoM
-vs the true one: it includes the drift of leg odometry) and ``com_tracking_rms_est_m``
-(desired vs the controller's own estimate: the tracking the controller is responsible for),
-``odometry_error_m``, ``max_stance_foot_displacement_m``, ``saturated_joint_cycles``,
-``loop_faults`` (the software faults the loop met and survived,
-:mod:`~steepwalk.experiments.loop_guard`).
+``steps_completed``, ``normal_error_deg`` (``{median, p95, max}``) and ``heading_error_deg``
+(:mod:`~steepwalk.experiments.terrain_errors`). Beyond the contract, among others:
+``com_tracking_rms_m`` (desired CoM vs the true one: it includes the drift of leg odometry)
+and ``com_tracking_rms_est_m`` (desired vs the controller's own estimate: the tracking the
+controller is responsible for), ``odometry_error_m``, ``max_stance_foot_displacement_m``,
+``saturated_joint_cycles``, ``loop_faults`` (the software faults the loop met and survived,
+:mod:`~steepwalk.experiments.loop_guard`), ``terrain_belief`` (what the controller's terrain
+belief learnt: touches and the conditioning of their fits).
 """
 
 from __future__ import annotations
@@ -44,12 +49,14 @@ from steepwalk.control.controller import Controller
 from steepwalk.control.factory import make_controller
 from steepwalk.estimation.factory import Estimator, estimate, make_estimator
 from steepwalk.estimation.state_estimator import EstimatedState
+from steepwalk.estimation.terrain_belief import TerrainBelief, make_terrain_belief
 from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
 from steepwalk.experiments.loop_guard import LoopGuard
 from steepwalk.experiments.metrics import RunMetrics
 from steepwalk.experiments.run_log import RunLog
 from steepwalk.experiments.tasks import Task, make_task
+from steepwalk.experiments.terrain_errors import TerrainErrors, normals_used
 from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
@@ -107,6 +114,9 @@ class Stack:
         start: the nominal stance the robot started from.
         guard: the software-fault checks between sensors and actuators
             (:mod:`steepwalk.experiments.loop_guard`; built from the robot's limits if None).
+        terrain_belief: the controller's estimated terrain (``controller.terrain_model`` map
+            or touch; the planner holds it as its terrain), fed every estimate; None with
+            ``given``.
     """
 
     scenario: Scenario
@@ -118,6 +128,7 @@ class Stack:
     true_model: HyqModel
     start: NominalStance
     guard: LoopGuard | None = None
+    terrain_belief: TerrainBelief | None = None
 
     def __post_init__(self) -> None:
         if self.guard is None:
@@ -127,7 +138,10 @@ class Stack:
     def estimate(self, obs: Observation) -> EstimatedState:
         """The estimated state from one observation and the planner's current intent."""
         ref = self.task.reference
-        return estimate(self.estimator, obs, ref.stance, ref.normals_in_world)
+        est = estimate(self.estimator, obs, ref.stance, ref.normals_in_world)
+        if self.terrain_belief is not None:  # the touchdowns of this cycle (touch)
+            self.terrain_belief.update(est.p_feet_in_world, est.contact, ref.stance)
+        return est
 
     def control(self) -> tuple[EstimatedState, MotionReference, np.ndarray]:
         """Sensors to torques for one period: observe, estimate, plan, control.
@@ -163,7 +177,7 @@ def build_stack(scenario: Scenario) -> Stack:
     from steepwalk.sim.mujoco_backend import MujocoBackend
 
     world = true_terrain(scenario)
-    believed = controller_terrain(scenario)
+    told = controller_terrain(scenario)
     true_model = HyqModel(description=scenario.robot.description())
     kin = LegKinematics(true_model.model, true_model.description)
 
@@ -184,6 +198,14 @@ def build_stack(scenario: Scenario) -> Stack:
     backend.reset(start.p_base_in_world, start.R_base_to_world, start.q_joints_rad)
 
     model = controller_model(scenario)
+    belief = make_terrain_belief(
+        scenario.controller.terrain_belief,
+        told,
+        world,
+        contact_offset_m=model.description.foot_radius_m - scenario.sim.foot_penetration_m,
+        seed=scenario.nuisance.seed,
+    )
+    believed = told if belief is None else belief
     estimator = make_estimator(
         scenario.controller.estimation,
         controller_model(scenario),
@@ -202,7 +224,10 @@ def build_stack(scenario: Scenario) -> Stack:
         start.p_base_in_world,
         z_base_des_in_world=start.R_base_to_world[:, 2],
     )
-    return Stack(scenario, backend, estimator, task, controller, metrics, true_model, start)
+    return Stack(
+        scenario, backend, estimator, task, controller, metrics, true_model, start,
+        terrain_belief=belief,
+    )  # fmt: skip
 
 
 def _log_channels() -> dict:
@@ -396,6 +421,7 @@ class _Run:
         n_steps: control periods until the time limit.
         log_every: control periods between two log rows.
         log: one row every ``LOG_PERIOD_S`` (``log.npz``).
+        terrain_errors: the normal and heading errors, sampled with the log rows.
         cycle_us: wall time of each period's estimate-plan-control, us.
         recorder, view: the optional video recorder and viewer, fed at the log's rate.
         step: index of the last period run.
@@ -410,6 +436,7 @@ class _Run:
     log_every: int = 0
     log: RunLog = field(init=False)
     cycle_us: np.ndarray = field(init=False)
+    terrain_errors: TerrainErrors = field(init=False)
     recorder: object = None
     view: object = None
     step: int = 0
@@ -425,6 +452,9 @@ class _Run:
             _log_channels(),
             capacity=max(16, self.n_steps // self.log_every + 2),
             derived=DERIVED_LOG_CHANNELS,
+        )
+        self.terrain_errors = TerrainErrors(
+            self.stack.metrics.terrain, capacity=max(16, self.n_steps // self.log_every + 2)
         )
 
     @property
@@ -479,6 +509,7 @@ class _Run:
             gt, self.outcome = stack.judge(ref)
             if step % log_every == 0:
                 _append_log(log, gt, est, ref, ctrl, metrics)
+                _sample_terrain_errors(self.terrain_errors, gt, ref, ctrl)
                 if recorder is not None:
                     recorder.capture(gt.time_s)
                 if view is not None:
@@ -525,6 +556,7 @@ class _Run:
             t6 = clock()
             if step % log_every == 0:
                 _append_log(log, gt, est, ref, ctrl, metrics)
+                _sample_terrain_errors(self.terrain_errors, gt, ref, ctrl)
                 if recorder is not None:
                     recorder.capture(gt.time_s)
                 if view is not None:
@@ -564,6 +596,8 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "qp_solve_us": _percentiles(ctrl.qp_solve_us),
         "wbc_cycle_us": _percentiles(run.cycle_us[: run.step + 1].tolist()),
         "steps_completed": stack.task.steps_completed,
+        "normal_error_deg": run.terrain_errors.normal_error_deg(),
+        "heading_error_deg": run.terrain_errors.max_heading_error_deg,
         # Beyond the contract:
         "outcome_reason": metrics.reason or run.error_text,
         "slip_per_foot_m": metrics.slip_per_foot_m.tolist(),
@@ -576,6 +610,9 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
         "qp_counts": ctrl.qp_counts(),
         "loop_faults": dict(stack.guard.counts),
+        "terrain_belief": (
+            {"model": "given"} if stack.terrain_belief is None else stack.terrain_belief.summary()
+        ),
         "mass_kg": stack.true_model.mass_kg,
         "config": scenario.to_dict(),
     }
@@ -585,6 +622,12 @@ def _write_outputs(run: _Run, summary: dict, out_dir: Path, plots: bool) -> None
     """``log.npz``, ``summary.json`` and (``plots``) the PNG plots in ``out_dir``."""
     scenario = run.stack.scenario
     run.log.save(out_dir / "log.npz")
+    belief = run.stack.terrain_belief
+    if belief is not None and hasattr(belief, "fits_table"):
+        # The touchdowns' fits beside the true normals there (docs/terrain.md's figure).
+        table = belief.fits_table()
+        table["normal_true"] = run.stack.metrics.terrain.normals_at(table["p_touch_in_world"])
+        np.savez(out_dir / "terrain_belief.npz", **table)
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=_json))
     if plots:
         from steepwalk.experiments.plots import plot_run
@@ -655,6 +698,16 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         f_max_n=ref.f_max_n,
         gait_state=_GAIT_STATE_INDEX[ref.state],
         qp_status=float(ctrl.last_qp_status_code),
+    )
+
+
+def _sample_terrain_errors(errors: TerrainErrors, gt, ref, ctrl) -> None:
+    """One sample of the normal errors (stance feet in true contact) and the heading."""
+    errors.update(
+        gt.p_feet_in_world,
+        gt.R_base_to_world,
+        ref.stance & gt.foot_in_contact,
+        normals_used(ref, ctrl),
     )
 
 

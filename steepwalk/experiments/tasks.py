@@ -61,7 +61,9 @@ def _planner_at_start(
     """A planner reset at the start stance, its first reference and the believed start CoM.
 
     With ``controller.normal_error_deg`` the contact normals come from the believed terrain
-    tilted by that error, while footholds and swings stay on the believed terrain.
+    tilted by that error, while footholds and swings stay on the believed terrain. With
+    ``controller.terrain_model = "touch"`` the footholds explore the walls
+    (``controller.touch_explore_m``).
     """
     com_in_base = model.com_in_base
     normals = believed_normals_terrain(believed, scenario.controller.beliefs)
@@ -74,11 +76,18 @@ def _planner_at_start(
         foot_radius_m=model.description.foot_radius_m,
         penetration_m=scenario.sim.foot_penetration_m,
         normals_terrain=normals,
+        explore_across_m=_exploration_m(scenario),
     )
     R0 = start.R_base_to_world
     com0 = start.p_base_in_world + R0 @ com_in_base(start.q_joints_rad)
     ref = planner.reset(0.0, start.p_base_in_world, R0, com0, start.p_feet_in_world)
     return planner, ref, com0
+
+
+def _exploration_m(scenario: Scenario) -> float:
+    """The footholds' active exploration, m: ``touch_explore_m`` with ``terrain_model = touch``."""
+    tb = scenario.controller.terrain_belief
+    return tb.touch_explore_m if tb.terrain_model == "touch" else 0.0
 
 
 class WalkTask:

@@ -72,6 +72,7 @@ from steepwalk.planning.support import com_target, project_xy, support_triangle
 from steepwalk.planning.swing import (
     SwingTrajectory,
     foothold,
+    forward_on_face,
     workspace_limit_reached_xyz,
 )
 from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
@@ -165,6 +166,10 @@ class StaticWalkPlanner:
         fill: how each cycle's references are evaluated from :attr:`plan` into :attr:`ref`,
             ``fill(planner, t_s)``; default the scalar per-leg evaluation the controller runs.
             The tests inject a plain NumPy reference here.
+        explore_across_m: active haptic exploration for a terrain learnt by touch: every other
+            foothold of each leg is moved this far up the face across the walking direction,
+            the next one back (:meth:`_exploration_offset`), m; 0 (default) places every
+            foothold where :func:`~steepwalk.planning.swing.foothold` puts it.
 
     Attributes:
         plan: the current phase's :class:`PhasePlan`.
@@ -187,6 +192,7 @@ class StaticWalkPlanner:
         com_with_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
         normals_terrain: TerrainGeometry | None = None,
         fill: Callable[[StaticWalkPlanner, float], None] | None = None,
+        explore_across_m: float = 0.0,
     ) -> None:
         if not f_max_nominal_n > 0.0:
             raise ValueError(f"f_max_nominal_n = {f_max_nominal_n}: must be > 0")
@@ -242,6 +248,8 @@ class StaticWalkPlanner:
         self._blend_leg = 0
         self._blend_offset = np.zeros(3)
         self._blend_start = 0.0
+        self.explore_across_m = float(explore_across_m)
+        self._explored = [False] * N_LEGS  # each leg's last foothold was moved up the face
 
     # -- set-up ---------------------------------------------------------------------------------
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
@@ -428,6 +436,8 @@ class StaticWalkPlanner:
                 hip_projection=g.foothold_hip_projection,
                 plane=g.foothold_plane if self.keep_stance_width else "terrain",
             )
+            if self.explore_across_m > 0.0:
+                target = target + self._exploration_offset(i, normal, R[:, 0])
             plan.swing = SwingTrajectory(
                 plan.feet_stance_in_world[i],
                 target,
@@ -451,6 +461,21 @@ class StaticWalkPlanner:
         elif s is State.DONE:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
+
+    def _exploration_offset(self, i: int, normal: np.ndarray, heading: np.ndarray) -> np.ndarray:
+        """Active haptic exploration: leg ``i``'s foothold moved up the face, or back (3,), m.
+
+        Every other step of each leg goes ``explore_across_m`` up the face (across the walking
+        direction, the in-plane direction with z >= 0), the next one back down, so that the
+        touchdowns of a wall are not collinear and a plane fit through them determines the
+        wall's inclination (:mod:`steepwalk.estimation.touch_terrain`).
+        """
+        across = np.cross(normal, forward_on_face(heading, normal))
+        if across[2] < 0.0:
+            across = -across
+        up = not self._explored[i]
+        self._explored[i] = up
+        return (self.explore_across_m if up else -self.explore_across_m) * across
 
     # -- references -----------------------------------------------------------------------------
     def _scalar_fill(self, t_s: float) -> None:
@@ -662,8 +687,8 @@ class StaticWalkPlanner:
     def _feet_normals(self, feet: list) -> list[float]:
         """The believed terrain's unit normal under each foot (12 floats, world frame)."""
         normals = self._normals_f
-        if normals is None:
-            return [c for p in feet for c in self.terrain.normal_at(np.asarray(p)).tolist()]
+        if normals is None:  # one query for the four feet (a terrain belief answers in one pass)
+            return self.terrain.normals_at(np.array(feet)).ravel().tolist()
         face_index = self.terrain.face_index
         nrm = []
         for p in feet:

@@ -18,3 +18,16 @@ def test_bad_values_name_controller_keys():
     """A negative compliance is refused with its controller.<key>."""
     with pytest.raises(ConfigError, match=r"controller.foot_compliance_mm_per_kn = -1.0"):
         EstimatorConfig(foot_compliance_mm_per_kn=-1.0)
+
+
+def test_terrain_model_default_is_given_and_bad_values_are_named():
+    """terrain_model defaults to given; a bad mode or map resolution is refused with its key."""
+    from steepwalk.estimation.config import TerrainBeliefConfig
+
+    assert TerrainBeliefConfig().terrain_model == "given"
+    with pytest.raises(ConfigError, match=r"controller.terrain_model = 'lidar'.*'touch'"):
+        TerrainBeliefConfig(terrain_model="lidar")
+    with pytest.raises(ConfigError, match=r"controller.map_resolution_m = 0.0"):
+        TerrainBeliefConfig(map_resolution_m=0.0)
+    with pytest.raises(ConfigError, match=r"controller.map_noise_m = -0.1"):
+        TerrainBeliefConfig(map_noise_m=-0.1)

@@ -1,0 +1,93 @@
+"""How far the controller's terrain was from the truth: ``normal_error_deg``, ``heading_error_deg``.
+
+Both are ``summary.json`` contract fields, sampled at the log's rate (every ``LOG_PERIOD_S``,
+from ground truth, after the step, as the log row is):
+
+* ``normal_error_deg``: ``{median, p95, max}`` over the samples and the stance feet (the
+  planner's stance intent) of the angle between the normal the QP used for that foot (the
+  planner's reference normal, or the vertical one of the ``wbc_flat`` baseline) and the true
+  surface normal at the foot; None when no foot was in stance.
+* ``heading_error_deg``: the largest absolute yaw of the true trunk from the walking axis
+  (world +x: the straight terrains' axis), deg.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from steepwalk.terrain import Terrain
+
+_VERTICAL = np.array([0.0, 0.0, 1.0])
+
+
+class TerrainErrors:
+    """The normal and heading errors of a run (see the module docstring).
+
+    Args:
+        world: the true terrain.
+        capacity: samples expected (grown as needed).
+    """
+
+    def __init__(self, world: Terrain, capacity: int = 1024) -> None:
+        self.world = world
+        self._angles_deg = np.empty(4 * capacity)
+        self._n = 0
+        self.max_heading_error_deg = 0.0
+
+    def update(
+        self,
+        p_feet_in_world: np.ndarray,
+        R_base_to_world: np.ndarray,
+        stance: np.ndarray,
+        normals_used_in_world: np.ndarray,
+    ) -> None:
+        """Add one sample.
+
+        Args:
+            p_feet_in_world: (4, 3) true foot centres, m, world.
+            R_base_to_world: true trunk orientation (3, 3).
+            stance: (4,) the feet the QP loaded (the planner's stance intent).
+            normals_used_in_world: (4, 3) the normals the QP used, world.
+        """
+        R = R_base_to_world
+        yaw = abs(math.degrees(math.atan2(R[1, 0], R[0, 0])))
+        if yaw > self.max_heading_error_deg:
+            self.max_heading_error_deg = yaw
+        if not stance.any():
+            return
+        true_n = self.world.normals_at(p_feet_in_world)[stance]
+        used = normals_used_in_world[stance]
+        cos = np.einsum("ij,ij->i", true_n, used) / np.linalg.norm(used, axis=1)
+        angles = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+        if self._n + len(angles) > len(self._angles_deg):
+            self._angles_deg = np.concatenate([self._angles_deg, np.empty_like(self._angles_deg)])
+        self._angles_deg[self._n : self._n + len(angles)] = angles
+        self._n += len(angles)
+
+    @property
+    def angles_deg(self) -> np.ndarray:
+        """Every sampled stance foot's normal error, deg."""
+        return self._angles_deg[: self._n]
+
+    def normal_error_deg(self) -> dict:
+        """``{median, p95, max}`` of the normal errors, deg (each None without a sample)."""
+        a = self.angles_deg
+        if a.size == 0:
+            return {"median": None, "p95": None, "max": None}
+        return {
+            "median": float(np.median(a)),
+            "p95": float(np.percentile(a, 95)),
+            "max": float(a.max()),
+        }
+
+
+def normals_used(ref, controller) -> np.ndarray:
+    """The normals (4, 3) the controller's QP uses: the reference's, or vertical (``wbc_flat``)."""
+    if getattr(controller, "vertical_normals", False):
+        return np.tile(_VERTICAL, (len(ref.normals_in_world), 1))
+    return ref.normals_in_world
+
+
+__all__ = ["TerrainErrors", "normals_used"]

@@ -1,0 +1,156 @@
+"""The terrain learnt by touch: patches fitted through touchdowns on a prior."""
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from steepwalk.estimation.touch_terrain import TouchTerrain
+from steepwalk.terrain import Terrain, TerrainGeometry
+
+THETA = math.radians(50.0)
+R_EFF = 0.02  # foot centre above the surface, m
+WORLD = TerrainGeometry("groove", THETA)
+
+
+def _centre(x, y):
+    """The foot centre touching the true groove at (x, y)."""
+    p = np.array([x, y, abs(y) * math.tan(THETA)])
+    return p + R_EFF * WORLD.normal_at(p)
+
+
+def _angle_deg(a, b):
+    return math.degrees(math.acos(min(1.0, float(a @ b))))
+
+
+def _errors_deg(belief, feet):
+    """The angle between the belief's and the true normal at each foot, deg."""
+    return [
+        _angle_deg(a, b)
+        for a, b in zip(belief.normals_at(feet), WORLD.normals_at(feet), strict=True)
+    ]
+
+
+def _four_feet(x_front, x_hind, y_front=0.45, y_hind=0.45):
+    return np.array(
+        [
+            _centre(x_front, y_front),
+            _centre(x_front, -y_front),
+            _centre(x_hind, y_hind),
+            _centre(x_hind, -y_hind),
+        ]
+    )
+
+
+def _walk_touches(belief, explore=0.08, noise=0.0, rng=None, steps=6):
+    """Touchdowns of a walk along both walls, every other one ``explore`` up the wall."""
+    for k in range(steps):
+        for leg, (x0, side) in enumerate([(0.37, 1), (0.37, -1), (-0.37, 1), (-0.37, -1)]):
+            up = explore * (k % 2)
+            y = side * (0.45 + up * math.cos(THETA))
+            p = _centre(x0 + 0.14 * k, y)
+            if noise:
+                p = p + rng.normal(0.0, noise, 3)
+            belief.add_touch(leg, p)
+
+
+def test_is_a_terrain_and_starts_as_its_prior():
+    """Before any touch every query is the prior's (normals, faces, heights)."""
+    prior = TerrainGeometry("groove", THETA + math.radians(20))
+    belief = TouchTerrain(prior, R_EFF)
+    assert isinstance(belief, Terrain)
+    p = np.array([[0.3, 0.45, 0.6], [0.3, -0.45, 0.6]])
+    assert np.array_equal(belief.normals_at(p), prior.normals_at(p))
+    assert belief.face_at(p[0]) == prior.face_at(p[0])
+    assert belief.height_at(0.3, 0.45) == pytest.approx(prior.height_at(0.3, 0.45))
+
+
+def test_noise_free_touches_recover_the_walls_exactly():
+    """With prior weight 0, noise-free touches at two heights give both walls' normals to 1e-9."""
+    prior = TerrainGeometry("groove", THETA + math.radians(20))
+    belief = TouchTerrain(prior, R_EFF, prior_weight_m2=0.0)
+    _walk_touches(belief)
+    feet = _four_feet(0.9, 0.2, y_hind=0.5)
+    assert np.allclose(belief.normals_at(feet), WORLD.normals_at(feet), atol=1e-9)
+    # The planes are the true surface: heights and signed distances of the groove.
+    assert belief.height_at(0.5, 0.5) == pytest.approx(WORLD.height_at(0.5, 0.5), abs=1e-9)
+    q = np.array([0.5, 0.45, 0.8])
+    assert belief.signed_distance(q) == pytest.approx(WORLD.signed_distance(q), abs=1e-9)
+    assert np.allclose(belief.project_to_surface(q), WORLD.project_to_surface(q), atol=1e-9)
+
+
+def test_collinear_touches_keep_the_priors_inclination_exploration_fixes_it():
+    """A wall walked at one height keeps the prior's 20 deg error; two heights leave 1.2 deg."""
+    prior = TerrainGeometry("groove", THETA + math.radians(20))
+    feet = np.array([_centre(0.9, 0.45), _centre(0.9, -0.45)])
+    flat = TouchTerrain(prior, R_EFF)
+    _walk_touches(flat, explore=0.0)
+    err_flat = _errors_deg(flat, feet)
+    assert min(err_flat) > 19.0
+    assert max(f.conditioning for f in flat.fits) < 1e-6
+    explored = TouchTerrain(prior, R_EFF)
+    _walk_touches(explored)
+    # The prior keeps w / (w + s^2) of its error, s = 0.04 m the spread of two heights 8 cm apart.
+    kept = 1e-4 / (1e-4 + 0.04**2)
+    assert np.allclose(_errors_deg(explored, feet), 20.0 * kept, atol=0.1)
+    assert np.median([f.conditioning for f in explored.fits]) > 0.1
+
+
+def test_noisy_touches_degrade_gracefully():
+    """Touch-point noise of 1, 3, 10 mm gives mean normal errors growing with it, all < 10 deg."""
+    prior = TerrainGeometry("groove", THETA - math.radians(20))
+    rng = np.random.default_rng(0)
+    feet = np.array([_centre(0.9, 0.45), _centre(0.9, -0.45)])
+    means = []
+    for noise in (0.001, 0.003, 0.01):
+        errs = []
+        for _ in range(5):
+            b = TouchTerrain(prior, R_EFF)
+            _walk_touches(b, noise=noise, rng=rng)
+            errs += _errors_deg(b, feet)
+        means.append(np.mean(errs))
+    assert means[0] < means[1] < means[2] < 10.0
+
+
+def test_update_records_touchdowns_of_planned_swings_only():
+    """A touch is a planned swing's contact rising (first call: every foot down); not chatter."""
+    belief = TouchTerrain(WORLD, R_EFF)
+    feet = _four_feet(0.37, -0.37)
+    down = np.ones(4, dtype=bool)
+    lifted = down.copy()
+    lifted[3] = False
+    assert belief.update(feet, down, down) == 4
+    assert belief.update(feet, down, down) == 0
+    assert belief.update(feet, lifted, down) == 0  # a lift-off
+    feet2 = feet.copy()
+    feet2[3, 0] += 0.14
+    assert belief.update(feet2, down, lifted) == 1  # the touchdown of the swing
+    assert belief.touch_leg == [0, 1, 2, 3, 3]
+    # A stance foot whose contact drops and comes back (unloading, slipping) is no touch.
+    belief.update(feet2, lifted, down)
+    feet3 = feet2.copy()
+    feet3[3, 0] -= 0.05
+    assert belief.update(feet3, down, down) == 0
+    # The same place again: contact chatter at a touchdown, not a second touch.
+    belief.update(feet2, lifted, lifted)
+    assert belief.update(feet2, down, lifted) == 0
+    assert belief.count == 5
+
+
+def test_update_and_queries_cost_under_10_us_per_cycle():
+    """A cycle's update (no touchdown) and four-foot normals query take < 10 us (median)."""
+    belief = TouchTerrain(TerrainGeometry("groove", THETA + 0.2), R_EFF)
+    _walk_touches(belief, steps=18)  # a whole walk's touches
+    feet = _four_feet(2.0, 1.4, y_hind=0.5)
+    down = np.ones(4, dtype=bool)
+    out = np.empty((4, 3))
+    belief.update(feet, down, down)
+    belief.normals_at(feet, out)
+    times = []
+    for _ in range(2000):
+        t0 = time.perf_counter_ns()
+        belief.update(feet, down, down)
+        belief.normals_at(feet, out)
+        times.append(time.perf_counter_ns() - t0)
+    assert np.median(times) * 1e-3 < 10.0
