@@ -69,6 +69,11 @@ class WbcConfig:
             let the measured |f_t|/f_n reach 0.72 at mu = 0.5 (docs/results.md).
         leg_gravity: add the legs' own gravity torques to eq. (11) (exact quasi-statics);
             off is the paper's eq. (11) verbatim.
+        stance_from_contact: the QP's stance set follows detected contact as well as the
+            planner's intent: a foot the planner has in stance enters the QP once its contact
+            is detected (from the joint torques) and stays until the planner lifts it, so a
+            foot that stopped in the air (the search's workspace limit) is not loaded. Off
+            (default): the planner's flags alone, as the paper (and every existing log).
     """
 
     mu: float = 0.5
@@ -96,6 +101,7 @@ class WbcConfig:
     friction_pyramid: str = "inscribed"
     friction_facets: int = 8
     leg_gravity: bool = True
+    stance_from_contact: bool = False
 
     def __post_init__(self) -> None:
         p = SECTION

@@ -228,6 +228,24 @@ class WholeBodyController(Controller):
         self._stance_data: dict[int, StanceData] = {}
         self._no_penalty = not cfg.transition_tangential_weight > 0
         self.last_result = None
+        self.stance_from_contact = cfg.stance_from_contact
+        self.qp_stance = np.zeros(N_LEGS, dtype=bool)  # the stance set of the last QP
+
+    def _qp_stance(self, planned: np.ndarray, contact: np.ndarray) -> np.ndarray:
+        """The feet the QP loads (4,): the planner's intent, or with ``stance_from_contact``.
+
+        With ``stance_from_contact``: the planned feet whose contact has been detected since
+        the planner put them down. Latched rather than ``planned & contact``: a foot being
+        loaded starts from ``f_min`` and an unloading one ends near zero, both below the
+        contact threshold, so a plain conjunction would drop a foot the QP is loading (and
+        never load it).
+        """
+        if not self.stance_from_contact:
+            return planned
+        latched = self.qp_stance
+        latched |= planned & contact
+        latched &= planned
+        return latched
 
     def _stance_feet(self, stance: np.ndarray) -> StanceFeet:
         """The stance legs of the planner's flags (cached per set of flags)."""
@@ -272,7 +290,7 @@ class WholeBodyController(Controller):
 
     def _solve_forces(self, est, ref) -> None:
         """The desired wrench, the QP over the stance feet, eq. (11)'s feedforward torques."""
-        legs, key = self._stance_feet(ref.stance)
+        legs, key = self._stance_feet(self._qp_stance(ref.stance, est.contact))
         c = legs.size
         data = self._stance_data.get(c) or self._stance_data.setdefault(c, StanceData(c))
         pd, cfg = self.pd, self.cfg

@@ -281,3 +281,35 @@ def test_controller_equals_the_numpy_reference_to_the_bit(overrides):
         np.testing.assert_array_equal(tau, wbc.tau_cmd_nm)
         assert wbc.last_result.status == res_ref.status
     assert wbc.qp.n_fallback == 0
+
+
+def test_stance_from_contact_loads_only_feet_that_touched():
+    """With stance_from_contact a planned foot not in contact gets no force until it touches."""
+    wbc, est, ref, model = _setup(WbcConfig(stance_from_contact=True))
+    contact = np.ones(4, dtype=bool)
+    contact[2] = False  # LH stopped in the air: planned in stance, no contact detected
+    est.contact = contact
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.f_des_in_world[2], 0.0)
+    assert wbc.f_des_in_world[[0, 1, 3], 2].sum() == pytest.approx(model.mass_kg * 9.81, rel=0.02)
+    # It touches: loaded from then on, even while its detected contact drops again.
+    est.contact = np.ones(4, dtype=bool)
+    wbc.update(est, ref)
+    assert wbc.f_des_in_world[2, 2] > 10.0
+    est.contact = contact
+    wbc.update(est, ref)
+    assert wbc.f_des_in_world[2, 2] > 10.0
+    # Lifted by the planner: out of the QP, and not back until it touches again.
+    ref.stance = np.array([True, True, False, True])
+    wbc.update(est, ref)
+    ref.stance = np.ones(4, dtype=bool)
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.f_des_in_world[2], 0.0)
+
+
+def test_stance_from_contact_off_follows_the_planner_alone():
+    """Off (the default), a planned foot is loaded whatever its detected contact."""
+    wbc, est, ref, _ = _setup()
+    est.contact = np.array([True, True, False, True])
+    wbc.update(est, ref)
+    assert wbc.f_des_in_world[2, 2] > 10.0
