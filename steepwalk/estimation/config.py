@@ -134,18 +134,18 @@ class TerrainBeliefConfig:
         touch_fit_radius_m: ``touch``: touch points within this horizontal distance of a
             touchdown (on the same wall: prior normals within 30 deg) enter its fit, m.
         touch_explore_m: ``touch``: active exploration, m: every other foothold of each leg
-            is moved this far up the face across the walking direction, and the next one
-            back, so that the touch points of a wall walked at constant height are not
-            collinear (0 turns it off).
+            is moved this far across the walking direction toward the trunk (down the
+            groove's walls), and the next one back, so that the touch points of a wall
+            walked at constant height are not collinear (0 turns it off).
     """
 
     terrain_model: str = "given"
     map_resolution_m: float = 0.05
     map_noise_m: float = 0.005
     map_fit_radius_m: float = 0.1
-    touch_prior_weight_m2: float = 1e-4
+    touch_prior_weight_m2: float = 2.5e-5
     touch_fit_radius_m: float = 0.5
-    touch_explore_m: float = 0.08
+    touch_explore_m: float = 0.05
 
     def __post_init__(self) -> None:
         p = SECTION

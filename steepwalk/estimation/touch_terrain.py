@@ -19,7 +19,7 @@ within ``same_wall_deg`` of the patch's), the prior's face where the wall has no
 
 The footholds of a wall walked at constant stance width are collinear: their fit leaves the
 wall's inclination (the rotation about the walking direction) to the prior. The planner's
-active exploration (``controller.touch_explore_m``, every other foothold moved up the face)
+active exploration (``controller.touch_explore_m``, every other foothold moved down the wall)
 gives each fit a spread across that direction; :attr:`TouchTerrain.fits` records each
 touchdown's fit with its conditioning (:class:`~steepwalk.estimation.plane_fit.PlaneFit`).
 """
@@ -135,7 +135,7 @@ class TouchTerrain:
         self,
         prior: Terrain,
         contact_offset_m: float,
-        prior_weight_m2: float = 1e-4,
+        prior_weight_m2: float = 2.5e-5,
         fit_radius_m: float = 0.5,
         same_wall_deg: float = 30.0,
         min_touch_spacing_m: float = 0.01,

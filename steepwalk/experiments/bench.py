@@ -370,12 +370,16 @@ def _plain_table(title: str, rows: list[dict]) -> str:
 def run_bench(repeats: int = 2000) -> str:
     """Everything ``steepwalk bench`` prints, measured in one run.
 
-    The QP rows beside the paper's timings, the closed-loop cycle on a MuJoCo stance, and the
-    planner: one table each.
+    The QP rows beside the paper's timings, the closed-loop cycle on a MuJoCo stance, the
+    planner and the terrain beliefs (:mod:`~steepwalk.experiments.belief_bench`): one table
+    each.
     """
     qp = qp_bench_rows(repeats)
     cycle = cycle_bench_rows(repeats)
     planner = planner_bench_rows(max(200, repeats // 4))
+    from steepwalk.experiments.belief_bench import belief_bench_rows  # it imports this module
+
+    beliefs = belief_bench_rows(repeats)
     whole = next(r for r in cycle if r["name"].startswith("whole controller cycle"))
     lines = [
         "GRF QP (12 variables, 20 inequalities; + 12 rows with torque limits)",
@@ -387,6 +391,8 @@ def run_bench(repeats: int = 2000) -> str:
         f"{whole['median_us']:.0f} us median",
         "",
         _plain_table("Static-walk planner, per cycle", planner),
+        "",
+        _plain_table("Terrain beliefs (controller.terrain_model), per cycle", beliefs),
     ]
     return "\n".join(lines)
 

@@ -167,9 +167,10 @@ class StaticWalkPlanner:
             ``fill(planner, t_s)``; default the scalar per-leg evaluation the controller runs.
             The tests inject a plain NumPy reference here.
         explore_across_m: active haptic exploration for a terrain learnt by touch: every other
-            foothold of each leg is moved this far up the face across the walking direction,
-            the next one back (:meth:`_exploration_offset`), m; 0 (default) places every
-            foothold where :func:`~steepwalk.planning.swing.foothold` puts it.
+            foothold of each leg is moved this far across the walking direction down the face
+            (on level ground toward the trunk), the next one back
+            (:meth:`_exploration_offset`), m; 0 (default) places every foothold where
+            :func:`~steepwalk.planning.swing.foothold` puts it.
 
     Attributes:
         plan: the current phase's :class:`PhasePlan`.
@@ -437,7 +438,7 @@ class StaticWalkPlanner:
                 plane=g.foothold_plane if self.keep_stance_width else "terrain",
             )
             if self.explore_across_m > 0.0:
-                target = target + self._exploration_offset(i, normal, R[:, 0])
+                target = target + self._exploration_offset(i, normal, R[:, 0], hip - target)
             plan.swing = SwingTrajectory(
                 plan.feet_stance_in_world[i],
                 target,
@@ -462,20 +463,25 @@ class StaticWalkPlanner:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
 
-    def _exploration_offset(self, i: int, normal: np.ndarray, heading: np.ndarray) -> np.ndarray:
-        """Active haptic exploration: leg ``i``'s foothold moved up the face, or back (3,), m.
+    def _exploration_offset(
+        self, i: int, normal: np.ndarray, heading: np.ndarray, to_hip: np.ndarray
+    ) -> np.ndarray:
+        """Active haptic exploration: leg ``i``'s foothold moved down the face, or back (3,), m.
 
-        Every other step of each leg goes ``explore_across_m`` up the face (across the walking
-        direction, the in-plane direction with z >= 0), the next one back down, so that the
-        touchdowns of a wall are not collinear and a plane fit through them determines the
-        wall's inclination (:mod:`steepwalk.estimation.touch_terrain`).
+        Every other step of each leg goes ``explore_across_m`` across the walking direction
+        down the face (on a level face: toward the hip, ``to_hip`` from the foothold), the
+        next one back, so that the touchdowns of a wall are not collinear and a plane fit
+        through them determines the wall's inclination
+        (:mod:`steepwalk.estimation.touch_terrain`). Down, not up: 5 cm up the
+        50 deg walls from 0.45 m the legs leave their workspace (IK fails in a load phase of
+        the second cycle, open loop; 8 cm down fails too, 5 cm down does not).
         """
         across = np.cross(normal, forward_on_face(heading, normal))
-        if across[2] < 0.0:
-            across = -across
-        up = not self._explored[i]
-        self._explored[i] = up
-        return (self.explore_across_m if up else -self.explore_across_m) * across
+        if across[2] > 1e-9 or (across[2] > -1e-9 and across @ to_hip < 0.0):
+            across = -across  # down the face; on a level one, toward the hip
+        inward = not self._explored[i]
+        self._explored[i] = inward
+        return (self.explore_across_m if inward else -self.explore_across_m) * across
 
     # -- references -----------------------------------------------------------------------------
     def _scalar_fill(self, t_s: float) -> None:

@@ -89,7 +89,7 @@ def test_collinear_touches_keep_the_priors_inclination_exploration_fixes_it():
     err_flat = _errors_deg(flat, feet)
     assert min(err_flat) > 19.0
     assert max(f.conditioning for f in flat.fits) < 1e-6
-    explored = TouchTerrain(prior, R_EFF)
+    explored = TouchTerrain(prior, R_EFF, prior_weight_m2=1e-4)
     _walk_touches(explored)
     # The prior keeps w / (w + s^2) of its error, s = 0.04 m the spread of two heights 8 cm apart.
     kept = 1e-4 / (1e-4 + 0.04**2)

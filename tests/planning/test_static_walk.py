@@ -410,3 +410,20 @@ def test_reference_rate_evaluates_less_and_holds_to_first_order(setup):
         np.testing.assert_allclose(rb.p_feet_des_in_world, ra.p_feet_des_in_world, atol=2e-4)
     # com_in_base (the fill's dearest call) about ten times less often.
     assert slow_calls[0] < 0.15 * fast_calls[0]
+
+
+def test_exploration_alternates_each_foothold_up_the_wall_and_back(setup):
+    """explore_across_m: every leg's 1st foothold goes 5 cm down its wall, the 2nd comes back."""
+    gait = GaitConfig(n_cycles=2, stance_width_m=0.45)
+    plain, _ = _planner(setup, gait)
+    explored, _ = _planner(setup, gait, explore_across_m=0.05)
+    a, b = run_open_loop(plain, 200.0, DT), run_open_loop(explored, 200.0, DT)
+    assert all(r.ik_ok.all() for r in b)  # the lower footholds stay within reach
+    starts = [h.t_s for h in explored.machine.history if h.target is State.MOVE_COM]
+    s50, c50 = np.sin(np.radians(50.0)), np.cos(np.radians(50.0))
+    side = np.sign(a[0].p_feet_des_in_world[:, 1])  # +1 on the left wall
+    down_wall = np.column_stack([np.zeros(4), -side * c50, np.full(4, -s50)])
+    for cycle, expected in ((1, 0.05), (2, 0.0)):
+        k = int(round(starts[4 * cycle] / DT)) if cycle < 2 else -1
+        d = b[k].p_feet_des_in_world - a[k].p_feet_des_in_world
+        np.testing.assert_allclose(np.einsum("ij,ij->i", d, down_wall), expected, atol=2e-3)
