@@ -132,7 +132,9 @@ class TerrainBeliefConfig:
             with ``S`` the scatter of its ``N`` touch points, so a direction in which their
             RMS spread is below ``sqrt(w)`` keeps the prior's tilt (0: the points alone).
         touch_fit_radius_m: ``touch``: touch points within this horizontal distance of a
-            touchdown (on the same wall: prior normals within 30 deg) enter its fit, m.
+            touchdown (on the same wall: prior normals within 30 deg) enter its fit, m; 0.8
+            reaches the other foot on the wall (HyQ's feet are 0.75 m apart along x), so the
+            first touchdown on a wall already fits three points.
         touch_explore_m: ``touch``: active exploration, m: every other foothold of each leg
             is moved this far across the walking direction toward the trunk (down the
             groove's walls), and the next one back, so that the touch points of a wall
@@ -144,7 +146,7 @@ class TerrainBeliefConfig:
     map_noise_m: float = 0.005
     map_fit_radius_m: float = 0.1
     touch_prior_weight_m2: float = 2.5e-5
-    touch_fit_radius_m: float = 0.5
+    touch_fit_radius_m: float = 0.8
     touch_explore_m: float = 0.05
 
     def __post_init__(self) -> None:

@@ -136,7 +136,7 @@ class TouchTerrain:
         prior: Terrain,
         contact_offset_m: float,
         prior_weight_m2: float = 2.5e-5,
-        fit_radius_m: float = 0.5,
+        fit_radius_m: float = 0.8,
         same_wall_deg: float = 30.0,
         min_touch_spacing_m: float = 0.01,
         capacity: int = 256,
@@ -180,10 +180,10 @@ class TouchTerrain:
         """Record the touchdowns of one control cycle; return how many were new.
 
         A touchdown is a leg in the air as planned (the planner's intent of the last cycle:
-        swing or search) whose detected contact rises; the first call counts every foot in
-        contact (the start stance). A stance foot's contact that drops and rises again (a
-        foot being unloaded, loaded, or slipping) is not a touch: it would add points along
-        the foot's own path.
+        swing or search) whose detected contact rises, and a leg's first detected contact
+        (the start stance). A stance foot's contact that drops and rises again (a foot being
+        unloaded, loaded, or slipping) is not a touch: it would add points along the foot's
+        own path.
 
         Args:
             p_feet_in_world: (4, 3) estimated foot centres, m, world.
@@ -196,14 +196,10 @@ class TouchTerrain:
             return 0
         self._in_contact = flags
         new = 0
-        if prev is None:
-            for leg, now in enumerate(flags):
-                if now:
-                    new += self.add_touch(leg, p_feet_in_world[leg])
-            return new
         planned = planned_stance.tolist()
         for leg, now in enumerate(flags):
-            if now and not prev[leg] and not planned[leg]:
+            rose = now and (prev is None or not prev[leg])
+            if rose and (not planned[leg] or leg not in self._last_touch):
                 new += self.add_touch(leg, p_feet_in_world[leg])
         return new
 

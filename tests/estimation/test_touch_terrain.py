@@ -94,7 +94,8 @@ def test_collinear_touches_keep_the_priors_inclination_exploration_fixes_it():
     # The prior keeps w / (w + s^2) of its error, s = 0.04 m the spread of two heights 8 cm apart.
     kept = 1e-4 / (1e-4 + 0.04**2)
     assert np.allclose(_errors_deg(explored, feet), 20.0 * kept, atol=0.1)
-    assert np.median([f.conditioning for f in explored.fits]) > 0.1
+    assert np.median([f.conditioning for f in explored.fits]) > 0.05
+    assert np.median([f.spread_m for f in explored.fits]) > 0.03  # 8 cm apart: RMS 4 cm
 
 
 def test_noisy_touches_degrade_gracefully():

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
-from steepwalk.estimation.config import EstimatorConfig
+from steepwalk.estimation.config import EstimatorConfig, TerrainBeliefConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.experiments.config import (
     SECTIONS,
@@ -134,18 +134,19 @@ CONTROLLER_KEYS = (
     "friction_pyramid friction_facets leg_gravity estimator contact_hysteresis_n "
     "fused_attitude_gain_hz fused_gravity_gain_hz fused_gyro_bias_gain fused_torque_cutoff_hz "
     "fused_accel_noise_m_s2 fused_foot_position_noise_m fused_foot_velocity_noise_m_s "
-    "fused_foot_drift_m_sqrt_s"
+    "fused_foot_drift_m_sqrt_s stance_from_contact terrain_model map_resolution_m map_noise_m "
+    "map_fit_radius_m touch_prior_weight_m2 touch_fit_radius_m touch_explore_m"
 ).split()
 
 
 def test_controller_section_is_flat_in_its_order_and_split_by_concern():
-    """[controller] keeps its 47 keys in order; each is a field of one part, same type/default."""
+    """[controller] keeps its 55 keys in order; each is a field of one part, same type/default."""
     flat = ControllerConfig()
     assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
     assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS
     hints = typing.get_type_hints(ControllerConfig)
     owners = {"kind": ControlConfig}
-    for part in (WbcConfig, BaselineGains, EstimatorConfig, BeliefErrors):
+    for part in (WbcConfig, BaselineGains, EstimatorConfig, BeliefErrors, TerrainBeliefConfig):
         part_hints = typing.get_type_hints(part)
         for f in dataclasses.fields(part):
             assert f.name not in owners, f"{f.name} is in two parts"
@@ -222,3 +223,15 @@ def test_fuzzed_set_text_gives_a_scenario_or_a_config_error(text):
 def test_fuzzed_scenario_tables_give_a_scenario_or_a_config_error(data):
     """Any TOML-shaped table builds a scenario or raises a ConfigError."""
     _valid_or_config_error(lambda: scenario_from_dict(data))
+
+
+def test_terrain_model_keys_and_normal_error_only_with_given():
+    """controller.terrain_model and its keys load; normal_error_deg is refused unless given."""
+    from steepwalk.errors import ConfigError
+    from steepwalk.experiments.config import load_scenario
+
+    s = load_scenario("groove50", ["controller.terrain_model=touch", "controller.map_noise_m=0"])
+    assert s.controller.terrain_belief.terrain_model == "touch"
+    assert load_scenario("groove50").controller.terrain_belief.terrain_model == "given"
+    with pytest.raises(ConfigError, match=r"controller.normal_error_deg = 5.0.*terrain_model"):
+        load_scenario("groove50", ["controller.terrain_model=map", "controller.normal_error_deg=5"])
