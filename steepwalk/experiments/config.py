@@ -10,18 +10,20 @@ Each section's class lives beside the code that reads it and validates its own k
 :class:`~steepwalk.terrain.TerrainConfig` (shared), :class:`~steepwalk.robot.config.RobotConfig`,
 :class:`~steepwalk.sim.config.SimConfig` and :class:`~steepwalk.sim.config.NuisanceConfig`,
 :class:`~steepwalk.planning.config.GaitConfig`; :class:`TaskConfig` is this layer's own. The
-``[controller]`` section is flat in the files but mixes four concerns; :class:`ControllerConfig`
+``[controller]`` section is flat in the files but mixes five concerns; :class:`ControllerConfig`
 keeps its keys flat (and in their order) and hands each layer its own part:
 :class:`~steepwalk.control.config.WbcConfig` and
 :class:`~steepwalk.control.config.BaselineGains` (as a
 :class:`~steepwalk.control.config.ControlConfig` with ``kind``),
-:class:`~steepwalk.estimation.config.EstimatorConfig` and
+:class:`~steepwalk.estimation.config.EstimatorConfig`,
+:class:`~steepwalk.estimation.config.TerrainBeliefConfig` and
 :class:`~steepwalk.experiments.beliefs.BeliefErrors`. This module re-exports every section class.
 
 The keys ``terrain.kind``, ``terrain.theta_deg``, ``terrain.mu``, ``terrain.length_m``,
 ``controller.mu``, ``controller.rate_hz``, ``controller.slope_error_deg``,
 ``controller.normal_error_deg``,
-``controller.com_offset_x_m``, ``controller.com_offset_y_m``, ``robot.torque_limits`` and
+``controller.com_offset_x_m``, ``controller.com_offset_y_m``, ``controller.terrain_model``,
+``controller.map_resolution_m``, ``controller.map_noise_m``, ``robot.torque_limits`` and
 ``gait.*`` are a public contract (sweeps and checks use them): add keys, rename none.
 """
 
