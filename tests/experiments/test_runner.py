@@ -68,9 +68,16 @@ def test_outputs_are_written(stand_run):
         "qp_solve_us",
         "wbc_cycle_us",
         "steps_completed",
+        "normal_error_deg",
+        "heading_error_deg",
     ):
         assert key in summary
     assert set(summary["qp_solve_us"]) == {"median", "p99"}
+    # The told terrain is the true one: the QP's normals are exact, the trunk heads along x.
+    assert set(summary["normal_error_deg"]) == {"median", "p95", "max"}
+    assert summary["normal_error_deg"]["max"] < 1e-6
+    assert summary["heading_error_deg"] < 1.0
+    assert summary["terrain_belief"] == {"model": "given"}
     for png in ("com_tracking.png", "friction_cones.png", "lf_contact_force.png"):
         assert (out / png).stat().st_size > 1000
 
@@ -231,3 +238,25 @@ def test_the_derived_force_channels_split_the_measured_force_about_the_true_norm
             assert log["ft_meas_n"][row, i] == pytest.approx(
                 np.linalg.norm(f - (f @ n) * n), abs=1e-9
             )
+
+
+@pytest.mark.parametrize("model", ["touch", "map"])
+def test_the_planner_holds_the_belief_and_the_estimate_feeds_it(model):
+    """With map or touch the planner's terrain is the belief; touch records the start stance."""
+    from steepwalk.experiments.runner import build_stack
+
+    stack = build_stack(load_scenario("stand50", [f"controller.terrain_model={model}"]))
+    try:
+        belief = stack.terrain_belief
+        assert stack.task.planner.terrain is belief
+        for _ in range(20):
+            stack.backend.step(stack.control()[2])
+        if model == "touch":
+            assert belief.count == 4  # each foot's first contact, once
+            assert belief.summary()["touches"] == 4
+        ref = stack.task.reference
+        truth = stack.metrics.terrain.normals_at(stack.backend.ground_truth().p_feet_in_world)
+        cos = np.einsum("ij,ij->i", ref.normals_in_world, truth)
+        assert np.all(cos > np.cos(np.radians(3.0)))  # the prior is exact, the map close
+    finally:
+        stack.backend.close()
