@@ -50,6 +50,8 @@ SUMMARY_FIELDS = (
     "qp_solve_us",
     "wbc_cycle_us",
     "steps_completed",
+    "normal_error_deg",
+    "heading_error_deg",
 )
 """The ``summary.json`` fields other tools rely on (a contract: add fields, rename none)."""
 

@@ -22,7 +22,7 @@ from steepwalk.experiments.config import load_scenario
 from steepwalk.experiments.metrics import SUMMARY_FIELDS as CONTRACT_FIELDS
 from steepwalk.experiments.sweep.spec import Run
 
-RUN_FILES = ("summary.json", "log.npz")
+RUN_FILES = ("summary.json", "log.npz", "terrain_belief.npz")  # the last with touch only
 #: The summary fields every record has, also for runs that never produced a summary.
 SUMMARY_FIELDS = (*CONTRACT_FIELDS, "outcome_reason")
 
