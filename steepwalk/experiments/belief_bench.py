@@ -11,6 +11,7 @@ map belief on a 5 cm map of the groove; the told planar terrain for comparison.
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -57,23 +58,32 @@ def belief_bench_rows(repeats: int = 2000) -> list[dict]:
         touch.update(feet, down, down)
         touch.normals_at(feet, out)
 
-    last_leg, last_p = touches[-1]
-    state = {"i": 0}
-
-    def touchdown(_k):
-        # The same last touchdown, moved 2 cm each time (a new touch point every call).
-        state["i"] += 1
-        touch.add_touch(last_leg, last_p + [0.02 * state["i"], 0.0, 0.0])
-
     grid = MapTerrain(_WORLD, resolution_m=0.05, noise_m=0.005, fit_radius_m=0.1)
     rows = [
         ("touch: update + normals of the 4 feet (a walk's 72 touches)", touch_cycle, repeats),
-        ("touch: one touchdown (record, fit, refits around it)", touchdown, min(200, repeats)),
         ("map: normals of the 4 feet", lambda _k: grid.normals_at(feet, out), repeats),
         ("given: normals of the 4 feet (planar groove)", lambda _k: _WORLD.normals_at(feet, out),
          repeats),
     ]  # fmt: skip
-    return [{"name": n, **time_call(fn, r, warmup=min(50, r))} for n, fn, r in rows]
+    timed = [{"name": n, **time_call(fn, r, warmup=min(50, r))} for n, fn, r in rows]
+    timed.insert(1, {"name": "touch: the walk's last touchdown (record, fit, refits around it)",
+                     **_touchdown_times(touches, max(3, min(20, repeats // 100)))})  # fmt: skip
+    return timed
+
+
+def _touchdown_times(touches: list, repeats: int) -> dict:
+    """The last touchdown of ``touches`` recorded on a belief holding the others, us."""
+    samples = np.empty(repeats)
+    for k in range(repeats):
+        belief = TouchTerrain(TerrainGeometry("groove", _THETA + math.radians(10.0)), _R_EFF)
+        for leg, p in touches[:-1]:
+            belief.add_touch(leg, p)
+        leg, p = touches[-1]
+        t0 = time.perf_counter_ns()
+        belief.add_touch(leg, p)
+        samples[k] = (time.perf_counter_ns() - t0) * 1e-3
+    return {"median_us": float(np.median(samples)), "p99_us": float(np.percentile(samples, 99)),
+            "n": repeats}  # fmt: skip
 
 
 __all__ = ["belief_bench_rows", "walk_touchdowns"]

@@ -21,4 +21,6 @@ def test_belief_bench_rows_structure():
     rows = belief_bench_rows(repeats=20)
     assert [r["name"].split(":")[0] for r in rows] == ["touch", "touch", "map", "given"]
     for r in rows:
-        assert 0 < r["median_us"] <= r["p99_us"] and r["n"] == 20
+        assert 0 < r["median_us"] <= r["p99_us"] and r["n"] == (
+            3 if "touchdown" in r["name"] else 20
+        )
