@@ -250,7 +250,7 @@ class StaticWalkPlanner:
         self._blend_offset = np.zeros(3)
         self._blend_start = 0.0
         self.explore_across_m = float(explore_across_m)
-        self._explored = [False] * N_LEGS  # each leg's last foothold was moved up the face
+        self._explored = [False] * N_LEGS  # each leg's last foothold was moved down the face
 
     # -- set-up ---------------------------------------------------------------------------------
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
@@ -473,8 +473,8 @@ class StaticWalkPlanner:
         next one back, so that the touchdowns of a wall are not collinear and a plane fit
         through them determines the wall's inclination
         (:mod:`steepwalk.estimation.touch_terrain`). Down, not up: 5 cm up the
-        50 deg walls from 0.45 m the legs leave their workspace (IK fails in a load phase of
-        the second cycle, open loop; 8 cm down fails too, 5 cm down does not).
+        50 deg walls from 0.45 m the legs leave their workspace (IK fails in a move-CoM or
+        load phase of the first cycle, open loop; 8 cm down fails too, 5 cm down does not).
         """
         across = np.cross(normal, forward_on_face(heading, normal))
         if across[2] > 1e-9 or (across[2] > -1e-9 and across @ to_hip < 0.0):
