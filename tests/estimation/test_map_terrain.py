@@ -48,9 +48,9 @@ def test_map_normals_against_the_true_ones_with_noise():
             q = pts * [1.0, side, 1.0]
             errors += _errors_deg(m.normals_at(q), GROOVE.normals_at(q)).tolist()
     errors = np.array(errors)
-    # 13 samples in the window, spread 0.063 m RMS along each axis, in the wall's plane:
-    # about 0.005 / (0.063 sqrt 13) / cos(50 deg) rad in the steepest direction.
-    expected = math.degrees(0.005 / (0.063 * math.sqrt(13)))
+    # 13 samples in the window, spread 0.052 m RMS along each axis: each fit's slope is off by
+    # about 0.005 / (0.052 sqrt 13) rad (one sigma), the wall's normal by a little less.
+    expected = math.degrees(0.005 / (0.052 * math.sqrt(13)))
     assert 0.3 * expected < np.median(errors) < 3.0 * expected
     assert np.percentile(errors, 95) < 3.0
 
