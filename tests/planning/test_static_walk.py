@@ -412,7 +412,7 @@ def test_reference_rate_evaluates_less_and_holds_to_first_order(setup):
     assert slow_calls[0] < 0.15 * fast_calls[0]
 
 
-def test_exploration_alternates_each_foothold_up_the_wall_and_back(setup):
+def test_exploration_alternates_each_foothold_down_the_wall_and_back(setup):
     """explore_across_m: every leg's 1st foothold goes 5 cm down its wall, the 2nd comes back."""
     gait = GaitConfig(n_cycles=2, stance_width_m=0.45)
     plain, _ = _planner(setup, gait)
