@@ -10,18 +10,20 @@ Each section's class lives beside the code that reads it and validates its own k
 :class:`~steepwalk.terrain.TerrainConfig` (shared), :class:`~steepwalk.robot.config.RobotConfig`,
 :class:`~steepwalk.sim.config.SimConfig` and :class:`~steepwalk.sim.config.NuisanceConfig`,
 :class:`~steepwalk.planning.config.GaitConfig`; :class:`TaskConfig` is this layer's own. The
-``[controller]`` section is flat in the files but mixes four concerns; :class:`ControllerConfig`
+``[controller]`` section is flat in the files but mixes five concerns; :class:`ControllerConfig`
 keeps its keys flat (and in their order) and hands each layer its own part:
 :class:`~steepwalk.control.config.WbcConfig` and
 :class:`~steepwalk.control.config.BaselineGains` (as a
 :class:`~steepwalk.control.config.ControlConfig` with ``kind``),
-:class:`~steepwalk.estimation.config.EstimatorConfig` and
+:class:`~steepwalk.estimation.config.EstimatorConfig`,
+:class:`~steepwalk.estimation.config.TerrainBeliefConfig` and
 :class:`~steepwalk.experiments.beliefs.BeliefErrors`. This module re-exports every section class.
 
 The keys ``terrain.kind``, ``terrain.theta_deg``, ``terrain.mu``, ``terrain.length_m``,
 ``controller.mu``, ``controller.rate_hz``, ``controller.slope_error_deg``,
 ``controller.normal_error_deg``,
-``controller.com_offset_x_m``, ``controller.com_offset_y_m``, ``robot.torque_limits`` and
+``controller.com_offset_x_m``, ``controller.com_offset_y_m``, ``controller.terrain_model``,
+``controller.map_resolution_m``, ``controller.map_noise_m``, ``robot.torque_limits`` and
 ``gait.*`` are a public contract (sweeps and checks use them): add keys, rename none.
 """
 
@@ -38,7 +40,7 @@ from typing import Any
 
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
 from steepwalk.errors import ConfigError
-from steepwalk.estimation.config import EstimatorConfig
+from steepwalk.estimation.config import EstimatorConfig, TerrainBeliefConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.planning.config import GaitConfig
 from steepwalk.robot.config import RobotConfig
@@ -64,7 +66,9 @@ class ControllerConfig:
     * :attr:`estimation`: :class:`~steepwalk.estimation.config.EstimatorConfig` (the key
       ``estimator`` is its field: which estimator runs);
     * :attr:`beliefs`: :class:`~steepwalk.experiments.beliefs.BeliefErrors`, the slope, normal
-      and CoM errors of what the controller is told.
+      and CoM errors of what the controller is told;
+    * :attr:`terrain_belief`: :class:`~steepwalk.estimation.config.TerrainBeliefConfig`, where
+      the controller's terrain comes from (``terrain_model``: given, map or touch).
     """
 
     kind: str = ControlConfig.kind
@@ -116,11 +120,26 @@ class ControllerConfig:
     fused_foot_position_noise_m: float = EstimatorConfig.fused_foot_position_noise_m
     fused_foot_velocity_noise_m_s: float = EstimatorConfig.fused_foot_velocity_noise_m_s
     fused_foot_drift_m_sqrt_s: float = EstimatorConfig.fused_foot_drift_m_sqrt_s
+    stance_from_contact: bool = WbcConfig.stance_from_contact
+    terrain_model: str = TerrainBeliefConfig.terrain_model
+    map_resolution_m: float = TerrainBeliefConfig.map_resolution_m
+    map_noise_m: float = TerrainBeliefConfig.map_noise_m
+    map_fit_radius_m: float = TerrainBeliefConfig.map_fit_radius_m
+    touch_prior_weight_m2: float = TerrainBeliefConfig.touch_prior_weight_m2
+    touch_fit_radius_m: float = TerrainBeliefConfig.touch_fit_radius_m
+    touch_explore_m: float = TerrainBeliefConfig.touch_explore_m
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).
-        for part in ("control", "beliefs", "estimation"):
+        for part in ("control", "beliefs", "estimation", "terrain_belief"):
             getattr(self, part)
+        if self.terrain_model != "given" and self.normal_error_deg != 0.0:
+            fail(
+                "controller.normal_error_deg",
+                self.normal_error_deg,
+                "must be 0 unless controller.terrain_model = 'given' (with 'map' and 'touch' "
+                f"the normals are estimated; here terrain_model = {self.terrain_model!r})",
+            )
 
     def _part(self, cls: type) -> Any:
         return cls(**{f.name: getattr(self, f.name) for f in fields(cls)})
@@ -144,6 +163,11 @@ class ControllerConfig:
     def estimation(self) -> EstimatorConfig:
         """The state estimator's settings."""
         return self._part(EstimatorConfig)
+
+    @functools.cached_property
+    def terrain_belief(self) -> TerrainBeliefConfig:
+        """Where the controller's terrain comes from (``terrain_model`` and its settings)."""
+        return self._part(TerrainBeliefConfig)
 
     @functools.cached_property
     def beliefs(self) -> BeliefErrors:

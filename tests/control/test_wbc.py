@@ -295,3 +295,35 @@ def test_gravity_torque_rows_bound_the_whole_feedforward():
     assert tight.last_result.status != "fallback"
     assert np.abs(tight.tau_ff_nm).max() <= 0.9 * peak + 1e-5
     assert np.abs(tight.tau_ff_nm).max() >= 0.9 * peak - 1e-5  # a row binds
+
+
+def test_stance_from_contact_loads_only_feet_that_touched():
+    """With stance_from_contact a planned foot not in contact gets no force until it touches."""
+    wbc, est, ref, model = _setup(WbcConfig(stance_from_contact=True))
+    contact = np.ones(4, dtype=bool)
+    contact[2] = False  # LH stopped in the air: planned in stance, no contact detected
+    est.contact = contact
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.f_des_in_world[2], 0.0)
+    assert wbc.f_des_in_world[[0, 1, 3], 2].sum() == pytest.approx(model.mass_kg * 9.81, rel=0.02)
+    # It touches: loaded from then on, even while its detected contact drops again.
+    est.contact = np.ones(4, dtype=bool)
+    wbc.update(est, ref)
+    assert wbc.f_des_in_world[2, 2] > 10.0
+    est.contact = contact
+    wbc.update(est, ref)
+    assert wbc.f_des_in_world[2, 2] > 10.0
+    # Lifted by the planner: out of the QP, and not back until it touches again.
+    ref.stance = np.array([True, True, False, True])
+    wbc.update(est, ref)
+    ref.stance = np.ones(4, dtype=bool)
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.f_des_in_world[2], 0.0)
+
+
+def test_stance_from_contact_off_follows_the_planner_alone():
+    """Off (the default), a planned foot is loaded whatever its detected contact."""
+    wbc, est, ref, _ = _setup()
+    est.contact = np.array([True, True, False, True])
+    wbc.update(est, ref)
+    assert wbc.f_des_in_world[2, 2] > 10.0
