@@ -48,6 +48,7 @@ from steepwalk.robot.legs import JOINT_NAMES, LEGS
 from steepwalk.robot.model import HyqModel
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, MockBackend, Observation
 from steepwalk.sim.mujoco_backend import MujocoBackend
+from steepwalk.sim.patches import friction_patch
 from steepwalk.terrain import TerrainGeometry
 
 
@@ -105,6 +106,7 @@ def make_backend(
         scenario.robot,
         scenario.nuisance,
         visual_meshes=visual_meshes,
+        patch=friction_patch(scenario.terrain),
     )
     backend.reset(stance.p_base_in_world, stance.R_base_to_world, stance.q_joints_rad)
     return backend, stance

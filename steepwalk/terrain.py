@@ -32,7 +32,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numba import njit
 
-from steepwalk.validation import check_choice, check_range
+from steepwalk.validation import check_choice, check_range, fail
 
 
 @dataclass(frozen=True)
@@ -54,18 +54,43 @@ class TerrainConfig:
         theta_deg: inclination of the slope or of each groove wall, deg, in [0, 90).
         mu: the true friction coefficient the simulator uses (the paper estimated 1.0).
         length_m: length of the terrain along x, m (a 2.5 m walk plus margins).
+        patch_mu: true friction coefficient of a patch of every face (ice), or None (no
+            patch, the default); with it, ``patch_from_m`` and ``patch_to_m`` are required.
+        patch_from_m, patch_to_m: where the patch begins and ends along world x, m,
+            ``0 <= from < to <= length_m`` (:mod:`steepwalk.sim.patches`).
     """
 
     kind: str = "groove"
     theta_deg: float = 50.0
     mu: float = 1.0
     length_m: float = 4.0
+    # Friction patches (docs/ice.md): all three set, or none.
+    patch_mu: float | None = None
+    patch_from_m: float | None = None
+    patch_to_m: float | None = None
 
     def __post_init__(self) -> None:
         check_choice("terrain.kind", self.kind, ("flat", "slope", "groove"))
         check_range("terrain.theta_deg", self.theta_deg, 0.0, 90.0, hi_open=True)
         check_range("terrain.mu", self.mu, 0.0, None, lo_open=True)
         check_range("terrain.length_m", self.length_m, 0.5, 100.0)
+        self._check_patch()
+
+    def _check_patch(self) -> None:
+        """The patch keys are set together, with a positive mu and an interval on the terrain."""
+        keys = {"patch_mu": self.patch_mu, "patch_from_m": self.patch_from_m}
+        keys["patch_to_m"] = self.patch_to_m
+        unset = [k for k, v in keys.items() if v is None]
+        if len(unset) == len(keys):
+            return
+        if unset:
+            set_key = next(k for k in keys if k not in unset)
+            fail(f"terrain.{unset[0]}", None, f"must be set when terrain.{set_key} is")
+        check_range("terrain.patch_mu", self.patch_mu, 0.0, None, lo_open=True)
+        check_range("terrain.patch_from_m", self.patch_from_m, 0.0, self.length_m, hi_open=True)
+        check_range(
+            "terrain.patch_to_m", self.patch_to_m, self.patch_from_m, self.length_m, lo_open=True
+        )
 
 
 @njit(cache=True)

@@ -228,6 +228,15 @@ class WholeBodyController(Controller):
         self._stance_data: dict[int, StanceData] = {}
         self._no_penalty = not cfg.transition_tangential_weight > 0
         self.last_result = None
+        self.contact_mu: np.ndarray | None = None  # per-leg mu (slip recovery); None: cfg.mu
+
+    def assume_friction(self, mu_per_leg: np.ndarray | None) -> None:
+        """Make the QP assume ``mu_per_leg`` (N_LEGS,) per foot; None: ``cfg.mu`` for all.
+
+        Slip recovery (docs/ice.md) lowers the friction of a foot on a patch it measured;
+        the array is read, not copied, at every QP cycle.
+        """
+        self.contact_mu = mu_per_leg
 
     def _stance_feet(self, stance: np.ndarray) -> StanceFeet:
         """The stance legs of the planner's flags (cached per set of flags)."""
@@ -292,7 +301,8 @@ class WholeBodyController(Controller):
                 data.p_feet_rel_com,
                 data.normals,
                 pd.wrench,
-                cfg.mu,  # the QP puts faces (circumscribed) or edges (inscribed) on mu
+                # The QP puts faces (circumscribed) or edges (inscribed) on mu.
+                cfg.mu if self.contact_mu is None else self.contact_mu[legs],
                 cfg.f_min_n,
                 data.f_max_n,
                 W=self._regulariser(data),

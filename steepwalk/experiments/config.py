@@ -39,6 +39,7 @@ from typing import Any
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
 from steepwalk.errors import ConfigError
 from steepwalk.estimation.config import EstimatorConfig
+from steepwalk.estimation.slip import SlipConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.planning.config import GaitConfig
 from steepwalk.robot.config import RobotConfig
@@ -64,7 +65,9 @@ class ControllerConfig:
     * :attr:`estimation`: :class:`~steepwalk.estimation.config.EstimatorConfig` (the key
       ``estimator`` is its field: which estimator runs);
     * :attr:`beliefs`: :class:`~steepwalk.experiments.beliefs.BeliefErrors`, the slope, normal
-      and CoM errors of what the controller is told.
+      and CoM errors of what the controller is told;
+    * :attr:`slip`: :class:`~steepwalk.estimation.slip.SlipConfig`, slip detection, the online
+      friction estimate and ``slip_recovery``.
     """
 
     kind: str = ControlConfig.kind
@@ -114,10 +117,19 @@ class ControllerConfig:
     fused_foot_position_noise_m: float = EstimatorConfig.fused_foot_position_noise_m
     fused_foot_velocity_noise_m_s: float = EstimatorConfig.fused_foot_velocity_noise_m_s
     fused_foot_drift_m_sqrt_s: float = EstimatorConfig.fused_foot_drift_m_sqrt_s
+    # Slip detection, the online friction estimate and recovery (docs/ice.md).
+    slip_recovery: str = SlipConfig.slip_recovery
+    slip_speed_threshold_m_s: float = SlipConfig.slip_speed_threshold_m_s
+    slip_filter_hz: float = SlipConfig.slip_filter_hz
+    slip_hold_s: float = SlipConfig.slip_hold_s
+    slip_settle_s: float = SlipConfig.slip_settle_s
+    slip_min_normal_n: float = SlipConfig.slip_min_normal_n
+    slip_mu_safety: float = SlipConfig.slip_mu_safety
+    slip_cell_m: float = SlipConfig.slip_cell_m
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).
-        for part in ("control", "beliefs", "estimation"):
+        for part in ("control", "beliefs", "estimation", "slip"):
             getattr(self, part)
 
     def _part(self, cls: type) -> Any:
@@ -142,6 +154,11 @@ class ControllerConfig:
     def estimation(self) -> EstimatorConfig:
         """The state estimator's settings."""
         return self._part(EstimatorConfig)
+
+    @functools.cached_property
+    def slip(self) -> SlipConfig:
+        """Slip detection, the friction estimate and ``slip_recovery``."""
+        return self._part(SlipConfig)
 
     @functools.cached_property
     def beliefs(self) -> BeliefErrors:

@@ -43,6 +43,7 @@ import numpy as np
 from steepwalk.control.controller import Controller
 from steepwalk.control.factory import make_controller
 from steepwalk.estimation.factory import Estimator, estimate, make_estimator
+from steepwalk.estimation.slip import SlipMonitor
 from steepwalk.estimation.state_estimator import EstimatedState
 from steepwalk.experiments.beliefs import believed_model, believed_terrain
 from steepwalk.experiments.config import Scenario
@@ -54,8 +55,10 @@ from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
+from steepwalk.robot.legs import N_LEGS
 from steepwalk.robot.model import HyqModel
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
+from steepwalk.sim.patches import friction_patch
 from steepwalk.terrain import TerrainGeometry
 
 LOG_PERIOD_S = 0.01
@@ -107,6 +110,9 @@ class Stack:
         start: the nominal stance the robot started from.
         guard: the software-fault checks between sensors and actuators
             (:mod:`steepwalk.experiments.loop_guard`; built from the robot's limits if None).
+        slip: slip detection and the friction estimate (:mod:`steepwalk.estimation.slip`;
+            built from ``controller.slip_*`` if None); with ``controller.slip_recovery = on``
+            the controller's QP assumes its per-foot mu.
     """
 
     scenario: Scenario
@@ -118,11 +124,18 @@ class Stack:
     true_model: HyqModel
     start: NominalStance
     guard: LoopGuard | None = None
+    slip: SlipMonitor | None = None
 
     def __post_init__(self) -> None:
         if self.guard is None:
             n = self.true_model.description.n_joints
             self.guard = LoopGuard(n, self.scenario.robot.joint_torque_limits_nm(n))
+        if self.slip is None:
+            c = self.scenario.controller
+            self.slip = SlipMonitor(c.slip, c.mu, N_LEGS, CONTROL_PERIOD_S)
+        # Slip recovery: the QP reads the monitor's per-foot mu (a controller with a QP only).
+        if self.scenario.controller.slip.recovery and hasattr(self.controller, "assume_friction"):
+            self.controller.assume_friction(self.slip.mu_assumed)
 
     def estimate(self, obs: Observation) -> EstimatedState:
         """The estimated state from one observation and the planner's current intent."""
@@ -140,6 +153,7 @@ class Stack:
             return self.estimator.state, self.task.reference, self.guard.held_torques()
         est = self.estimate(obs)
         ref = self.task.update(obs.time_s, est)
+        self.slip.update(est, ref.normals_in_world)
         return est, ref, self.guard.torques(self.controller.update(est, ref))
 
     def judge(self, ref: MotionReference) -> tuple[GroundTruth, str | None]:
@@ -179,7 +193,12 @@ def build_stack(scenario: Scenario) -> Stack:
         foot_radius_m=true_model.description.foot_radius_m,
     )
     backend = MujocoBackend(
-        world, scenario.terrain.mu, scenario.sim, scenario.robot, scenario.nuisance
+        world,
+        scenario.terrain.mu,
+        scenario.sim,
+        scenario.robot,
+        scenario.nuisance,
+        patch=friction_patch(scenario.terrain),
     )
     backend.reset(start.p_base_in_world, start.R_base_to_world, start.q_joints_rad)
 
@@ -237,6 +256,13 @@ def _log_channels() -> dict:
             "4 search, 5 load, 6 done",
         ),
         "qp_status": ((), "0 optimal, 1 best effort, 2 fallback, -1 no QP this cycle"),
+        # Slip detection (docs/ice.md): what the robot measures, and the truth beside it.
+        "slip_detected": ((4,), "1 (slip detected on the stance foot)"),
+        "slip_speed_est_m_s": ((4,), "m/s (filtered tangential speed of the stance foot, eq. S1)"),
+        "force_ratio_est": ((4,), "1 (|f_t|/f_n of the estimated force; NaN below the minimum)"),
+        "mu_estimate": ((4,), "1 (mean force ratio of the slip in progress; NaN: none)"),
+        "mu_assumed": ((4,), "1 (friction the belief gives for the foot's cell)"),
+        "slip_speed_true_m_s": ((4,), "m/s (true sliding speed at the contact, simulator)"),
     }
 
 
@@ -478,7 +504,7 @@ class _Run:
             backend.step(tau)
             gt, self.outcome = stack.judge(ref)
             if step % log_every == 0:
-                _append_log(log, gt, est, ref, ctrl, metrics)
+                _append_log(log, gt, est, ref, ctrl, metrics, stack.slip)
                 if recorder is not None:
                     recorder.capture(gt.time_s)
                 if view is not None:
@@ -515,6 +541,7 @@ class _Run:
                 est = stack.estimate(obs)
                 t2 = clock()
                 ref = task.update(obs.time_s, est)
+                stack.slip.update(est, ref.normals_in_world)
                 t3 = clock()
                 tau = guard.torques(ctrl.update(est, ref))
                 t4 = clock()
@@ -524,7 +551,7 @@ class _Run:
             gt, self.outcome = stack.judge(ref)
             t6 = clock()
             if step % log_every == 0:
-                _append_log(log, gt, est, ref, ctrl, metrics)
+                _append_log(log, gt, est, ref, ctrl, metrics, stack.slip)
                 if recorder is not None:
                     recorder.capture(gt.time_s)
                 if view is not None:
@@ -628,7 +655,7 @@ def _odometry_error(log: RunLog) -> list[float] | None:
     return (log["p_base_est_in_world"][-1] - log["p_base_true_in_world"][-1]).tolist()
 
 
-def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
+def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics, slip: SlipMonitor) -> None:
     """One row of ``log.npz`` (every channel but :data:`DERIVED_LOG_CHANNELS`)."""
     log.append(
         time_s=gt.time_s,
@@ -655,6 +682,12 @@ def _append_log(log: RunLog, gt, est, ref, ctrl, metrics: RunMetrics) -> None:
         f_max_n=ref.f_max_n,
         gait_state=_GAIT_STATE_INDEX[ref.state],
         qp_status=float(ctrl.last_qp_status_code),
+        slip_detected=slip.detector.slipping,
+        slip_speed_est_m_s=slip.detector.speed_m_s,
+        force_ratio_est=slip.detector.force_ratio,
+        mu_estimate=slip.mu_estimate,
+        mu_assumed=slip.mu_assumed,
+        slip_speed_true_m_s=np.linalg.norm(gt.v_feet_slip_in_world, axis=1),
     )
 
 

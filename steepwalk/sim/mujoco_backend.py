@@ -51,6 +51,7 @@ from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observ
 from steepwalk.sim.config import NuisanceConfig, SimConfig
 from steepwalk.sim.frames import exp_so3, quat_wxyz_from_rotation, rotation_from_quat_wxyz
 from steepwalk.sim.nuisance import Nuisances
+from steepwalk.sim.patches import FrictionPatch
 from steepwalk.sim.world import build_mjcf
 from steepwalk.smallmath import dot3, dot3_gemv
 from steepwalk.terrain import TerrainGeometry
@@ -316,6 +317,7 @@ class MujocoBackend(Backend):
         nuisance: pushes and sensor noise (all off if None).
         visual_meshes: load HyQ's meshes (for videos); False builds faster and is enough
             for physics (meshes never collide).
+        patch: a stretch of every face with a lower friction (None: no patch).
 
     Attributes:
         model: the ``mujoco.MjModel`` (for renderers; do not modify).
@@ -331,6 +333,7 @@ class MujocoBackend(Backend):
         robot: RobotConfig,
         nuisance: NuisanceConfig | None = None,
         visual_meshes: bool = True,
+        patch: FrictionPatch | None = None,
     ) -> None:
         self.terrain = terrain
         self.sim = sim
@@ -343,7 +346,7 @@ class MujocoBackend(Backend):
                 "period into a whole number of steps"
             )
         self.n_substeps = int(round(n_sub))
-        self.xml = build_mjcf(terrain, terrain_mu, sim, robot, visual_meshes=visual_meshes)
+        self.xml = build_mjcf(terrain, terrain_mu, sim, robot, visual_meshes, patch)
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         m = self.model

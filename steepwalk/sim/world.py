@@ -23,6 +23,7 @@ from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.mjcf import fmt, matrix_to_quat_wxyz, robot_mjcf, set_attrs
 from steepwalk.sim.config import SimConfig
+from steepwalk.sim.patches import FrictionPatch, add_patch_material, add_patched_terrain
 from steepwalk.terrain import TerrainGeometry
 
 TERRAIN_MARGIN_M = 1.5
@@ -160,6 +161,7 @@ def build_mjcf(
     sim: SimConfig,
     robot: RobotConfig,
     visual_meshes: bool = True,
+    patch: FrictionPatch | None = None,
 ) -> str:
     """Generate the MJCF of ``robot.name``'s robot (from its URDF) standing in ``terrain``.
 
@@ -171,6 +173,8 @@ def build_mjcf(
             (``ctrllimited`` when ``torque_limits == "on"``).
         visual_meshes: include the robot's visual meshes (converted to STL on first use, see
             :mod:`steepwalk.robot.meshes`); False gives a faster-to-compile, mesh-free model.
+        patch: a stretch of lower friction (:mod:`steepwalk.sim.patches`: the faces become
+            boxes along x); None keeps one plane per face.
 
     Returns:
         The MJCF document as a string (mesh paths are absolute).
@@ -181,10 +185,17 @@ def build_mjcf(
     mj = ET.Element("mujoco", model=f"{robot.name}_steepwalk")
     ET.SubElement(mj, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
     add_options(mj, sim)
-    add_scenery(mj).extend(parts.meshes)
+    asset = add_scenery(mj)
+    asset.extend(parts.meshes)
     world = ET.SubElement(mj, "worldbody")
     add_light(world)
-    add_terrain(world, terrain, terrain_mu)
+    if patch is None:
+        add_terrain(world, terrain, terrain_mu)
+    else:
+        add_patch_material(asset)
+        x_lo, x_hi = -TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M
+        args = (_plane_frame, x_lo, x_hi, TERRAIN_WALL_WIDTH_M)
+        add_patched_terrain(world, terrain, terrain_mu, patch, *args)
     world.append(parts.body)
     ET.SubElement(mj, "actuator").extend(parts.actuators)
     ET.SubElement(mj, "sensor").extend(parts.sensors)
