@@ -9,13 +9,21 @@ and ``J_c`` the leg Jacobian of the foot's material point at the contact (world 
 :class:`~steepwalk.estimation.state_estimator.EstimatedState`). A foot that rolls has
 ``v_c = 0``; a foot that slides has a tangential ``v_t = v_c - (v_c . n) n`` (``n`` the
 believed terrain normal). Leg odometry takes the stance feet as fixed, so one sliding foot
-among three biases the base velocity by a third of its sliding and shows the other two thirds
-in (S1); the ``fused`` estimator's IMU-driven Kalman filter shows more of it.
+biases the base estimate, and (S1) shows that bias as a common velocity of the feet that do not
+slide (measured on the ice patch: a foot sliding at 0.17 m/s while it was loaded made the
+three others seem to move at 0.047 m/s together). With three or more feet on the ground the
+detector therefore takes each foot's velocity relative to the componentwise median of theirs
+(one sliding foot leaves the median at the others' velocity), which also removes any error
+of the base velocity estimate; the price is that the whole robot sliding together is not
+detected (with two feet on the ground, (S1) is used as it is).
 
 :class:`SlipDetector` low-passes ``v_t`` (first order, ``slip_filter_hz``) and flags a foot as
 slipping once the filtered speed has stayed above ``slip_speed_threshold_m_s`` for
-``slip_hold_s``; the first ``slip_settle_s`` of each stance are ignored (the foot is still
-being loaded and sinks into the ground, which moves its contact point). It also reports each
+``slip_hold_s`` while the estimated tangential force opposed the sliding, as kinetic
+friction does (``slip_alignment_min``); the first ``slip_settle_s`` of each planned stance are
+ignored (the foot
+touches down and sinks into the ground, which moves its contact point), and a planned stance
+foot is watched only while its contact is detected. It also reports each
 stance foot's force ratio ``|f_t| / f_n`` of the force estimated from the joint torques,
 against the believed normal: while a foot slides, that ratio is the true friction coefficient
 (the force sits on the true cone's boundary), which is how section 5.1 of the paper estimates
@@ -23,9 +31,13 @@ mu offline (:mod:`steepwalk.identification.friction`).
 
 :class:`FrictionBelief` keeps that estimate where it was measured: cells along world x
 (``slip_cell_m``), one row per side of the walk (y >= 0 and y < 0: the groove's two walls),
-each holding the mean force ratio of the latest slip measured there (NaN: none, the
-controller's ``mu`` holds). :class:`SlipMonitor` joins the two: it averages each foot's force
-ratio over the cycles of a slip and writes that mean into the cell under the foot.
+each holding the estimate of the latest slip measured there (NaN: none, the controller's
+``mu`` holds). :class:`SlipMonitor` joins the two. The true force ratio never exceeds the
+true mu and equals it while the foot slides, so a slip's estimate is the largest ratio
+measured while the foot slid (its unfiltered speed above the threshold) against a tangential
+force that opposes the sliding (``slip_alignment_min``); it is written into the cell under
+the foot. Once the QP assumes the lower mu, the foot's ratio drops and the foot stops: those
+later samples are smaller and leave the estimate where it is.
 :meth:`FrictionBelief.mu_for_feet` gives the mu the force QP should assume for each foot,
 ``slip_mu_safety`` times the estimate of the cell under it.
 """
@@ -64,16 +76,24 @@ class SlipConfig:
             measured (a lightly loaded foot's ratio is noise), N.
         slip_mu_safety: the QP assumes this fraction of the estimated friction, in (0, 1].
         slip_cell_m: length along world x of a cell of the friction belief, m.
+        slip_alignment_min: a foot counts as sliding (for the detection and for a sample of
+            its force ratio) only while its estimated tangential force opposes its sliding
+            this well (the cosine of their angle): kinetic friction does, a foot whose motion
+            is an error of the estimate need not. A foot loaded below ``slip_min_normal_n``
+            is judged on its speed alone.
+        slip_mu_min: the lowest friction coefficient the QP is ever told to assume.
     """
 
     slip_recovery: str = "off"
     slip_speed_threshold_m_s: float = 0.02
     slip_filter_hz: float = 10.0
     slip_hold_s: float = 0.02
-    slip_settle_s: float = 0.15
+    slip_settle_s: float = 0.05
     slip_min_normal_n: float = 50.0
     slip_mu_safety: float = 0.8
     slip_cell_m: float = 0.1
+    slip_alignment_min: float = 0.8
+    slip_mu_min: float = 0.1
 
     def __post_init__(self) -> None:
         p = SECTION
@@ -87,6 +107,8 @@ class SlipConfig:
         check_range(p + "slip_min_normal_n", self.slip_min_normal_n, 0.0, 1e4)
         check_range(p + "slip_mu_safety", self.slip_mu_safety, 0.0, 1.0, lo_open=True)
         check_range(p + "slip_cell_m", self.slip_cell_m, 0.0, 10.0, lo_open=True)
+        check_range(p + "slip_alignment_min", self.slip_alignment_min, -1.0, 1.0)
+        check_range(p + "slip_mu_min", self.slip_mu_min, 0.0, 10.0, lo_open=True)
 
     @property
     def recovery(self) -> bool:
@@ -95,24 +117,43 @@ class SlipConfig:
 
 
 @njit(cache=True)
+def _median3(a: np.ndarray, m: np.ndarray, out: np.ndarray) -> None:
+    """``out[k]`` = the median of ``a[i, k]`` over the rows where ``m[i]`` (componentwise)."""
+    n = a.shape[0]
+    buf = np.empty(n)
+    for k in range(3):
+        c = 0
+        for i in range(n):
+            if m[i]:
+                buf[c] = a[i, k]
+                c += 1
+        b = np.sort(buf[:c])
+        out[k] = b[c // 2] if c % 2 == 1 else 0.5 * (b[c // 2 - 1] + b[c // 2])
+
+
+@njit(cache=True)
 def _slip_kernel(
-    v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, stance, dt, alpha,
-    threshold, n_hold, n_settle, min_fn, v_filt, count, stance_age, speed, ratio, slipping,
+    v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, planned, contact, alpha,
+    threshold, align_min, n_hold, n_settle, min_fn, v_feet, v_filt, count, stance_age, speed, ratio,
+    slipping, alignment, raw_speed,
 ):  # fmt: skip
-    """One period of :class:`SlipDetector` (eq. S1, the filter, the hold, the force ratio)."""
-    for i in range(p_contacts.shape[0]):
+    """One period of :class:`SlipDetector` (eq. S1, the median, the filter, the hold)."""
+    n_legs = p_contacts.shape[0]
+    watched = np.zeros(n_legs, dtype=np.bool_)
+    n_watched = 0
+    for i in range(n_legs):
         n0, n1, n2 = normals[i, 0], normals[i, 1], normals[i, 2]
         f0, f1, f2 = f_feet[i, 0], f_feet[i, 1], f_feet[i, 2]
         fn = f0 * n0 + f1 * n1 + f2 * n2
         ft = math.sqrt(max(f0 * f0 + f1 * f1 + f2 * f2 - fn * fn, 0.0))
         ratio[i] = ft / fn if fn > min_fn else math.nan
-        if not stance[i]:
+        alignment[i] = math.nan
+        raw_speed[i] = 0.0
+        if not planned[i]:
             stance_age[i] = 0
             count[i] = 0
             slipping[i] = False
             speed[i] = 0.0
-            for k in range(3):
-                v_filt[i, k] = 0.0
             continue
         stance_age[i] += 1
         r0 = p_contacts[i, 0] - p_base[0]
@@ -122,14 +163,31 @@ def _slip_kernel(
         v1 = v_base[1] + omega[2] * r0 - omega[0] * r2
         v2 = v_base[2] + omega[0] * r1 - omega[1] * r0
         for k in range(3):
-            a = J_legs[i, 0, k] * qd[3 * i + k]
-            b = J_legs[i, 1, k] * qd[3 * i + k]
-            c = J_legs[i, 2, k] * qd[3 * i + k]
-            v0 += a
-            v1 += b
-            v2 += c
+            v0 += J_legs[i, 0, k] * qd[3 * i + k]
+            v1 += J_legs[i, 1, k] * qd[3 * i + k]
+            v2 += J_legs[i, 2, k] * qd[3 * i + k]
+        v_feet[i, 0], v_feet[i, 1], v_feet[i, 2] = v0, v1, v2
+        if contact[i]:
+            watched[i] = True
+            n_watched += 1
+    # The feet's common motion is the base estimate's error (leg odometry spreads one foot's
+    # sliding over all of them): with three or more feet on the ground, slip is a foot's
+    # motion relative to the median of theirs.
+    med = np.zeros(3)
+    if n_watched >= 3:
+        _median3(v_feet, watched, med)
+    for i in range(n_legs):
+        if not planned[i]:
+            continue
+        if not watched[i]:  # planned but not (yet, or for a moment no longer) in contact
+            count[i] = 0
+            slipping[i] = False
+            continue
+        n0, n1, n2 = normals[i, 0], normals[i, 1], normals[i, 2]
+        v0, v1, v2 = v_feet[i, 0] - med[0], v_feet[i, 1] - med[1], v_feet[i, 2] - med[2]
         vn = v0 * n0 + v1 * n1 + v2 * n2
         t0, t1, t2 = v0 - vn * n0, v1 - vn * n1, v2 - vn * n2
+        raw_speed[i] = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
         if stance_age[i] <= n_settle:
             v_filt[i, 0], v_filt[i, 1], v_filt[i, 2] = t0, t1, t2
             speed[i] = 0.0
@@ -141,7 +199,14 @@ def _slip_kernel(
         v_filt[i, 2] += alpha * (t2 - v_filt[i, 2])
         s = math.sqrt(v_filt[i, 0] ** 2 + v_filt[i, 1] ** 2 + v_filt[i, 2] ** 2)
         speed[i] = s
-        count[i] = count[i] + 1 if s > threshold else 0
+        # Kinetic friction opposes the sliding: cos of the angle between v_t and -f_t.
+        fn = f_feet[i, 0] * n0 + f_feet[i, 1] * n1 + f_feet[i, 2] * n2
+        g0, g1, g2 = f_feet[i, 0] - fn * n0, f_feet[i, 1] - fn * n1, f_feet[i, 2] - fn * n2
+        g = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+        if s > 0.0 and g > 0.0:
+            alignment[i] = -(v_filt[i, 0] * g0 + v_filt[i, 1] * g1 + v_filt[i, 2] * g2) / (s * g)
+        sliding = s > threshold and (alignment[i] >= align_min or fn <= min_fn)
+        count[i] = count[i] + 1 if sliding else 0
         slipping[i] = count[i] >= n_hold
 
 
@@ -159,6 +224,11 @@ class SlipDetector:
         force_ratio: (n_legs,) ``|f_t| / f_n`` of the estimated force against the believed
             normal (NaN below ``slip_min_normal_n``).
         slipping: (n_legs,) bool, the detection.
+        alignment: (n_legs,) cosine of the angle between the filtered sliding velocity and
+            minus the estimated tangential force (1: the force opposes the sliding, as kinetic
+            friction does; NaN in swing, while settling or without a force).
+        raw_speed_m_s: (n_legs,) the unfiltered tangential speed of eq. (S1) (relative to
+            the median), m/s.
     """
 
     def __init__(self, config: SlipConfig, n_legs: int, period_s: float) -> None:
@@ -168,11 +238,14 @@ class SlipDetector:
         self._n_hold = max(1, int(round(config.slip_hold_s / period_s)))
         self._n_settle = int(round(config.slip_settle_s / period_s))
         self._v_filt = np.zeros((n_legs, 3))
+        self._v_feet = np.zeros((n_legs, 3))
         self._count = np.zeros(n_legs, dtype=np.int64)
         self._age = np.zeros(n_legs, dtype=np.int64)
         self.speed_m_s = np.zeros(n_legs)
         self.force_ratio = np.full(n_legs, np.nan)
         self.slipping = np.zeros(n_legs, dtype=bool)
+        self.alignment = np.full(n_legs, np.nan)
+        self.raw_speed_m_s = np.zeros(n_legs)
 
     def update(
         self,
@@ -184,7 +257,8 @@ class SlipDetector:
         qd_joints_rad_s: np.ndarray,
         f_feet_in_world: np.ndarray,
         normals_in_world: np.ndarray,
-        stance: np.ndarray,
+        planned_stance: np.ndarray,
+        contact: np.ndarray,
     ) -> np.ndarray:
         """One control period; returns :attr:`slipping` (updated in place).
 
@@ -197,15 +271,19 @@ class SlipDetector:
             qd_joints_rad_s: (3 n_legs,) joint rates, rad/s.
             f_feet_in_world: (n_legs, 3) ground forces estimated from joint torques, N.
             normals_in_world: (n_legs, 3) believed terrain normals under the feet.
-            stance: (n_legs,) bool, the feet standing (planned and detected contact).
+            planned_stance: (n_legs,) bool, the planner's stance feet (a foot's stance time
+                counts from the planner's flag, which does not flicker).
+            contact: (n_legs,) bool, detected contact: a planned stance foot is watched only
+                while in contact.
         """
         c = self.config
         _slip_kernel(
             v_base_in_world, omega_base_in_world, p_base_in_world, p_contacts_in_world,
-            J_legs_in_world, qd_joints_rad_s, f_feet_in_world, normals_in_world, stance,
-            self.period_s, self._alpha, c.slip_speed_threshold_m_s, self._n_hold,
-            self._n_settle, c.slip_min_normal_n, self._v_filt, self._count, self._age,
-            self.speed_m_s, self.force_ratio, self.slipping,
+            J_legs_in_world, qd_joints_rad_s, f_feet_in_world, normals_in_world, planned_stance,
+            contact, self._alpha, c.slip_speed_threshold_m_s, c.slip_alignment_min, self._n_hold,
+            self._n_settle,
+            c.slip_min_normal_n, self._v_feet, self._v_filt, self._count, self._age,
+            self.speed_m_s, self.force_ratio, self.slipping, self.alignment, self.raw_speed_m_s,
         )  # fmt: skip
         return self.slipping
 
@@ -253,13 +331,17 @@ class FrictionBelief:
     def mu_for_feet(self, p_feet_in_world: np.ndarray) -> np.ndarray:
         """The friction the QP should assume for each foot (n, 3): the default, or less.
 
-        ``min(mu_default, slip_mu_safety * estimate)`` of the cell under each foot.
+        ``min(mu_default, max(slip_mu_min, slip_mu_safety * estimate))`` of the cell under
+        each foot.
         """
         out = self._mu_feet
-        s = self.config.slip_mu_safety
+        s, lo = self.config.slip_mu_safety, self.config.slip_mu_min
         for i in range(len(p_feet_in_world)):
             m = self.estimate_at(p_feet_in_world[i])
-            out[i] = self.mu_default if not math.isfinite(m) else min(self.mu_default, s * m)
+            if math.isfinite(m):
+                out[i] = min(self.mu_default, max(lo, s * m))
+            else:
+                out[i] = self.mu_default
         return out
 
 
@@ -275,8 +357,8 @@ class SlipMonitor:
     Attributes:
         detector: the :class:`SlipDetector`.
         belief: the :class:`FrictionBelief`.
-        mu_estimate: (n_legs,) each slipping foot's mean force ratio over its slip so far (NaN
-            when the foot is not slipping or its ratio was not measured).
+        mu_estimate: (n_legs,) each slipping foot's friction estimate, the largest force ratio
+            measured while it slid (NaN when the foot is not slipping or no sample counted).
         mu_assumed: (n_legs,) the friction the QP should assume per foot (the belief's).
     """
 
@@ -284,40 +366,44 @@ class SlipMonitor:
         self.config = config
         self.detector = SlipDetector(config, n_legs, period_s)
         self.belief = FrictionBelief(config, mu_default)
-        self._sum = np.zeros(n_legs)
-        self._n = np.zeros(n_legs, dtype=np.int64)
+        self._max = np.zeros(n_legs)
         self.mu_estimate = np.full(n_legs, np.nan)
         self.mu_assumed = np.full(n_legs, float(mu_default))
         self._measured = False
 
-    def update(self, est, normals_in_world: np.ndarray) -> np.ndarray:
+    def update(self, est, planned_stance: np.ndarray, normals_in_world: np.ndarray) -> np.ndarray:
         """One period from an :class:`EstimatedState`; returns :attr:`mu_assumed`.
 
         Args:
-            est: the state estimate (base and joint velocities, contacts, Jacobians, forces,
-                the odometry's stance flags).
+            est: the state estimate (base and joint velocities, contacts, Jacobians, forces).
+            planned_stance: (n_legs,) bool, the planner's stance feet.
             normals_in_world: (n_legs, 3) believed terrain normals under the feet.
         """
         slipping = self.detector.update(
             est.v_base_in_world, est.omega_base_in_world, est.p_base_in_world,
             est.p_contacts_in_world, est.J_legs_in_world, est.qd_joints_rad_s,
-            est.f_feet_in_world, normals_in_world, est.stance,
+            est.f_feet_in_world, normals_in_world, planned_stance, est.contact,
         )  # fmt: skip
         if not self._measured and not slipping.any():
             return self.mu_assumed  # nothing measured yet: every foot keeps the default
         self._measured = True
-        ratio = self.detector.force_ratio
+        det = self.detector
+        ratio, align, raw = det.force_ratio, det.alignment, det.raw_speed_m_s
+        a_min, v_min = self.config.slip_alignment_min, self.config.slip_speed_threshold_m_s
         for i in range(len(slipping)):
             if not slipping[i]:
-                self._sum[i], self._n[i] = 0.0, 0
+                self._max[i] = 0.0
                 self.mu_estimate[i] = np.nan
                 continue
-            if math.isfinite(ratio[i]):
-                self._sum[i] += ratio[i]
-                self._n[i] += 1
-            if self._n[i]:
-                self.mu_estimate[i] = self._sum[i] / self._n[i]
-                self.belief.observe(est.p_contacts_in_world[i], self.mu_estimate[i])
+            # A sample of mu: the foot slides now (not the filter's memory of it) against a
+            # force that opposes the sliding. The true ratio never exceeds the true mu and
+            # equals it while the foot slides, so the slip's estimate is the largest sample:
+            # once the QP lowers the foot's ratio, the later, smaller samples do not count.
+            if math.isfinite(ratio[i]) and align[i] >= a_min and raw[i] > v_min:
+                self._max[i] = max(self._max[i], ratio[i])
+            if self._max[i] > 0.0:
+                self.mu_estimate[i] = self._max[i]
+                self.belief.observe(est.p_contacts_in_world[i], self._max[i])
         self.mu_assumed[...] = self.belief.mu_for_feet(est.p_contacts_in_world)
         return self.mu_assumed
 

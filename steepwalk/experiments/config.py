@@ -126,6 +126,8 @@ class ControllerConfig:
     slip_min_normal_n: float = SlipConfig.slip_min_normal_n
     slip_mu_safety: float = SlipConfig.slip_mu_safety
     slip_cell_m: float = SlipConfig.slip_cell_m
+    slip_alignment_min: float = SlipConfig.slip_alignment_min
+    slip_mu_min: float = SlipConfig.slip_mu_min
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).

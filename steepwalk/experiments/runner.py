@@ -153,7 +153,7 @@ class Stack:
             return self.estimator.state, self.task.reference, self.guard.held_torques()
         est = self.estimate(obs)
         ref = self.task.update(obs.time_s, est)
-        self.slip.update(est, ref.normals_in_world)
+        self.slip.update(est, ref.stance, ref.normals_in_world)
         return est, ref, self.guard.torques(self.controller.update(est, ref))
 
     def judge(self, ref: MotionReference) -> tuple[GroundTruth, str | None]:
@@ -541,7 +541,7 @@ class _Run:
                 est = stack.estimate(obs)
                 t2 = clock()
                 ref = task.update(obs.time_s, est)
-                stack.slip.update(est, ref.normals_in_world)
+                stack.slip.update(est, ref.stance, ref.normals_in_world)
                 t3 = clock()
                 tau = guard.torques(ctrl.update(est, ref))
                 t4 = clock()
