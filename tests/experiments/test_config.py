@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
 from steepwalk.estimation.config import EstimatorConfig
+from steepwalk.estimation.slip import SlipConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.experiments.config import (
     SECTIONS,
@@ -134,18 +135,19 @@ CONTROLLER_KEYS = (
     "friction_pyramid friction_facets leg_gravity estimator contact_hysteresis_n "
     "fused_attitude_gain_hz fused_gravity_gain_hz fused_gyro_bias_gain fused_torque_cutoff_hz "
     "fused_accel_noise_m_s2 fused_foot_position_noise_m fused_foot_velocity_noise_m_s "
-    "fused_foot_drift_m_sqrt_s"
+    "fused_foot_drift_m_sqrt_s slip_recovery slip_speed_threshold_m_s slip_filter_hz slip_hold_s "
+    "slip_settle_s slip_min_normal_n slip_mu_safety slip_cell_m slip_alignment_min slip_mu_min"
 ).split()
 
 
 def test_controller_section_is_flat_in_its_order_and_split_by_concern():
-    """[controller] keeps its 47 keys in order; each is a field of one part, same type/default."""
+    """[controller] keeps its 57 keys in order; each is a field of one part, same type/default."""
     flat = ControllerConfig()
     assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
     assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS
     hints = typing.get_type_hints(ControllerConfig)
     owners = {"kind": ControlConfig}
-    for part in (WbcConfig, BaselineGains, EstimatorConfig, BeliefErrors):
+    for part in (WbcConfig, BaselineGains, EstimatorConfig, BeliefErrors, SlipConfig):
         part_hints = typing.get_type_hints(part)
         for f in dataclasses.fields(part):
             assert f.name not in owners, f"{f.name} is in two parts"
