@@ -82,6 +82,22 @@ def test_forces_balance_gravity_inside_the_cones():
     assert np.all(ratio <= 0.5 + 1e-6) and np.all(fn >= 10.0 - 1e-6)
 
 
+def test_assumed_friction_per_foot_bounds_that_foot_only():
+    """assume_friction: a foot told mu 0.2 gets |f_t|/f_n <= 0.2, the others <= 0.5; None undoes."""
+    wbc, est, ref, model = _setup(WbcConfig(friction_facets=8))
+    wbc.update(est, ref)
+    before = wbc.f_des_in_world.copy()
+    mu = np.array([0.2, 0.5, 0.5, 0.5])
+    wbc.assume_friction(mu)
+    wbc.update(est, ref)
+    ratio, _ = _ratios(wbc.f_des_in_world, ref.normals_in_world)
+    assert ratio[0] <= 0.2 + 1e-6 and np.all(ratio[1:] <= 0.5 + 1e-6)
+    np.testing.assert_allclose(wbc.f_des_in_world.sum(0), [0, 0, model.mass_kg * 9.81], atol=1.0)
+    wbc.assume_friction(None)
+    wbc.update(est, ref)
+    np.testing.assert_allclose(wbc.f_des_in_world, before, atol=1e-6)
+
+
 def test_an_unloaded_leg_gets_no_force_and_swing_gains():
     """A leg out of stance gets zero force; its PD uses K_sw, D_sw (Table 1)."""
     wbc, est, ref, _ = _setup()

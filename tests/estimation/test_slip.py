@@ -191,7 +191,7 @@ def test_a_foot_pushed_along_the_wall_is_detected_alone():
 
 
 def test_no_detection_on_a_standing_robot_under_sensor_noise():
-    """Standing 1.5 s under the campaign's torque and IMU noise (fused estimator): no slip flagged."""
+    """Standing 1.5 s under the campaign's torque and IMU noise (fused): no slip is flagged."""
     noise = [
         "controller.estimator=fused",
         "nuisance.torque_noise_nm=2.0",
