@@ -120,11 +120,13 @@ def roll_across_seam(
     mu: float = 1.0,
     patch_mu: float = 1.0,
     sim: SimConfig | None = None,
+    seam_x_m: float = 0.0,
 ) -> SeamCrossing:
     """Roll a sphere (HyQ's foot radius, a leg's load) on flat ground across a seam at x = 0.
 
-    The patch is ``[0, 1)`` m with ``patch_mu``; the sphere starts at x = -0.1 m, resting, and
-    rolls along +x at ``speed_m_s``.
+    The patch is ``[seam_x_m, seam_x_m + 1)`` m with ``patch_mu`` (``seam_x_m = 0``: the
+    sphere crosses its seam; far away: the same roll without one); the sphere starts at
+    x = -0.1 m, resting, and rolls along +x at ``speed_m_s``.
     """
     sim = sim or SimConfig()
     terrain = TerrainGeometry.from_degrees("flat", 0.0, 2.0)
@@ -134,7 +136,7 @@ def roll_across_seam(
     world = ET.SubElement(mj, "worldbody")
     add_light(world)
     x_lo, x_hi = -TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M
-    patch = FrictionPatch(patch_mu, 0.0, 1.0)
+    patch = FrictionPatch(patch_mu, seam_x_m, seam_x_m + 1.0)
     add_patched_terrain(world, terrain, mu, patch, _plane_frame, x_lo, x_hi, TERRAIN_WALL_WIDTH_M)
     body = ET.SubElement(world, "body", name="foot", pos=f"-0.1 0 {radius_m}")
     ET.SubElement(body, "freejoint", name="root")
@@ -205,6 +207,8 @@ def main() -> None:  # pragma: no cover - the measurement docs/ice.md quotes
     print()
     print("| seam (flat, rolling sphere 20 kg, 0.2 m/s) | height jump (mm) | speed change |")
     print("|---|---|---|")
+    s = roll_across_seam(seam_x_m=1.0)
+    print(f"| no seam (the patch 1 m away) | {s.height_jump_m * 1e3:.3g} | {s.speed_change:+.2%} |")
     for mu, pmu in ((1.0, 1.0), (1.0, 0.35)):
         s = roll_across_seam(mu=mu, patch_mu=pmu)
         print(f"| mu {mu} -> patch {pmu} | {s.height_jump_m * 1e3:.3g} | {s.speed_change:+.2%} |")
