@@ -292,41 +292,33 @@ class FrictionBelief:
     """The friction measured where feet slipped: cells along x, one row per side (y sign).
 
     Args:
-        config: ``slip_cell_m`` and ``slip_mu_safety``.
+        config: ``slip_cell_m``, ``slip_mu_safety`` and ``slip_mu_min``.
         mu_default: the controller's friction coefficient, where nothing was measured.
-        x_min_m: the first cell's start along world x, m.
-        x_max_m: the last cell's end, m (feet beyond fall in the end cells).
 
     Attributes:
-        mu_cells: (2, n_cells) the friction measured per cell by the latest slip there (NaN:
-            none), row 0 for y >= 0, row 1 for y < 0.
+        mu_cells: ``{(row, k): mu}``, the friction measured by the latest slip in cell ``k``
+            (``floor(x / slip_cell_m)``) of row 0 (y >= 0) or 1 (y < 0); a cell without a
+            measurement is absent.
     """
 
-    def __init__(
-        self, config: SlipConfig, mu_default: float, x_min_m: float = -2.0, x_max_m: float = 8.0
-    ) -> None:
+    def __init__(self, config: SlipConfig, mu_default: float) -> None:
         self.config = config
         self.mu_default = float(mu_default)
-        self.x_min_m = float(x_min_m)
-        n = max(1, int(math.ceil((x_max_m - x_min_m) / config.slip_cell_m)))
-        self.mu_cells = np.full((2, n), np.nan)
+        self.mu_cells: dict[tuple[int, int], float] = {}
         self._mu_feet = np.full(4, self.mu_default)
 
     def _cell(self, p_in_world: np.ndarray) -> tuple[int, int]:
-        k = int((p_in_world[0] - self.x_min_m) // self.config.slip_cell_m)
-        return (0 if p_in_world[1] >= 0.0 else 1), min(max(k, 0), self.mu_cells.shape[1] - 1)
+        return (0 if p_in_world[1] >= 0.0 else 1), int(p_in_world[0] // self.config.slip_cell_m)
 
     def observe(self, p_in_world: np.ndarray, mu_measured: float) -> None:
         """Record a friction coefficient measured at a sliding foot (3,), m (NaN ignored)."""
         if not math.isfinite(mu_measured) or mu_measured <= 0.0:
             return
-        row, k = self._cell(p_in_world)
-        self.mu_cells[row, k] = mu_measured
+        self.mu_cells[self._cell(p_in_world)] = float(mu_measured)
 
     def estimate_at(self, p_in_world: np.ndarray) -> float:
         """The measured friction of the cell under a point (3,), m; NaN if none."""
-        row, k = self._cell(p_in_world)
-        return float(self.mu_cells[row, k])
+        return self.mu_cells.get(self._cell(p_in_world), math.nan)
 
     def mu_for_feet(self, p_feet_in_world: np.ndarray) -> np.ndarray:
         """The friction the QP should assume for each foot (n, 3): the default, or less.
@@ -338,10 +330,9 @@ class FrictionBelief:
         s, lo = self.config.slip_mu_safety, self.config.slip_mu_min
         for i in range(len(p_feet_in_world)):
             m = self.estimate_at(p_feet_in_world[i])
-            if math.isfinite(m):
-                out[i] = min(self.mu_default, max(lo, s * m))
-            else:
-                out[i] = self.mu_default
+            out[i] = (
+                self.mu_default if not math.isfinite(m) else min(self.mu_default, max(lo, s * m))
+            )
         return out
 
 
