@@ -31,7 +31,7 @@ mu offline (:mod:`steepwalk.identification.friction`).
 
 :class:`FrictionBelief` keeps that estimate where it was measured: cells along world x
 (``slip_cell_m``), one row per side of the walk (y >= 0 and y < 0: the groove's two walls),
-each holding the estimate of the latest slip measured there (NaN: none, the controller's
+each holding the lowest of the estimates of the slips measured there (none: the controller's
 ``mu`` holds). :class:`SlipMonitor` joins the two. The true force ratio never exceeds the
 true mu and equals it while the foot slides, so a slip's estimate is the largest ratio
 measured while the foot slid (its unfiltered speed above the threshold) against a tangential
@@ -75,6 +75,9 @@ class SlipConfig:
         slip_min_normal_n: estimated normal force below which the force ratio is not
             measured (a lightly loaded foot's ratio is noise), N.
         slip_mu_safety: the QP assumes this fraction of the estimated friction, in (0, 1].
+            1 (the default): a slip's estimate is its largest measured ratio, which is biased
+            up (0.35-0.43 on a 0.35 patch) and the QP's pyramid is inscribed in the cone;
+            0.8 made the three-leg phases on the patch infeasible for the QP (docs/ice.md).
         slip_cell_m: length along world x of a cell of the friction belief, m.
         slip_alignment_min: a foot counts as sliding (for the detection and for a sample of
             its force ratio) only while its estimated tangential force opposes its sliding
@@ -90,7 +93,7 @@ class SlipConfig:
     slip_hold_s: float = 0.02
     slip_settle_s: float = 0.05
     slip_min_normal_n: float = 50.0
-    slip_mu_safety: float = 0.8
+    slip_mu_safety: float = 1.0
     slip_cell_m: float = 0.1
     slip_alignment_min: float = 0.8
     slip_mu_min: float = 0.1
@@ -296,7 +299,7 @@ class FrictionBelief:
         mu_default: the controller's friction coefficient, where nothing was measured.
 
     Attributes:
-        mu_cells: ``{(row, k): mu}``, the friction measured by the latest slip in cell ``k``
+        mu_cells: ``{(row, k): mu}``, the friction measured (:class:`SlipMonitor`) in cell ``k``
             (``floor(x / slip_cell_m)``) of row 0 (y >= 0) or 1 (y < 0); a cell without a
             measurement is absent.
     """
@@ -311,7 +314,7 @@ class FrictionBelief:
         return (0 if p_in_world[1] >= 0.0 else 1), int(p_in_world[0] // self.config.slip_cell_m)
 
     def observe(self, p_in_world: np.ndarray, mu_measured: float) -> None:
-        """Record a friction coefficient measured at a sliding foot (3,), m (NaN ignored)."""
+        """Set the friction of the cell under a point (3,), m (NaN or <= 0 ignored)."""
         if not math.isfinite(mu_measured) or mu_measured <= 0.0:
             return
         self.mu_cells[self._cell(p_in_world)] = float(mu_measured)
@@ -358,6 +361,7 @@ class SlipMonitor:
         self.detector = SlipDetector(config, n_legs, period_s)
         self.belief = FrictionBelief(config, mu_default)
         self._max = np.zeros(n_legs)
+        self._before = np.full(n_legs, np.nan)
         self.mu_estimate = np.full(n_legs, np.nan)
         self.mu_assumed = np.full(n_legs, float(mu_default))
         self._measured = False
@@ -391,10 +395,16 @@ class SlipMonitor:
             # equals it while the foot slides, so the slip's estimate is the largest sample:
             # once the QP lowers the foot's ratio, the later, smaller samples do not count.
             if math.isfinite(ratio[i]) and align[i] >= a_min and raw[i] > v_min:
+                if self._max[i] == 0.0:  # the slip's first sample: what the cell held before
+                    self._before[i] = self.belief.estimate_at(est.p_contacts_in_world[i])
                 self._max[i] = max(self._max[i], ratio[i])
             if self._max[i] > 0.0:
                 self.mu_estimate[i] = self._max[i]
-                self.belief.observe(est.p_contacts_in_world[i], self._max[i])
+                # A cell keeps the lowest of its slips' estimates: a violent slide can
+                # overestimate (0.50 on the 0.35 patch), a lower one was measured there too.
+                before = self._before[i]
+                mu = self._max[i] if not before <= self._max[i] else before
+                self.belief.observe(est.p_contacts_in_world[i], mu)
         self.mu_assumed[...] = self.belief.mu_for_feet(est.p_contacts_in_world)
         return self.mu_assumed
 

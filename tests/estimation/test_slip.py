@@ -107,6 +107,31 @@ def test_force_ratio_is_tangential_over_normal_about_the_believed_normal():
     assert math.isnan(det.force_ratio[1])
 
 
+def test_a_cell_keeps_the_lowest_of_its_slips_estimates():
+    """Two slips in one cell, estimated 0.35 then 0.5: the cell keeps 0.35."""
+    from types import SimpleNamespace
+
+    from steepwalk.estimation.slip import SlipMonitor
+
+    mon = SlipMonitor(SlipConfig(), 0.5, 4, DT)
+    v = np.zeros((4, 3))
+    v[0] = [0.1, 0.0, 0.0]
+    for ratio in (0.35, 0.5):
+        f = np.tile([0.0, 0.0, 200.0], (4, 1))
+        f[0, 0] = -200.0 * ratio
+        est = SimpleNamespace(
+            v_base_in_world=np.zeros(3), omega_base_in_world=np.zeros(3),
+            p_base_in_world=np.zeros(3), p_contacts_in_world=FEET,
+            J_legs_in_world=np.tile(np.eye(3), (4, 1, 1)), qd_joints_rad_s=v.reshape(12),
+            f_feet_in_world=f, contact=ALL,
+        )  # fmt: skip
+        for _ in range(200):
+            mon.update(est, ALL, UP)
+        assert mon.mu_estimate[0] == pytest.approx(ratio)
+        mon.update(est, np.array([False, True, True, True]), UP)  # the foot lifts: slip ends
+    assert mon.belief.estimate_at(FEET[0]) == pytest.approx(0.35)
+
+
 def test_belief_lowers_mu_only_in_the_measured_cell_and_side():
     """A measurement at x = 1.03, y > 0 lowers that cell's mu (times the safety), nowhere else."""
     cfg = SlipConfig(slip_mu_safety=0.8, slip_cell_m=0.1)
@@ -203,7 +228,7 @@ def test_no_detection_on_a_standing_robot_under_sensor_noise():
 
 
 def test_friction_estimate_converges_on_a_known_patch():
-    """Front feet on a mu 0.35 patch slide at the start; the estimate is 0.35 +- 0.05, then held."""
+    """Front feet on a mu 0.35 patch slide at the start; estimated 0.35 +- 0.05, they stop."""
     patch = ["terrain.patch_mu=0.35", "terrain.patch_from_m=0", "terrain.patch_to_m=1"]
     stack, rows = _stand([*patch, "controller.slip_recovery=on"], 0.6)
     est = np.array([r[3] for r in rows])
@@ -212,9 +237,7 @@ def test_friction_estimate_converges_on_a_known_patch():
         vals = est[:, i][np.isfinite(est[:, i])]
         assert vals.size and abs(vals[-1] - 0.35) < 0.05
     assumed = rows[-1][4]
-    np.testing.assert_allclose(
-        assumed[front], 0.8 * est[:, front][np.isfinite(est[:, front]).all(1)][-1]
-    )
+    assert np.all((assumed[front] > 0.3) & (assumed[front] < 0.4))  # the QP assumes ~ the patch
     assert np.all(assumed[[1, 3]] == 0.5)
     # with the lowered mu the front feet stop: no true sliding in the last 0.3 s
     v_true = np.array([r[2] for r in rows])
