@@ -260,7 +260,7 @@ def _log_channels() -> dict:
         "slip_detected": ((4,), "1 (slip detected on the stance foot)"),
         "slip_speed_est_m_s": ((4,), "m/s (filtered tangential speed of the stance foot, eq. S1)"),
         "force_ratio_est": ((4,), "1 (|f_t|/f_n of the estimated force; NaN below the minimum)"),
-        "mu_estimate": ((4,), "1 (mean force ratio of the slip in progress; NaN: none)"),
+        "mu_estimate": ((4,), "1 (largest force ratio of the slip in progress; NaN: none)"),
         "mu_assumed": ((4,), "1 (friction the belief gives for the foot's cell)"),
         "slip_speed_true_m_s": ((4,), "m/s (true sliding speed at the contact, simulator)"),
     }
