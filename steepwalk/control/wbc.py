@@ -232,6 +232,7 @@ class WholeBodyController(Controller):
         self.last_result = None
         self.stance_from_contact = cfg.stance_from_contact
         self.qp_stance = np.zeros(N_LEGS, dtype=bool)  # the stance set of the last QP
+        self.contact_mu: np.ndarray | None = None  # per-leg mu (slip recovery); None: cfg.mu
 
     def _qp_stance(self, planned: np.ndarray, contact: np.ndarray) -> np.ndarray:
         """The feet the QP loads (4,): the planner's intent, or with ``stance_from_contact``.
@@ -248,6 +249,14 @@ class WholeBodyController(Controller):
         latched |= planned & contact
         latched &= planned
         return latched
+
+    def assume_friction(self, mu_per_leg: np.ndarray | None) -> None:
+        """Make the QP assume ``mu_per_leg`` (N_LEGS,) per foot; None: ``cfg.mu`` for all.
+
+        Slip recovery (docs/ice.md) lowers the friction of a foot on a patch it measured;
+        the array is read, not copied, at every QP cycle.
+        """
+        self.contact_mu = mu_per_leg
 
     def _stance_feet(self, stance: np.ndarray) -> StanceFeet:
         """The stance legs of the planner's flags (cached per set of flags)."""
@@ -324,7 +333,8 @@ class WholeBodyController(Controller):
                 data.p_feet_rel_com,
                 data.normals,
                 pd.wrench,
-                cfg.mu,  # the QP puts faces (circumscribed) or edges (inscribed) on mu
+                # The QP puts faces (circumscribed) or edges (inscribed) on mu.
+                cfg.mu if self.contact_mu is None else self.contact_mu[legs],
                 cfg.f_min_n,
                 data.f_max_n,
                 W=self._regulariser(data),

@@ -41,6 +41,7 @@ from typing import Any
 from steepwalk.control.config import BaselineGains, ControlConfig, WbcConfig
 from steepwalk.errors import ConfigError
 from steepwalk.estimation.config import EstimatorConfig, TerrainBeliefConfig
+from steepwalk.estimation.slip import SlipConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.planning.config import GaitConfig
 from steepwalk.robot.config import RobotConfig
@@ -68,7 +69,9 @@ class ControllerConfig:
     * :attr:`beliefs`: :class:`~steepwalk.experiments.beliefs.BeliefErrors`, the slope, normal
       and CoM errors of what the controller is told;
     * :attr:`terrain_belief`: :class:`~steepwalk.estimation.config.TerrainBeliefConfig`, where
-      the controller's terrain comes from (``terrain_model``: given, map or touch).
+      the controller's terrain comes from (``terrain_model``: given, map or touch);
+    * :attr:`slip`: :class:`~steepwalk.estimation.slip.SlipConfig`, slip detection, the online
+      friction estimate and ``slip_recovery``.
     """
 
     kind: str = ControlConfig.kind
@@ -128,10 +131,21 @@ class ControllerConfig:
     touch_prior_weight_m2: float = TerrainBeliefConfig.touch_prior_weight_m2
     touch_fit_radius_m: float = TerrainBeliefConfig.touch_fit_radius_m
     touch_explore_m: float = TerrainBeliefConfig.touch_explore_m
+    # Slip detection, the online friction estimate and recovery (docs/ice.md).
+    slip_recovery: str = SlipConfig.slip_recovery
+    slip_speed_threshold_m_s: float = SlipConfig.slip_speed_threshold_m_s
+    slip_filter_hz: float = SlipConfig.slip_filter_hz
+    slip_hold_s: float = SlipConfig.slip_hold_s
+    slip_settle_s: float = SlipConfig.slip_settle_s
+    slip_min_normal_n: float = SlipConfig.slip_min_normal_n
+    slip_mu_safety: float = SlipConfig.slip_mu_safety
+    slip_cell_m: float = SlipConfig.slip_cell_m
+    slip_alignment_min: float = SlipConfig.slip_alignment_min
+    slip_mu_min: float = SlipConfig.slip_mu_min
 
     def __post_init__(self) -> None:
         # Building the parts validates every key (each part names its keys controller.<key>).
-        for part in ("control", "beliefs", "estimation", "terrain_belief"):
+        for part in ("control", "beliefs", "estimation", "terrain_belief", "slip"):
             getattr(self, part)
         if self.terrain_model != "given" and self.normal_error_deg != 0.0:
             fail(
@@ -168,6 +182,11 @@ class ControllerConfig:
     def terrain_belief(self) -> TerrainBeliefConfig:
         """Where the controller's terrain comes from (``terrain_model`` and its settings)."""
         return self._part(TerrainBeliefConfig)
+
+    @functools.cached_property
+    def slip(self) -> SlipConfig:
+        """Slip detection, the friction estimate and ``slip_recovery``."""
+        return self._part(SlipConfig)
 
     @functools.cached_property
     def beliefs(self) -> BeliefErrors:
