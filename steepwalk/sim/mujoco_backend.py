@@ -139,53 +139,97 @@ def _foot_forces_kernel(
     return n_other
 
 
+@njit(cache=True, inline="always")
+def quat_wxyz_to_matrix(q0: float, q1: float, q2: float, q3: float, R: np.ndarray) -> None:
+    """``R`` (3, 3) from a quaternion ``(w, x, y, z)``, bit for bit as ``mujoco.mju_quat2Mat``.
+
+    ``R = [[w2 + x2 - y2 - z2, 2 (xy - wz), 2 (xz + wy)], [2 (xy + wz), w2 - x2 + y2 - z2,
+    2 (yz - wx)], [2 (xz - wy), 2 (yz + wx), w2 - x2 - y2 + z2]]`` with the identity for the
+    null rotation ``(1, 0, 0, 0)``; not normalised (MuJoCo's ``framequat`` sensor is unit).
+    Inlined into the sensors kernel, it saves a call into MuJoCo every period.
+    """
+    if q0 == 1.0 and q1 == 0.0 and q2 == 0.0 and q3 == 0.0:
+        for i in range(3):
+            for j in range(3):
+                R[i, j] = 1.0 if i == j else 0.0
+        return
+    q00, q01, q02, q03 = q0 * q0, q0 * q1, q0 * q2, q0 * q3
+    q11, q12, q13 = q1 * q1, q1 * q2, q1 * q3
+    q22, q23, q33 = q2 * q2, q2 * q3, q3 * q3
+    # The diagonal's sums paired as MuJoCo 4.0's build rounds them (checked bitwise in the tests).
+    R[0, 0] = (q00 - q22) + (q11 - q33)
+    R[1, 1] = (q00 + q22) - (q11 + q33)
+    R[2, 2] = (q00 - q22) + (q33 - q11)
+    R[0, 1] = 2.0 * (q12 - q03)
+    R[0, 2] = 2.0 * (q13 + q02)
+    R[1, 0] = 2.0 * (q12 + q03)
+    R[1, 2] = 2.0 * (q23 - q01)
+    R[2, 0] = 2.0 * (q13 - q02)
+    R[2, 1] = 2.0 * (q23 + q01)
+
+
+OBS_LAYOUT = (
+    ("q_joints_rad", (N_JOINTS,)),
+    ("qd_joints_rad_s", (N_JOINTS,)),
+    ("tau_joints_nm", (N_JOINTS,)),
+    ("R_base_to_world", (3, 3)),
+    ("omega_base_in_base", (3,)),
+    ("acc_base_in_base", (3,)),
+    ("R_imu_to_world", (3, 3)),
+)
+"""The observation buffer's fields in order (:func:`obs_views`): the sensors, then the IMU's
+orientation (the kernel's intermediate)."""
+
+OBS_SIZE = sum(int(np.prod(shape)) for _, shape in OBS_LAYOUT)
+"""Floats in the observation buffer."""
+
+
+def obs_views(buffer: np.ndarray) -> dict[str, np.ndarray]:
+    """The named views of an observation buffer ((:data:`OBS_SIZE`,)), by :data:`OBS_LAYOUT`."""
+    views, start = {}, 0
+    for name, shape in OBS_LAYOUT:
+        size = int(np.prod(shape))
+        views[name] = buffer[start : start + size].reshape(shape)
+        start += size
+    return views
+
+
 @njit(cache=True)
 def _sensors_kernel(
-    sensordata: np.ndarray,
-    sensor_adr: np.ndarray,
-    R_imu_to_world: np.ndarray,
-    R_imu_in_base: np.ndarray,
-    q_joints_rad: np.ndarray,
-    qd_joints_rad_s: np.ndarray,
-    tau_joints_nm: np.ndarray,
-    R_base_to_world: np.ndarray,
-    omega_base_in_base: np.ndarray,
-    acc_base_in_base: np.ndarray,
+    sensordata: np.ndarray, sensor_adr: np.ndarray, R_imu_in_base: np.ndarray, out: np.ndarray
 ) -> None:
-    """The observation's arrays from ``d.sensordata``: joints copied, the IMU into base axes.
+    """The observation from ``d.sensordata`` into ``out``: joints copied, the IMU in base axes.
 
+    ``R_imu_to_world`` from the IMU's quaternion (:func:`quat_wxyz_to_matrix`), then
     ``R_base_to_world = R_imu_to_world R_ib^T``, ``omega = R_ib omega_imu``, ``acc = R_ib
     acc_imu`` (see the module doc), rounded as the NumPy products they replaced.
 
     Args:
         sensordata: MuJoCo's ``sensordata``.
-        sensor_adr: (5,) where the joint angles, rates, torques (12 each), the gyro and the
-            accelerometer (3 each) start in it.
-        R_imu_to_world: (3, 3) the IMU's orientation (from its quaternion sensor).
+        sensor_adr: (6,) where the joint angles, rates, torques (12 each), the gyro, the
+            accelerometer (3 each) and the IMU's quaternion (4, ``w, x, y, z``) start in it.
         R_imu_in_base: (3, 3) ``R_ib``, the IMU's orientation in the base frame.
-        q_joints_rad: (12,) filled, rad.
-        qd_joints_rad_s: (12,) filled, rad/s.
-        tau_joints_nm: (12,) filled, Nm.
-        R_base_to_world: (3, 3) filled.
-        omega_base_in_base: (3,) filled, rad/s.
-        acc_base_in_base: (3,) filled, m/s^2.
+        out: (:data:`OBS_SIZE`,) filled, laid out as :data:`OBS_LAYOUT` (rad, rad/s, Nm, the
+            rotation, rad/s, m/s^2, the IMU's rotation).
     """
-    aq, aqd, atau, agyro, aacc = (
-        sensor_adr[0],
-        sensor_adr[1],
-        sensor_adr[2],
-        sensor_adr[3],
-        sensor_adr[4],
+    aq, aqd, atau = sensor_adr[0], sensor_adr[1], sensor_adr[2]
+    agyro, aacc, aquat = sensor_adr[3], sensor_adr[4], sensor_adr[5]
+    nj = (out.shape[0] - 24) // 3
+    R_base = out[3 * nj : 3 * nj + 9].reshape(3, 3)
+    omega, acc = out[3 * nj + 9 : 3 * nj + 12], out[3 * nj + 12 : 3 * nj + 15]
+    A = out[3 * nj + 15 : 3 * nj + 24].reshape(3, 3)
+    for k in range(nj):
+        out[k] = sensordata[aq + k]
+        out[nj + k] = sensordata[aqd + k]
+        out[2 * nj + k] = sensordata[atau + k]
+    quat_wxyz_to_matrix(
+        sensordata[aquat], sensordata[aquat + 1], sensordata[aquat + 2], sensordata[aquat + 3], A
     )
-    for k in range(q_joints_rad.shape[0]):
-        q_joints_rad[k] = sensordata[aq + k]
-        qd_joints_rad_s[k] = sensordata[aqd + k]
-        tau_joints_nm[k] = sensordata[atau + k]
-    A, B = R_imu_to_world, R_imu_in_base
+    B = R_imu_in_base
     for i in range(3):
         for j in range(3):
-            R_base_to_world[i, j] = dot3(A[i, 0], A[i, 1], A[i, 2], B[j, 0], B[j, 1], B[j, 2])
-        omega_base_in_base[i] = dot3_gemv(
+            R_base[i, j] = dot3(A[i, 0], A[i, 1], A[i, 2], B[j, 0], B[j, 1], B[j, 2])
+        omega[i] = dot3_gemv(
             B[i, 0],
             B[i, 1],
             B[i, 2],
@@ -193,9 +237,22 @@ def _sensors_kernel(
             sensordata[agyro + 1],
             sensordata[agyro + 2],
         )
-        acc_base_in_base[i] = dot3_gemv(
+        acc[i] = dot3_gemv(
             B[i, 0], B[i, 1], B[i, 2], sensordata[aacc], sensordata[aacc + 1], sensordata[aacc + 2]
         )
+
+
+@njit(cache=True)
+def _set_ctrl(ctrl: np.ndarray, tau: np.ndarray) -> bool:
+    """``ctrl[:] = tau`` when ``tau`` has ``ctrl``'s size; True when it did and all is finite."""
+    if tau.shape[0] != ctrl.shape[0]:
+        return False
+    finite = True
+    for k in range(ctrl.shape[0]):
+        ctrl[k] = tau[k]
+        if not np.isfinite(tau[k]):
+            finite = False
+    return finite
 
 
 TRUTH = np.dtype(
@@ -371,13 +428,13 @@ class MujocoBackend(Backend):
         if m.site_bodyid[self._imu_site] != self._trunk:  # pragma: no cover
             raise RuntimeError("the IMU site must belong to the trunk body")
         # Preallocated outputs.
-        self._q = np.zeros(N_JOINTS)
-        self._qd = np.zeros(N_JOINTS)
-        self._tau = np.zeros(N_JOINTS)
-        self._R_imu = np.zeros(9)
-        self._R_base_obs = np.zeros((3, 3))
-        self._omega = np.zeros(3)
-        self._acc = np.zeros(3)
+        # The observation's arrays: views of one buffer, the sensors kernel's one output.
+        self._obs_buffer = np.zeros(OBS_SIZE)
+        ov = obs_views(self._obs_buffer)
+        self._q, self._qd = ov["q_joints_rad"], ov["qd_joints_rad_s"]
+        self._tau = ov["tau_joints_nm"]
+        self._R_base_obs = ov["R_base_to_world"]
+        self._omega, self._acc = ov["omega_base_in_base"], ov["acc_base_in_base"]
         self._f_feet = np.zeros((N_LEGS, 3))
         self._in_contact = np.zeros(N_LEGS, dtype=bool)
         self._nuisance_setup()
@@ -418,10 +475,8 @@ class MujocoBackend(Backend):
         self._com_trunk = d.subtree_com[self._trunk]
         self._geom_xpos, self._cvel, self._subtree_com = d.geom_xpos, d.cvel, d.subtree_com
         self._sensordata = d.sensordata
-        self._sensor_quat = d.sensordata[self._s_quat]
-        starts = (self._s_q, self._s_qd, self._s_tau, self._s_gyro, self._s_acc)
+        starts = (self._s_q, self._s_qd, self._s_tau, self._s_gyro, self._s_acc, self._s_quat)
         self._sensor_adr = np.array([sl.start for sl in starts], dtype=np.int64)
-        self._R_imu33 = self._R_imu.reshape(3, 3)
         bodies = m.geom_bodyid[self._foot_geoms]
         self._foot_ids = np.stack([self._foot_geoms, bodies, m.body_rootid[bodies]], axis=1)
         self._foot_radius_m = np.array(m.geom_size[self._foot_geoms, 0], dtype=float)
@@ -474,16 +529,21 @@ class MujocoBackend(Backend):
         if self._nuisances is not None:  # control latency: the command of delay_ms ago acts
             tau_joints_nm = self._nuisances.delay(np.asarray(tau_joints_nm, dtype=float))
         ctrl = self._ctrl
-        ctrl[:] = tau_joints_nm
-        if not _all_finite(ctrl):
-            raise ValueError(f"tau_joints_nm must be finite, got {tau_joints_nm}")
+        if type(tau_joints_nm) is np.ndarray and tau_joints_nm.dtype == np.float64:
+            ok = tau_joints_nm.ndim == 1 and _set_ctrl(ctrl, tau_joints_nm)  # one compiled call
+        else:
+            ok = False
+        if not ok:
+            ctrl[:] = tau_joints_nm  # other array-likes (and a wrong shape raises here)
+            if not _all_finite(ctrl):
+                raise ValueError(f"tau_joints_nm must be finite, got {tau_joints_nm}")
         if self._push_on:
             t0 = self._push_t0
             active = t0 <= d.time < t0 + self.nuisance.push_duration_s
             d.xfrc_applied[self._trunk, :3] = self._push if active else 0.0
         m = self.model
         warnings = self._warnings
-        before = int(warnings[self._warn_badqacc])
+        before = warnings[self._warn_badqacc]
         if self._split:
             # State invariant between calls: mj_step1 has run on the current state, so
             # kinematics, contacts and position/velocity sensors describe (qpos, qvel).
@@ -497,7 +557,7 @@ class MujocoBackend(Backend):
             mujoco.mj_step(m, d, nstep=self.n_substeps)
             mujoco.mj_forward(m, d)
             self._contact_forces()
-        if int(warnings[self._warn_badqacc]) != before:
+        if warnings[self._warn_badqacc] != before:
             raise SimulationDivergedError(float(d.time), "MuJoCo warned of a bad qacc and reset")
         self._measure()
 
@@ -564,19 +624,7 @@ class MujocoBackend(Backend):
     # -- internals --------------------------------------------------------------------------
     def _measure(self) -> None:
         """Fill the observation buffers from d.sensordata (plus noise when configured)."""
-        mujoco.mju_quat2Mat(self._R_imu, self._sensor_quat)
-        _sensors_kernel(
-            self._sensordata,
-            self._sensor_adr,
-            self._R_imu33,
-            self._R_imu_in_base,
-            self._q,
-            self._qd,
-            self._tau,
-            self._R_base_obs,
-            self._omega,
-            self._acc,
-        )
+        _sensors_kernel(self._sensordata, self._sensor_adr, self._R_imu_in_base, self._obs_buffer)
         if self._noisy:
             nz = self.nuisance
             if nz.torque_noise_nm > 0:
@@ -591,7 +639,7 @@ class MujocoBackend(Backend):
                 self._q, self._qd, self._tau, self._R_base_obs, self._omega, self._acc
             )
         self._obs = Observation(
-            float(self.data.time),
+            self.data.time,
             self._q,
             self._qd,
             self._tau,

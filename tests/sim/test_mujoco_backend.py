@@ -5,6 +5,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from numba import njit
 
 from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.legs import FOOT_RADIUS_M, N_JOINTS
@@ -16,7 +17,7 @@ from steepwalk.sim.frames import (
     pinocchio_q_from_mujoco,
     pinocchio_v_from_mujoco,
 )
-from steepwalk.sim.mujoco_backend import MujocoBackend
+from steepwalk.sim.mujoco_backend import MujocoBackend, quat_wxyz_to_matrix
 from steepwalk.sim.nuisance import random_push
 from steepwalk.terrain import TerrainGeometry
 
@@ -128,6 +129,33 @@ def test_nonfinite_torques_are_rejected():
     b.reset(np.zeros(3) + [0, 0, 3], np.eye(3), Q_STAND)
     with pytest.raises(ValueError, match="finite"):
         b.step(np.full(N_JOINTS, np.nan))
+
+
+def test_torques_of_other_types_and_wrong_shapes():
+    """A list of torques is applied like the array; a wrong number of torques raises."""
+    b = _backend()
+    b.reset(np.zeros(3) + [0, 0, 3], np.eye(3), Q_STAND)
+    tau = np.linspace(-5.0, 5.0, N_JOINTS)
+    b.step(list(tau))
+    np.testing.assert_array_equal(b.data.ctrl, tau)
+    b.step(tau.astype(np.float32))
+    np.testing.assert_array_equal(b.data.ctrl, tau.astype(np.float32))
+    with pytest.raises(ValueError):
+        b.step(np.zeros(N_JOINTS + 1))
+
+
+def test_quaternion_matrix_is_mujocos_bit_for_bit():
+    """quat_wxyz_to_matrix equals mju_quat2Mat exactly (unit, non-unit and null quaternions)."""
+    kernel = njit(lambda q, R: quat_wxyz_to_matrix(q[0], q[1], q[2], q[3], R))
+    rng = np.random.default_rng(3)
+    quats = rng.normal(size=(4000, 4))
+    quats[::2] /= np.linalg.norm(quats[::2], axis=1, keepdims=True)
+    quats[0] = [1.0, 0.0, 0.0, 0.0]
+    ours, theirs = np.empty((3, 3)), np.empty(9)
+    for q in quats:
+        kernel(q, ours)
+        mujoco.mju_quat2Mat(theirs, q)
+        assert np.array_equal(ours.ravel(), theirs), q
 
 
 def test_noise_is_seeded_and_push_moves_the_trunk():
