@@ -82,6 +82,10 @@ class GrfStatus(enum.StrEnum):
 class GrfResult:
     """The forces and diagnostics of one GRF solve.
 
+    From :meth:`GrfQp.solve` (the control loop's), ``wrench`` and ``residual`` are the
+    workspace's buffers, overwritten by the next solve with the same contact count (copy them
+    to keep them); ``forces`` is the solver's own array. :func:`solve_grf` returns copies.
+
     Attributes:
         forces: (c, 3) ground reaction forces, world frame, N, force of the ground on the robot.
         status: :class:`GrfStatus`.
@@ -369,28 +373,12 @@ class GrfQp:
 
     def _finish(self, ws, weights, sol, message, normals, b, key, t0) -> GrfResult:
         """Status, fallback, residual and counters of a solve (see the module docstring)."""
-        if sol is not None and sol.found:
+        if sol is not None and sol.found:  # the common case first, with no other branch
             ws.last_solution = sol
             x = sol.x
+            forces = x.reshape(ws.c, 3)
+            wrench, residual, r_norm = ws.wrench_residual(x, b, weights)
             status = GrfStatus.OPTIMAL
-        else:
-            message = sol.status if sol is not None else message
-            ws.last_solution = None
-            try:
-                last = self._last_good.get(key) if key is not None else None
-                if last is not None and last.shape == (ws.c, 3):
-                    forces = ws.clamp(last, normals)
-                else:
-                    forces = ws.safe_default(normals, b, weights)
-                x = forces.reshape(-1)
-            except Exception:  # noqa: BLE001
-                x = np.zeros(ws.n)
-            status = GrfStatus.FALLBACK
-            self.n_fallback += 1
-            self.last_message = message
-        forces = x.reshape(ws.c, 3)
-        wrench, residual, r_norm = ws.wrench_residual(x, b, weights)
-        if status is GrfStatus.OPTIMAL:
             # |b|_S is needed only when the residual exceeds the absolute allowance.
             rtol, atol = self.wrench_rtol, self.wrench_atol
             if not (rtol >= 0.0 and r_norm <= atol):
@@ -399,12 +387,34 @@ class GrfQp:
                     self.n_best_effort += 1
             if key is not None:
                 self._last_good[key] = forces
+            return GrfResult(
+                forces, status, wrench, residual, r_norm, sol.iterations, sol.solve_time_s,
+                (time.perf_counter_ns() - t0) * 1e-9, self.solver.name, message,
+            )  # fmt: skip
+        return self._fallback(ws, weights, sol, message, normals, b, key, t0)
+
+    def _fallback(self, ws, weights, sol, message, normals, b, key, t0) -> GrfResult:
+        """The result of a failed solve: the last good forces of the stance, or the default."""
+        message = sol.status if sol is not None else message
+        ws.last_solution = None
+        try:
+            last = self._last_good.get(key) if key is not None else None
+            if last is not None and last.shape == (ws.c, 3):
+                forces = ws.clamp(last, normals)
+            else:
+                forces = ws.safe_default(normals, b, weights)
+            x = forces.reshape(-1)
+        except Exception:  # noqa: BLE001
+            x = np.zeros(ws.n)
+        self.n_fallback += 1
+        self.last_message = message
+        wrench, residual, r_norm = ws.wrench_residual(x, b, weights)
         iters = sol.iterations if sol is not None else 0
         t_solve = sol.solve_time_s if sol is not None else 0.0
         total = (time.perf_counter_ns() - t0) * 1e-9
         return GrfResult(
-            forces, status, wrench, residual, r_norm, iters, t_solve, total, self.solver.name,
-            message,
+            x.reshape(ws.c, 3), GrfStatus.FALLBACK, wrench, residual, r_norm, iters, t_solve,
+            total, self.solver.name, message,
         )  # fmt: skip
 
 
@@ -522,7 +532,9 @@ def solve_grf(
     qp.wrench_rtol, qp.wrench_atol = float(wrench_rtol), float(wrench_atol)
     ws = qp.workspace(c, J is not None)
     weights = WrenchWeights(s_diag, S_full, float(alpha))
-    return qp._run(ws, weights, p, n, b, mu_a, fmin_a, fmax_a, W_a, J, tau, None, False, t0)
+    res = qp._run(ws, weights, p, n, b, mu_a, fmin_a, fmax_a, W_a, J, tau, None, False, t0)
+    res.wrench, res.residual = res.wrench.copy(), res.residual.copy()  # not the cache's buffers
+    return res
 
 
 __all__ = [

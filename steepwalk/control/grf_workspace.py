@@ -208,6 +208,7 @@ class GrfWorkspace:
         t1, t2: (c, 3) the contact tangents of the pyramid rows, world frame.
         problem: the :class:`QpProblem` over these arrays, with its revision counters.
         last_solution: the solver's last good solution (its warm start), or None.
+        wrench, residual: (6,) ``A x`` and ``A x - b`` of the last :meth:`wrench_residual`.
     """
 
     def __init__(
@@ -253,6 +254,8 @@ class GrfWorkspace:
         self.mu = np.empty(c)  # mu_face of the face rows
         self.problem = QpProblem(self.H, self.g, self.C, self.lower, self.upper, 0, 0, 0)
         self.last_solution: QpSolution | None = None
+        self.wrench = np.empty(6)  # A x and A x - b of the last solve (wrench_residual)
+        self.residual = np.empty(6)
 
     def use_weights(self, weights: WrenchWeights) -> None:
         """Set ``-S``, ``R`` and the ``sqrt(alpha) I`` rows of ``B`` if the weights changed."""
@@ -364,13 +367,17 @@ class GrfWorkspace:
     def wrench_residual(
         self, x: np.ndarray, b: np.ndarray, weights: WrenchWeights
     ) -> tuple[np.ndarray, np.ndarray, float]:
-        """``(A x, A x - b, |A x - b|_S)`` for the forces ``x`` (3c,): N and Nm, world frame."""
+        """``(A x, A x - b, |A x - b|_S)`` for the forces ``x`` (3c,): N and Nm, world frame.
+
+        The two vectors are the workspace's :attr:`wrench` and :attr:`residual` (no allocation
+        per cycle): the next call overwrites them.
+        """
+        wrench, residual = self.wrench, self.residual
         if weights.s_diag is not None:
-            wrench, residual = np.empty(6), np.empty(6)
             r2 = _residual_kernel(self.A, x, b, weights.s_diag, wrench, residual)
         else:
-            wrench = self.A.dot(x)
-            residual = wrench - b
+            np.dot(self.A, x, out=wrench)
+            np.subtract(wrench, b, out=residual)
             r2 = residual @ weights.S @ residual
         return wrench, residual, r2**0.5
 

@@ -130,6 +130,17 @@ _DAQP_EXITFLAGS = {
 }
 
 
+@dataclass(slots=True)
+class _ModelEntry:
+    """A persistent ``daqp.Model`` and the problem revisions it holds (updated in place)."""
+
+    model: Any
+    problem: QpProblem
+    c_rev: int
+    h_rev: int | None
+    b_rev: int | None
+
+
 class DaqpSolver(QpSolver):
     """DAQP, optionally warm-started from the previous solution.
 
@@ -159,7 +170,7 @@ class DaqpSolver(QpSolver):
         self.warm_start_mode = warm_start_mode
         self.settings = dict(settings)
         self._sense: dict[int, np.ndarray] = {}
-        self._models: dict[int, tuple[Any, QpProblem, int]] = {}
+        self._models: dict[int, _ModelEntry] = {}
 
     def _sense_from(self, duals: np.ndarray) -> np.ndarray:
         m = duals.shape[0]
@@ -175,56 +186,67 @@ class DaqpSolver(QpSolver):
 
         Only what changed since the last solve is uploaded: ``g`` always, ``H`` and the bounds
         when their revision counters (if the problem keeps them) changed, ``C`` with everything.
-        Uploading ``H`` makes DAQP refactor it, the dearest part of an update.
+        Uploading ``H`` makes DAQP refactor it, the dearest part of an update. The model's entry
+        (:class:`_ModelEntry`) is updated in place: no allocation on our side per solve (DAQP's
+        wrapper still returns new ``x`` and multiplier arrays).
         """
         key = id(problem)
         entry = self._models.get(key)
         t0 = time.perf_counter_ns()
         try:
-            if entry is None or entry[1] is not problem or not warm:
-                model = self._daqp.Model()
-                if self.settings:
-                    model.settings = {**model.settings, **self.settings}
-                flag = model.setup(problem.H, problem.g, problem.C, problem.upper, problem.lower)
-                if isinstance(flag, tuple):
-                    flag = flag[0]
-                if flag < 0:
-                    self._models.pop(key, None)
-                    status = _DAQP_EXITFLAGS.get(int(flag), f"setup exitflag {flag}")
-                    return QpSolution(False, None, None, f"setup: {status}", self.name)
+            if entry is None or entry.problem is not problem or not warm:
+                entry = self._setup(problem)
+                if type(entry) is QpSolution:
+                    return entry
             else:
-                model, _, c_rev, h_rev, b_rev = entry
-                if c_rev != problem.C_revision:
-                    model.update(
-                        H=problem.H, f=problem.g, A=problem.C, bupper=problem.upper,
-                        blower=problem.lower,
-                    )  # fmt: skip
+                model = entry.model
+                c_rev, h_rev, b_rev = (
+                    problem.C_revision,
+                    problem.H_revision,
+                    problem.bounds_revision,
+                )
+                # positional: update(H, f, A, bupper, blower), None for what did not change
+                if c_rev != entry.c_rev:
+                    model.update(problem.H, problem.g, problem.C, problem.upper, problem.lower)
+                    entry.c_rev, entry.h_rev, entry.b_rev = c_rev, h_rev, b_rev
                 else:
-                    new_h = h_rev is None or h_rev != problem.H_revision
-                    new_b = b_rev is None or b_rev != problem.bounds_revision
-                    if new_h and new_b:
-                        model.update(H=problem.H, f=problem.g, bupper=problem.upper,
-                                     blower=problem.lower)  # fmt: skip
-                    elif new_h:
-                        model.update(H=problem.H, f=problem.g)
-                    elif new_b:
-                        model.update(f=problem.g, bupper=problem.upper, blower=problem.lower)
+                    new_h = h_rev is None or h_rev != entry.h_rev
+                    if b_rev is None or b_rev != entry.b_rev:
+                        model.update(problem.H if new_h else None, problem.g, None, problem.upper,
+                                     problem.lower)  # fmt: skip
+                        entry.b_rev = b_rev
                     else:
-                        model.update(f=problem.g)
-            self._models[key] = (
-                model, problem, problem.C_revision, problem.H_revision, problem.bounds_revision
-            )  # fmt: skip
-            x, _, exitflag, info = model.solve()
+                        model.update(problem.H if new_h else None, problem.g)
+                    entry.h_rev = h_rev
+            x, _, exitflag, info = entry.model.solve()
         except Exception as exc:  # noqa: BLE001 - solver exceptions must not leak
             self._models.pop(key, None)
             return QpSolution(False, None, None, f"daqp raised {exc!r}", self.name)
         dt = (time.perf_counter_ns() - t0) * 1e-9
-        iterations = int(info["iterations"])
         if exitflag != 1 or not math.isfinite(x.dot(x)):
             self._models.pop(key, None)  # start afresh next time
             status = _DAQP_EXITFLAGS.get(int(exitflag), f"exitflag {exitflag}")
-            return QpSolution(False, None, None, status, self.name, iterations, dt)
-        return QpSolution(True, x, info["lam"], "optimal", self.name, iterations, dt)
+            return QpSolution(False, None, None, status, self.name, int(info["iterations"]), dt)
+        return QpSolution(True, x, info["lam"], "optimal", self.name, info["iterations"], dt)
+
+    def _setup(self, problem: QpProblem) -> _ModelEntry | QpSolution:
+        """A new ``daqp.Model`` set up on ``problem`` (kept), or the failed solution."""
+        key = id(problem)
+        model = self._daqp.Model()
+        if self.settings:
+            model.settings = {**model.settings, **self.settings}
+        flag = model.setup(problem.H, problem.g, problem.C, problem.upper, problem.lower)
+        if isinstance(flag, tuple):
+            flag = flag[0]
+        if flag < 0:
+            self._models.pop(key, None)
+            status = _DAQP_EXITFLAGS.get(int(flag), f"setup exitflag {flag}")
+            return QpSolution(False, None, None, f"setup: {status}", self.name)
+        entry = _ModelEntry(
+            model, problem, problem.C_revision, problem.H_revision, problem.bounds_revision
+        )
+        self._models[key] = entry
+        return entry
 
     def solve(self, problem: QpProblem, warm_start: QpSolution | None = None) -> QpSolution:
         """Solve with DAQP; see :class:`QpSolver`."""

@@ -483,3 +483,26 @@ def test_gravity_torque_rows_hold_on_random_stances_by_rnea():
         active += np.isclose(np.abs(tau).max(), tau_max, atol=1e-4)
         assert np.all(pyramid_violation(res.forces, N_GROOVE, 0.5, 10, 8500) < 1e-6)
     assert active == 8  # the rows bind in every trial (tau_max below the free optimum's peak)
+
+
+def test_controller_result_vectors_are_the_workspace_buffers():
+    """GrfQp's wrench and residual are rewritten in place by the next solve of that size."""
+    qp = GrfQp()
+    first = qp.solve(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
+    wrench_first = first.wrench.copy()
+    b2 = B_GRAVITY + np.array([40.0, 0, 0, 0, 0, 0])
+    second = qp.solve(P_GROOVE, N_GROOVE, b2, 0.5, 10.0, 8500.0)
+    assert second.wrench is first.wrench and second.residual is first.residual
+    np.testing.assert_allclose(second.wrench, b2, atol=1.0)  # the second solve's A f
+    np.testing.assert_allclose(second.residual, second.wrench - b2, rtol=0, atol=0)
+    assert not np.array_equal(second.wrench, wrench_first)
+    assert second.forces is not first.forces  # forces stay the solver's own copy
+
+
+def test_stateless_results_share_no_buffers():
+    """solve_grf's results stay as returned when it is called again (no cached buffer)."""
+    a = solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY, 0.5, 10.0, 8500.0)
+    kept = (a.forces.copy(), a.wrench.copy(), a.residual.copy())
+    solve_grf(P_GROOVE, N_GROOVE, B_GRAVITY + 50.0, 0.5, 10.0, 8500.0)
+    for now, before in zip((a.forces, a.wrench, a.residual), kept, strict=True):
+        np.testing.assert_array_equal(now, before)
