@@ -487,7 +487,11 @@ class MujocoBackend(Backend):
         self._decoded_dim = np.zeros(0, dtype=np.int64)
         # The ground truth's buffer; GroundTruth's arrays are views of its fields.
         self._truth = np.zeros(1, TRUTH)
-        self._truth_views = {name: self._truth[name][0] for name in TRUTH.names}
+        self._truth_views = v = {name: self._truth[name][0] for name in TRUTH.names}
+        # GroundTruth's fields from p_base_in_world to p_feet_in_world: TRUTH's first six.
+        self._truth_pose = tuple(v[name] for name in TRUTH.names[:6])
+        self._truth_feet, self._truth_normals = v["p_feet_in_world"], v["n_terrain_in_world"]
+        self._truth_slip = v["v_feet_slip_in_world"]
 
     # -- Backend API ------------------------------------------------------------------------
     @property
@@ -563,7 +567,7 @@ class MujocoBackend(Backend):
 
     def ground_truth(self) -> GroundTruth:
         """The true state and contact forces at the current time (views: see the module doc)."""
-        truth, v = self._truth, self._truth_views
+        truth = self._truth
         _pose_kernel(
             self._qpos,
             self._qvel,
@@ -573,7 +577,7 @@ class MujocoBackend(Backend):
             self._foot_geoms,
             truth,
         )
-        self.terrain.normals_at(v["p_feet_in_world"], out=v["n_terrain_in_world"])
+        self.terrain.normals_at(self._truth_feet, out=self._truth_normals)
         _slip_kernel(
             self._cvel,
             self._subtree_com,
@@ -583,17 +587,12 @@ class MujocoBackend(Backend):
             truth,
         )
         return GroundTruth(
-            float(self.data.time),
-            v["p_base_in_world"],
-            v["R_base_to_world"],
-            v["v_base_in_world"],
-            v["omega_base_in_world"],
-            v["com_in_world"],
-            v["p_feet_in_world"],
+            self.data.time,  # a Python float already
+            *self._truth_pose,  # base pose and velocity, CoM, feet (views of the buffer)
             self._f_feet,
             self._in_contact,
             self._n_other,
-            v["v_feet_slip_in_world"],
+            self._truth_slip,
         )
 
     def close(self) -> None:
