@@ -42,8 +42,9 @@ def _zeros(*shape: int) -> np.ndarray:
 
 # Every float array the estimator's kernel writes, as views of one buffer (unboxing an array
 # argument costs ~0.15 us, more with cold caches): the EstimatedState fields and the estimator's
-# own leg Jacobians, foot velocities and the feet's sink and rolling. Name, shape; the offsets
-# follow.
+# own leg Jacobians, foot velocities and the feet's sink and rolling, and the kernel's two
+# scratch arrays (m J_com and the feet relative to the base in world axes: no allocation per
+# call). Name, shape; the offsets follow.
 _PACKED = (
     ("q_joints_rad", (12,)),
     ("qd_joints_rad_s", (12,)),
@@ -66,13 +67,15 @@ _PACKED = (
     ("v_feet_base", (N_LEGS, 3)),
     ("sink_in_world", (N_LEGS, 3)),
     ("roll_in_world", (N_LEGS, 3)),
+    ("mJ_com", (3, 12)),
+    ("feet_rel_in_world", (N_LEGS, 3)),
 )
 _SIZE = {name: int(np.prod(shape)) for name, shape in _PACKED}
 _OFFSET = {name: sum(_SIZE[n] for n, _ in _PACKED[:k]) for k, (name, _) in enumerate(_PACKED)}
 _N_PACKED = sum(_SIZE.values())
 (_O_Q, _O_QD, _O_TAU, _O_R, _O_OMEGA, _O_COM_B, _O_COM_W, _O_COM_V, _O_P_BASE, _O_V_BASE,
  _O_FEET_B, _O_FEET_W, _O_CONTACTS_W, _O_J_LEGS, _O_G, _O_F, _O_JV, _O_JW, _O_V_FEET, _O_SINK,
- _O_ROLL) = (
+ _O_ROLL, _O_MJCOM, _O_PW) = (
     _OFFSET[n] for n, _ in _PACKED
 )  # fmt: skip
 
@@ -147,6 +150,8 @@ def _packed_views(packed, n_legs):
         packed[_O_V_FEET : _O_V_FEET + 3 * n_legs].reshape(n_legs, 3),
         packed[_O_SINK : _O_SINK + 3 * n_legs].reshape(n_legs, 3),
         packed[_O_ROLL : _O_ROLL + 3 * n_legs].reshape(n_legs, 3),
+        packed[_O_MJCOM : _O_MJCOM + 36].reshape(3, 12),
+        packed[_O_PW : _O_PW + 3 * n_legs].reshape(n_legs, 3),
     )
 
 
@@ -222,9 +227,10 @@ def _estimate_kernel(
     """
     n_legs = normals.shape[0]  # N_LEGS: the offsets above are this file's constants
     (q_s, qd_s, tau_s, R_s, omega_w, com_b, com_w, com_vel_w, p_base, v_base, p_feet_b, p_feet_w,
-     p_contacts_w, J_legs_w, g_joints, f_feet, J_v_b, J_w_b, v_feet_b, sink,
-     roll) = _packed_views(packed, n_legs)  # fmt: skip
-    mJ_com = np.empty((3, q.shape[0]))  # m times the CoM Jacobian (joint columns)
+     p_contacts_w, J_legs_w, g_joints, f_feet, J_v_b, J_w_b, v_feet_b, sink, roll, mJ_com,
+     pw) = _packed_views(packed, n_legs)  # fmt: skip
+    # mJ_com: m times the CoM Jacobian (joint columns); pw: R p_i, the feet relative to the base
+    # in world axes. Both scratch, rewritten whole below.
     mass = leg_chain_kinematics(chain, inertias, q, p_feet_b, J_v_b, J_w_b, com_b, mJ_com)
     for k in range(q.shape[0]):
         q_s[k], qd_s[k], tau_s[k] = q[k], qd[k], tau[k]
@@ -247,7 +253,6 @@ def _estimate_kernel(
             R, omega_w, J_w_b, qd, normals, normal_force, radius, compliance, rolling, dt, sink,
             roll,
         )  # fmt: skip
-    pw = np.empty((n_legs, 3))  # R p_i, the feet relative to the base, world axes
     update_leg_odometry(
         R, omega_w, p_feet_b, v_feet_b, stance, sink, roll, anchors, p_base_odo, v_base_odo, pw
     )
@@ -298,7 +303,8 @@ class StateEstimator:
         }
         self._J_base, self._Jw_base = views.pop("J_v_base"), views.pop("J_w_base")
         self._v_feet_b = views.pop("v_feet_base")
-        del views["sink_in_world"], views["roll_in_world"]  # the kernel's scratch only
+        for scratch in ("sink_in_world", "roll_in_world", "mJ_com", "feet_rel_in_world"):
+            del views[scratch]  # the kernel's scratch only
         self._flags = np.zeros(2 * N_LEGS, dtype=bool)
         self.state = EstimatedState(
             **views, contact=self._flags[:N_LEGS], stance=self._flags[N_LEGS:]
