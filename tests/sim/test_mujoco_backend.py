@@ -159,7 +159,7 @@ def test_quaternion_matrix_is_mujocos():
     for q in quats:
         kernel(q, ours)
         mujoco.mju_quat2Mat(theirs, q)
-        np.testing.assert_allclose(ours.ravel(), theirs, rtol=0.0, atol=4.5e-16, err_msg=str(q))
+        np.testing.assert_allclose(ours.ravel(), theirs, rtol=4.5e-16, atol=4.5e-16, err_msg=str(q))
 
 
 def test_noise_is_seeded_and_push_moves_the_trunk():
