@@ -32,7 +32,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numba import njit
 
-from steepwalk.validation import check_choice, check_range
+from steepwalk.validation import check_choice, check_range, fail
 
 
 @dataclass(frozen=True)
@@ -54,18 +54,60 @@ class TerrainConfig:
         theta_deg: inclination of the slope or of each groove wall, deg, in [0, 90).
         mu: the true friction coefficient the simulator uses (the paper estimated 1.0).
         length_m: length of the terrain along x, m (a 2.5 m walk plus margins).
+        theta_end_deg: the inclination at the far end (``s = length_m`` along the axis), deg,
+            in [0, 90): linear along the terrain from ``theta_deg``; None: constant.
+        divergence_deg: (groove) each wall's line turns outward in plan view by this angle,
+            deg, in (-30, 30) (negative: the walls converge); between the lines the floor is flat.
+        turn_deg: (groove) after the first 0.5 m the axis bends by this angle, deg, in
+            [-180, 180] (positive: to the left), along an arc of ``turn_radius_m``.
+        turn_radius_m: the turn's radius, m, > 0 (the robot's own bound is checked where the
+            scenario is assembled).
+        roughness_m: RMS height of a smooth random perturbation of every surface, m, >= 0.
+        roughness_wavelength_m: its wavelength (RMS wavenumber 2 pi / wavelength), m, > 0.
+        seed: the perturbation's random seed.
+
+    The shape keys are no-ops at their defaults (the planar terrain of today);
+    :func:`steepwalk.shaped_terrain.terrain_from_config` builds the terrain they describe.
     """
 
     kind: str = "groove"
     theta_deg: float = 50.0
     mu: float = 1.0
     length_m: float = 4.0
+    theta_end_deg: float | None = None
+    divergence_deg: float = 0.0
+    turn_deg: float = 0.0
+    turn_radius_m: float = 2.0
+    roughness_m: float = 0.0
+    roughness_wavelength_m: float = 0.5
+    seed: int = 0
 
     def __post_init__(self) -> None:
         check_choice("terrain.kind", self.kind, ("flat", "slope", "groove"))
         check_range("terrain.theta_deg", self.theta_deg, 0.0, 90.0, hi_open=True)
         check_range("terrain.mu", self.mu, 0.0, None, lo_open=True)
         check_range("terrain.length_m", self.length_m, 0.5, 100.0)
+        if self.theta_end_deg is not None:
+            check_range("terrain.theta_end_deg", self.theta_end_deg, 0.0, 90.0, hi_open=True)
+            if self.kind == "flat" and self.theta_end_deg != self.theta_deg:
+                fail("terrain.theta_end_deg", self.theta_end_deg, "has no meaning on flat ground")
+        check_range("terrain.divergence_deg", self.divergence_deg, -30.0, 30.0, lo_open=True,
+                    hi_open=True)  # fmt: skip
+        check_range("terrain.turn_deg", self.turn_deg, -180.0, 180.0)
+        check_range("terrain.turn_radius_m", self.turn_radius_m, 0.0, None, lo_open=True)
+        for key in ("divergence_deg", "turn_deg"):
+            if self.kind != "groove" and getattr(self, key) != 0.0:
+                fail(
+                    f"terrain.{key}", getattr(self, key), "must be 0 unless terrain.kind is groove"
+                )
+        check_range("terrain.roughness_m", self.roughness_m, 0.0, 0.2)
+        check_range("terrain.roughness_wavelength_m", self.roughness_wavelength_m, 0.0, None,
+                    lo_open=True)  # fmt: skip
+        if self.roughness_m > 0.0 and self.roughness_wavelength_m < 0.05:
+            fail("terrain.roughness_wavelength_m", self.roughness_wavelength_m,
+                 "must be >= 0.05 m with roughness (the world's grid is 2 cm)")  # fmt: skip
+        if self.seed < 0:
+            fail("terrain.seed", self.seed, "must be an integer >= 0")
 
 
 @njit(cache=True)

@@ -31,7 +31,7 @@ LAYERS: tuple[str, ...] = (
 """The layers, lowest first."""
 
 BASICS: frozenset[str] = frozenset(
-    {"__init__", "terrain", "smallmath", "errors", "validation", "physics"}
+    {"__init__", "terrain", "shaped_terrain", "smallmath", "errors", "validation", "physics"}
 )
 """Top-level modules of the shared-basics layer (``steepwalk/<name>.py``)."""
 
