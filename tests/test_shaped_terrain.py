@@ -82,7 +82,8 @@ def test_shaped_terrain_implements_the_terrain_protocol():
     face = t.face_at(p)
     q = t.project_to_surface(p)
     assert face.normal @ q == pytest.approx(face.offset_m)
-    assert q[2] == pytest.approx(t.height_at(q[0], q[1]), abs=1e-4)
+    # On the tangent plane: off the surface by the curvature (k0^2 RMS 2.4 /m) over 1.5 cm.
+    assert q[2] == pytest.approx(t.height_at(q[0], q[1]), abs=5e-4)
     feet = np.array([[0.7, 0.45, 0.6], [0.7, -0.45, 0.6], [-0.7, 0.45, 0.6], [-0.7, -0.45, 0.6]])
     assert math.isfinite(t.footing_height_at(feet, 0.0, 0.0))
 
