@@ -78,7 +78,8 @@ def _axis_kernel(x: float, y: float, par: np.ndarray) -> tuple:
     psi = math.atan2(vx * kappa, -vy * kappa)
     dist = math.sqrt(vx * vx + vy * vy)
     d = (abs(r) - dist) if kappa > 0.0 else (dist - abs(r))
-    return s0 + psi * r, d, psi, 1.0 - kappa * d
+    # At the arc's centre (|d| = radius, far outside any groove) the metric vanishes: bound it.
+    return s0 + psi * r, d, psi, max(1.0 - kappa * d, 1e-6)
 
 
 @njit(cache=True)

@@ -24,9 +24,10 @@ from dataclasses import dataclass
 from steepwalk.robot.description import RobotDescription
 from steepwalk.robot.model import HyqModel
 from steepwalk.robot.model_errors import ModelErrors, perturb_model
+from steepwalk.shaped_terrain import terrain_from_config
 from steepwalk.sim.config import NuisanceConfig
-from steepwalk.terrain import TerrainConfig, TerrainGeometry
-from steepwalk.validation import check_range
+from steepwalk.terrain import Terrain, TerrainConfig, TerrainGeometry
+from steepwalk.validation import check_range, fail
 
 SECTION = "controller."
 """Prefix of these keys in the scenario files and in their error messages."""
@@ -58,20 +59,31 @@ class BeliefErrors:
         check_range(SECTION + "com_offset_y_m", self.com_offset_y_m, -0.2, 0.2)
 
 
-def believed_terrain(terrain: TerrainConfig, beliefs: BeliefErrors) -> TerrainGeometry:
-    """The terrain the controller is told: the true one with ``slope_error_deg`` added."""
-    return TerrainGeometry.from_degrees(
-        terrain.kind, terrain.theta_deg + beliefs.slope_error_deg, terrain.length_m
-    )
+def believed_terrain(terrain: TerrainConfig, beliefs: BeliefErrors) -> Terrain:
+    """The terrain the controller is told: the true one with ``slope_error_deg`` added.
+
+    The planar terrain of today at the shape keys' defaults; a shaped one (the exact shape,
+    every inclination offset by the error) otherwise.
+    """
+    return terrain_from_config(terrain, beliefs.slope_error_deg)
 
 
-def believed_normals_terrain(
-    believed: TerrainGeometry, beliefs: BeliefErrors
-) -> TerrainGeometry | None:
-    """The terrain the contact normals come from with ``normal_error_deg``; None without it."""
+def believed_normals_terrain(believed: Terrain, beliefs: BeliefErrors) -> TerrainGeometry | None:
+    """The terrain the contact normals come from with ``normal_error_deg``; None without it.
+
+    Raises:
+        ConfigError: with a normal error on a shaped terrain (its normals are not face by face).
+    """
     e = beliefs.normal_error_deg
     if e == 0.0:
         return None
+    if not isinstance(believed, TerrainGeometry):
+        fail(
+            SECTION + "normal_error_deg",
+            e,
+            "must be 0 on a shaped terrain (terrain.theta_end_deg, divergence_deg, turn_deg, "
+            "roughness_m); tilt the whole belief with controller.slope_error_deg instead",
+        )
     return TerrainGeometry(believed.kind, believed.theta_rad + math.radians(e), believed.length_m)
 
 

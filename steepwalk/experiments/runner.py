@@ -55,8 +55,9 @@ from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
 from steepwalk.robot.model import HyqModel
+from steepwalk.shaped_terrain import terrain_from_config
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.terrain import Terrain
 
 LOG_PERIOD_S = 0.01
 
@@ -72,15 +73,14 @@ def default_out_dir(scenario_name: str) -> Path:
     return Path("runs") / f"{scenario_name}-{stamp}"
 
 
-def controller_terrain(scenario: Scenario) -> TerrainGeometry:
+def controller_terrain(scenario: Scenario) -> Terrain:
     """The terrain the controller is told: the true one with ``slope_error_deg`` added."""
     return believed_terrain(scenario.terrain, scenario.controller.beliefs)
 
 
-def true_terrain(scenario: Scenario) -> TerrainGeometry:
-    """The terrain the simulator builds."""
-    t = scenario.terrain
-    return TerrainGeometry.from_degrees(t.kind, t.theta_deg, t.length_m)
+def true_terrain(scenario: Scenario) -> Terrain:
+    """The terrain the simulator builds (planar at the shape keys' defaults, else shaped)."""
+    return terrain_from_config(scenario.terrain)
 
 
 def controller_model(scenario: Scenario) -> HyqModel:

@@ -28,9 +28,10 @@ import mujoco
 import numpy as np
 
 from steepwalk.robot.legs import FOOT_RADIUS_M
+from steepwalk.shaped_terrain import ShapedTerrain
 from steepwalk.sim.config import SimConfig
-from steepwalk.sim.world import add_light, add_options, add_scenery, add_terrain
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.sim.world import add_height_fields, add_light, add_options, add_scenery, add_terrain
+from steepwalk.terrain import Terrain, TerrainGeometry
 
 BODY_MASS_KG = 87.0
 """Mass of the rigid test body, kg: not the robot's (``hyq_description().mass_kg``, 86.77 kg)
@@ -127,7 +128,7 @@ class CreepResult:
 
 
 def rigid_body_mjcf(
-    terrain: TerrainGeometry, mu: float, sim: SimConfig, body: RestingBody = HYQ_BODY
+    terrain: Terrain, mu: float, sim: SimConfig, body: RestingBody = HYQ_BODY
 ) -> tuple[str, np.ndarray]:
     """MJCF of the rigid four-sphere body resting on ``terrain``, and its initial position.
 
@@ -137,7 +138,22 @@ def rigid_body_mjcf(
     c = math.cos(terrain.theta_rad)
     pen = sim.foot_penetration_m
     radius = body.foot_radius_m
-    if terrain.kind == "groove":
+    shaped = isinstance(terrain, ShapedTerrain)
+    if shaped:
+        if terrain.kind != "groove":
+            raise ValueError(f"a shaped {terrain.kind!r}: the rigid body rests in a groove only")
+        # Level body, lowered until its first foot touches: on an irregular surface a rigid
+        # body cannot touch with all four at once; it settles onto the others (settle_s).
+        height = body.groove_height_m
+        lift = []
+        for sx in (1, -1):
+            for sy in (1, -1):
+                x, y = sx * body.foot_x_m, sy * body.foot_y_m
+                n_z = terrain.normal_at(np.array([x, y, 0.0]))[2]
+                lift.append(terrain.height_at(x, y) + (radius - pen) / n_z)
+        quat = np.array([1.0, 0.0, 0.0, 0.0])
+        pos = np.array([0.0, 0.0, max(lift) + height])
+    elif terrain.kind == "groove":
         # Level body; each foot sphere centre sits (r - pen) above its wall along the normal.
         height = body.groove_height_m
         foot_z = body.foot_y_m * math.tan(terrain.theta_rad) + (radius - pen) / c
@@ -154,10 +170,13 @@ def rigid_body_mjcf(
         )
     mj = ET.Element("mujoco", model="creep_check")
     add_options(mj, sim)
-    add_scenery(mj)
+    asset = add_scenery(mj)
     world = ET.SubElement(mj, "worldbody")
     add_light(world)
-    add_terrain(world, terrain, mu)
+    if shaped:
+        add_height_fields(asset, world, terrain, mu)
+    else:
+        add_terrain(world, terrain, mu)
     block = ET.SubElement(world, "body", name="block")
     ET.SubElement(block, "freejoint", name="root")
     ET.SubElement(
@@ -191,7 +210,7 @@ def _max_tangential(terrain: TerrainGeometry, p_from: np.ndarray, p_to: np.ndarr
 
 
 def rest_rigid_body(
-    terrain: TerrainGeometry,
+    terrain: Terrain,
     mu: float,
     sim: SimConfig | None = None,
     duration_s: float = 10.0,
@@ -202,7 +221,9 @@ def rest_rigid_body(
     """Let the rigid body rest on ``terrain`` for ``duration_s`` and measure how far it moves.
 
     Args:
-        terrain: a ``slope`` (the body aligned with it) or a ``groove`` (two feet per wall).
+        terrain: a ``slope`` (the body aligned with it) or a ``groove`` (two feet per wall),
+            planar or shaped (:class:`~steepwalk.shaped_terrain.ShapedTerrain`, height fields;
+            the body starts level with its highest foot touching).
         mu: friction coefficient of the terrain.
         sim: contact settings; the default :class:`SimConfig` if None.
         duration_s: simulated time, s.

@@ -8,8 +8,12 @@ actuators and sensors. A plane collides as the half-space below it, so the groov
 geoms have ``priority=1``: their friction (``terrain_mu``) and ``condim=3`` are what every
 contact uses; they collide with the robot only (``contype=0 conaffinity=1``).
 
-A terrain that is not planar faces (a height map, a mesh: see :class:`steepwalk.terrain.Terrain`)
-would be added here as a MuJoCo ``hfield`` or ``mesh`` geom beside :func:`add_terrain`.
+A shaped terrain (:class:`steepwalk.shaped_terrain.ShapedTerrain`) is MuJoCo height fields
+(:func:`add_height_fields`): the surface sampled on a grid of ``HFIELD_CELL_M`` (2 cm; the grid
+has a node row on a straight groove's bottom line, so the V's kink is exact), cut along x into
+segments of ``HFIELD_SEGMENT_M`` (1 m), each its own ``hfield`` asset and geom with the same
+contact settings as the planes (a segment can carry its own friction). MuJoCo collides a sphere
+with a height field's triangular prisms; docs/terrain.md has the measured creep and cost.
 """
 
 from __future__ import annotations
@@ -22,14 +26,24 @@ import numpy as np
 from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.robot.config import RobotConfig
 from steepwalk.robot.mjcf import fmt, matrix_to_quat_wxyz, robot_mjcf, set_attrs
+from steepwalk.shaped_terrain import ShapedTerrain
 from steepwalk.sim.config import SimConfig
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.terrain import Terrain, TerrainGeometry
 
 TERRAIN_MARGIN_M = 1.5
 """Visual extent of the terrain beyond [0, length_m] along x, m (collisions are unbounded)."""
 
 TERRAIN_WALL_WIDTH_M = 2.0
 """Visual width of each groove wall along its slope, m (and half-width of a flat/slope)."""
+
+HFIELD_CELL_M = 0.02
+"""Grid spacing of a shaped terrain's height fields, m."""
+
+HFIELD_SEGMENT_M = 1.0
+"""Length along x of one height-field segment, m."""
+
+HFIELD_BASE_M = 0.1
+"""Thickness of a height field below its lowest point, m (MuJoCo's ``size[3]``)."""
 
 
 def _plane_frame(normal: np.ndarray) -> np.ndarray:
@@ -74,6 +88,86 @@ def add_terrain(worldbody: ET.Element, terrain: TerrainGeometry, terrain_mu: flo
             material="terrain",
             group="0",
         )
+
+
+def _contact_attrs(terrain_mu: float) -> dict[str, str]:
+    """The contact settings every terrain geom shares (priority, friction, condim, masks)."""
+    return dict(
+        friction=fmt([terrain_mu, 0.005, 0.0001]),
+        condim="3",
+        priority="1",
+        contype="0",
+        conaffinity="1",
+        material="terrain",
+        group="0",
+    )
+
+
+def height_field_grid(terrain: ShapedTerrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The grid a shaped terrain is sampled on: ``(xs, ys, heights)``, m, heights (ny, nx).
+
+    x spans the terrain's length plus ``TERRAIN_MARGIN_M`` either side; y the groove's walls
+    (``TERRAIN_WALL_WIDTH_M`` along the slope) around the axis wherever it runs, with a node on
+    y = 0. A groove's walls are cut off at the height they reach at that width (a plateau).
+    """
+    x_lo, x_hi = -TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M
+    n_x = int(math.ceil((x_hi - x_lo) / HFIELD_SEGMENT_M))
+    x_hi = x_lo + n_x * HFIELD_SEGMENT_M
+    theta_max = max(abs(terrain.theta_rad), abs(terrain.theta_end_rad))
+    half = TERRAIN_WALL_WIDTH_M * (math.cos(theta_max) if terrain.kind == "groove" else 1.0)
+    axis_y = [terrain.axis.point_at(s)[1] for s in np.linspace(x_lo, 2 * x_hi, 200)]
+    s_max = terrain.length_m + TERRAIN_MARGIN_M
+    w = max(terrain.wall_offset_at_s(s_max), 0.0)
+    y_lo = min(min(axis_y), 0.0) - half - w
+    y_hi = max(max(axis_y), 0.0) + half + w
+    y_lo = -HFIELD_CELL_M * math.ceil(-y_lo / HFIELD_CELL_M)  # node rows on y = 0
+    y_hi = HFIELD_CELL_M * math.ceil(y_hi / HFIELD_CELL_M)
+    xs = np.linspace(x_lo, x_hi, int(round((x_hi - x_lo) / HFIELD_CELL_M)) + 1)
+    ys = np.linspace(y_lo, y_hi, int(round((y_hi - y_lo) / HFIELD_CELL_M)) + 1)
+    z = terrain.heights(xs, ys)
+    if terrain.kind == "groove":
+        z = np.minimum(z, TERRAIN_WALL_WIDTH_M * math.sin(theta_max))
+    return xs, ys, z
+
+
+def add_height_fields(
+    asset: ET.Element, worldbody: ET.Element, terrain: ShapedTerrain, terrain_mu: float
+) -> list[str]:
+    """Add a shaped terrain as ``hfield`` segments along x; returns the geoms' names.
+
+    Each segment's elevation is its heights normalised to [0, 1] (what MuJoCo stores), the geom
+    placed at its lowest point with ``size = (half x, half y, z range, base)``; neighbouring
+    segments share their boundary column of nodes, so the surface is continuous.
+    """
+    xs, ys, z = height_field_grid(terrain)
+    per = int(round(HFIELD_SEGMENT_M / HFIELD_CELL_M))
+    names = []
+    for k, j0 in enumerate(range(0, len(xs) - 1, per)):
+        cols = slice(j0, j0 + per + 1)
+        seg = z[:, cols]
+        lo, hi = float(seg.min()), float(seg.max())
+        span = max(hi - lo, 1e-6)
+        name = f"terrain_{k}"
+        x_seg = xs[cols]
+        set_attrs(
+            ET.SubElement(asset, "hfield"),
+            name=name,
+            nrow=str(seg.shape[0]),
+            ncol=str(seg.shape[1]),
+            size=fmt([0.5 * (x_seg[-1] - x_seg[0]), 0.5 * (ys[-1] - ys[0]), span, HFIELD_BASE_M]),
+            # The elevation attribute lists rows from +y down (MuJoCo flips it on reading).
+            elevation=" ".join(f"{v:.9g}" for v in ((seg[::-1] - lo) / span).ravel()),
+        )
+        set_attrs(
+            ET.SubElement(worldbody, "geom"),
+            name=name,
+            type="hfield",
+            hfield=name,
+            pos=fmt([0.5 * (x_seg[0] + x_seg[-1]), 0.5 * (ys[0] + ys[-1]), lo]),
+            **_contact_attrs(terrain_mu),
+        )
+        names.append(name)
+    return names
 
 
 def add_options(mujoco_el: ET.Element, sim: SimConfig) -> ET.Element:
@@ -155,7 +249,7 @@ def add_scenery(mujoco_el: ET.Element) -> ET.Element:
 
 
 def build_mjcf(
-    terrain: TerrainGeometry,
+    terrain: Terrain,
     terrain_mu: float,
     sim: SimConfig,
     robot: RobotConfig,
@@ -164,7 +258,8 @@ def build_mjcf(
     """Generate the MJCF of ``robot.name``'s robot (from its URDF) standing in ``terrain``.
 
     Args:
-        terrain: the true terrain; one plane per face.
+        terrain: the true terrain; one plane per face of a planar one, height-field segments
+            for a :class:`~steepwalk.shaped_terrain.ShapedTerrain`.
         terrain_mu: friction coefficient of every robot-terrain contact (sliding; condim 3).
         sim: timestep, friction cone, impratio, no-slip iterations, integrator.
         robot: which robot (``robot.name``, HyQ by default) and its torque limits
@@ -181,10 +276,14 @@ def build_mjcf(
     mj = ET.Element("mujoco", model=f"{robot.name}_steepwalk")
     ET.SubElement(mj, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
     add_options(mj, sim)
-    add_scenery(mj).extend(parts.meshes)
+    asset = add_scenery(mj)
+    asset.extend(parts.meshes)
     world = ET.SubElement(mj, "worldbody")
     add_light(world)
-    add_terrain(world, terrain, terrain_mu)
+    if isinstance(terrain, ShapedTerrain):
+        add_height_fields(asset, world, terrain, terrain_mu)
+    else:
+        add_terrain(world, terrain, terrain_mu)
     world.append(parts.body)
     ET.SubElement(mj, "actuator").extend(parts.actuators)
     ET.SubElement(mj, "sensor").extend(parts.sensors)
@@ -192,4 +291,12 @@ def build_mjcf(
     return ET.tostring(mj, encoding="unicode")
 
 
-__all__ = ["add_light", "add_options", "add_scenery", "add_terrain", "build_mjcf"]
+__all__ = [
+    "add_height_fields",
+    "add_light",
+    "add_options",
+    "add_scenery",
+    "add_terrain",
+    "build_mjcf",
+    "height_field_grid",
+]

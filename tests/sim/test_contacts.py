@@ -8,9 +8,10 @@ import math
 import pytest
 
 from steepwalk.robot.description import ROBOT_NAMES, robot_description
+from steepwalk.shaped_terrain import terrain_from_config
 from steepwalk.sim.config import SimConfig
 from steepwalk.sim.contact_check import HYQ_BODY, MUJOCO_DEFAULTS, RestingBody, rest_rigid_body
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.terrain import TerrainConfig, TerrainGeometry
 
 SLOPE_40 = TerrainGeometry.from_degrees("slope", 40.0)
 
@@ -26,6 +27,14 @@ def test_rigid_body_slides_on_40_deg_with_mu_06():
     assert 0.6 < math.tan(SLOPE_40.theta_rad)
     r = rest_rigid_body(SLOPE_40, 0.6, SimConfig(), duration_s=2.0)
     assert r.displacement_m > 0.10
+
+
+def test_rigid_body_holds_on_an_irregular_groove_wall():
+    """On the 1.5 cm rough 50 deg groove (height fields) the seated body creeps < 1 mm in 9 s."""
+    rough = terrain_from_config(TerrainConfig(roughness_m=0.015, roughness_wavelength_m=0.5))
+    r = rest_rigid_body(rough, 1.0, SimConfig(), duration_s=10.0)
+    # The level body starts on its highest foot and seats itself in the first second.
+    assert r.foot_slip_after_settle_m < 1e-3 and r.creep_last_s_mm_s < 0.05
 
 
 def test_mujoco_defaults_creep_where_steepwalk_settings_hold():
