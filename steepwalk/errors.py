@@ -8,7 +8,8 @@ The concrete errors live beside the code that raises them and are importable fro
 * :class:`ConfigError` (raised by the scenario loader and the layers' config classes):
   ``key``, ``value``, ``valid``;
 * :class:`KinematicsError` > ``robot.leg_kinematics.UnreachableFootTargetError``: ``legs``,
-  ``p_feet_in_base``;
+  ``p_feet_in_base``; ``planning.swing.FootholdOutOfReachError``: ``leg``, ``time_s``,
+  ``p_target_in_base``;
 * :class:`GaitError` > ``planning.gait.InvalidTransitionError``: ``state``, ``event``;
 * :class:`BackendError` > ``sim.mujoco_backend.SimulationDivergedError``: ``time_s``,
   ``reason``;

@@ -42,6 +42,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numba import njit
@@ -245,6 +246,25 @@ class Axis:
         return self.curvature_per_m * (min(s_m, self.arc_end_m) - self.start_m)
 
 
+@runtime_checkable
+class AxisTerrain(Protocol):
+    """A terrain that also knows its groove's axis (beyond :class:`~steepwalk.terrain.Terrain`).
+
+    The planner keeps a foothold's place across the groove in these coordinates when the
+    terrain has them (:func:`steepwalk.planning.swing.foothold`); the metrics measure the walk
+    along the axis.
+    """
+
+    def axis_coordinates(self, x_m: float, y_m: float) -> tuple[float, float, float]:
+        """``(s, d, heading)``: arc length along the axis (m), offset left of it (m), yaw (rad)."""
+
+    def point_from_axis(self, s_m: float, d_m: float) -> np.ndarray:
+        """The world point (x, y) (2,) at arc length ``s_m`` and offset ``d_m`` left of the axis."""
+
+    def wall_offset_at_s(self, s_m: float) -> float:
+        """How far each groove wall's bottom line is outside the axis at ``s_m``, m."""
+
+
 @dataclass(frozen=True, eq=False)
 class ShapedTerrain:
     """A terrain that is a height field (see the module docstring); implements ``Terrain``.
@@ -299,6 +319,11 @@ class ShapedTerrain:
     def theta_at_s(self, s_m: float) -> float:
         """The wall (or slope) inclination at arc length ``s_m``, rad."""
         return _theta(float(s_m), self._par)[0]
+
+    def point_from_axis(self, s_m: float, d_m: float) -> np.ndarray:
+        """The world point (x, y) (2,) at arc length ``s_m`` and offset ``d_m`` left of the axis."""
+        psi = self.axis.heading_at_s(s_m)
+        return self.axis.point_at(s_m) + d_m * np.array([-math.sin(psi), math.cos(psi)])
 
     def wall_offset_at_s(self, s_m: float) -> float:
         """How far each groove wall's bottom line is outside the axis at ``s_m``, m."""
@@ -415,6 +440,7 @@ def terrain_from_config(
 
 __all__ = [
     "Axis",
+    "AxisTerrain",
     "N_MODES",
     "ShapedTerrain",
     "TURN_START_M",

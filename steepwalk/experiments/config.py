@@ -42,6 +42,7 @@ from steepwalk.estimation.config import EstimatorConfig
 from steepwalk.experiments.beliefs import BeliefErrors
 from steepwalk.planning.config import GaitConfig
 from steepwalk.robot.config import RobotConfig
+from steepwalk.shaped_terrain import is_shaped
 from steepwalk.sim.config import NuisanceConfig, SimConfig
 from steepwalk.terrain import TerrainConfig
 from steepwalk.validation import check_choice, check_range, fail
@@ -374,17 +375,22 @@ def for_robot(scenario: Scenario, overrides: list[str] | tuple[str, ...] = ()) -
     For a robot other than HyQ (``robot.name``) the gait, controller and task values are first
     scaled by :mod:`steepwalk.experiments.scaling`'s rules and then replaced by the robot's
     ``configs/robots/<name>.toml``, if any; the overrides come last and win. For HyQ this is
-    :func:`apply_overrides`.
+    :func:`apply_overrides`. A shaped terrain is then checked against the robot
+    (:mod:`steepwalk.experiments.terrain_reach`).
     """
     final = apply_overrides(scenario, overrides)
     name = final.robot.name
-    if name == "hyq":
-        return final
-    from steepwalk.experiments.scaling import robot_overrides, scale_to_robot
+    if name != "hyq":
+        from steepwalk.experiments.scaling import robot_overrides, scale_to_robot
 
-    parts = {"gait": scenario.gait, "controller": scenario.controller, "task": scenario.task}
-    scaled = replace(scenario, robot=final.robot, **scale_to_robot(parts, name))
-    return apply_overrides(apply_values(scaled, robot_overrides(name)), overrides)
+        parts = {"gait": scenario.gait, "controller": scenario.controller, "task": scenario.task}
+        scaled = replace(scenario, robot=final.robot, **scale_to_robot(parts, name))
+        final = apply_overrides(apply_values(scaled, robot_overrides(name)), overrides)
+    if is_shaped(final.terrain):  # the shaped terrain's checks that need the robot
+        from steepwalk.experiments.terrain_reach import check_terrain_for_robot
+
+        check_terrain_for_robot(final)
+    return final
 
 
 __all__ = [

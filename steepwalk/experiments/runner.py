@@ -53,6 +53,7 @@ from steepwalk.experiments.tasks import Task, make_task
 from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
+from steepwalk.planning.swing import FootholdOutOfReachError
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
 from steepwalk.robot.model import HyqModel
 from steepwalk.shaped_terrain import terrain_from_config
@@ -455,6 +456,9 @@ class _Run:
         except KeyboardInterrupt as exc:
             self.outcome = self.outcome or "timeout"
             self.error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
+        except FootholdOutOfReachError as exc:  # the terrain, not a defect: its reason alone
+            self.outcome = "error"
+            self.error_text = str(exc)
         except Exception:  # noqa: BLE001 - a crash still leaves its summary and log
             self.outcome = "error"
             self.error_text = traceback.format_exc()

@@ -70,12 +70,14 @@ from steepwalk.planning.motion_reference import MotionReference, bind_buffers
 from steepwalk.planning.spline import QuinticSpline, min_jerk
 from steepwalk.planning.support import com_target, project_xy, support_triangle
 from steepwalk.planning.swing import (
+    FootholdOutOfReachError,
     SwingTrajectory,
     foothold,
     workspace_limit_reached_xyz,
 )
 from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
+from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import TerrainGeometry
 
 N_LEGS = len(LEGS)
@@ -428,6 +430,8 @@ class StaticWalkPlanner:
                 hip_projection=g.foothold_hip_projection,
                 plane=g.foothold_plane if self.keep_stance_width else "terrain",
             )
+            if isinstance(self.terrain, AxisTerrain):
+                self._check_reach(t_s, leg, i, target)
             plan.swing = SwingTrajectory(
                 plan.feet_stance_in_world[i],
                 target,
@@ -451,6 +455,29 @@ class StaticWalkPlanner:
         elif s is State.DONE:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
+
+    def _check_reach(self, t_s: float, leg: str, i: int, target: np.ndarray) -> None:
+        """Raise :class:`FootholdOutOfReachError` if the swing leg cannot reach ``target``.
+
+        On a shaped terrain the footholds follow the walls (diverging walls widen the stance),
+        so the walk ends cleanly (outcome ``error``, this message as the reason) when the
+        groove is wider than the legs span: the target (3,) m, world, is checked from the
+        desired base of the swing (the CoM holds still while a foot is in the air) with the
+        search's own workspace test.
+        """
+        r = self.ref
+        p = r.R_base_to_world_des.T @ (np.asarray(target) - r.p_base_in_world)
+        x, y, z = (float(c) for c in p)
+        if workspace_limit_reached_xyz(self.kin, i, x, y, z, self.gait.min_singular_value):
+            s = self.terrain.axis_coordinates(float(target[0]), float(target[1]))[0]
+            raise FootholdOutOfReachError(
+                f"t={t_s:.2f}s: the {leg} foothold at {s:.2f} m along the axis is beyond the "
+                f"leg's reach (base frame {np.round(p, 3).tolist()} m): the groove is wider "
+                "than the legs span",
+                leg,
+                t_s,
+                p,
+            )
 
     # -- references -----------------------------------------------------------------------------
     def _scalar_fill(self, t_s: float) -> None:

@@ -57,15 +57,33 @@ outside the joint limits, or the foot Jacobian's lowest singular value under a t
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from steepwalk.errors import KinematicsError
 from steepwalk.planning.spline import min_jerk
 from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX
+from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import Terrain
 
 HIP_PROJECTIONS = ("normal", "vertical")  # how :func:`foothold` brings the hip onto the face
 FOOTHOLD_PLANES = ("terrain", "lift_off")  # the surface :func:`foothold` places the foot on
+
+
+class FootholdOutOfReachError(KinematicsError):
+    """A foothold on a shaped terrain that the swing leg cannot reach (a groove too wide).
+
+    Attributes:
+        leg: the swing leg.
+        time_s: when its swing was to start, s.
+        p_target_in_base: the foot-centre target (3,), m, in the desired base frame.
+    """
+
+    def __init__(self, message: str, leg: str, time_s: float, p_target_in_base: np.ndarray):
+        super().__init__(message)
+        self.leg, self.time_s, self.p_target_in_base = leg, time_s, p_target_in_base
 
 
 def forward_on_face(heading_in_world: np.ndarray, normal: np.ndarray) -> np.ndarray:
@@ -141,8 +159,36 @@ def foothold(
         anchor = hip + step_length_offset_m * fwd
     else:
         anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
+    if p_lift_in_world is not None and isinstance(terrain, AxisTerrain):
+        return _across_the_axis(terrain, lift, anchor, offset - face.offset_m,
+                                foot_radius_m - penetration_m)  # fmt: skip
     surface = anchor - (normal @ anchor - offset) * normal
     return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
+
+
+def _across_the_axis(
+    terrain: AxisTerrain, lift: np.ndarray, anchor: np.ndarray, shift_m: float, lift_m: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A foothold on a shaped terrain: the lift-off's place across its wall, on the surface.
+
+    The anchor's arc length along the axis, the lift-off contact point's distance from its
+    wall's bottom line (``|d| - w(s)``: the stance widens with diverging walls and follows a
+    turn), on the
+    surface there (its tangent plane), moved by ``shift_m`` along the normal (the lift-off's
+    offset from the surface for ``plane = 'lift_off'``, else 0) and the foot centre ``lift_m``
+    above it. The foot keeps its place across the walls whatever the roughness under it.
+    """
+    # The lift-off's contact point: the foot centre less its lift along the normal there.
+    contact = lift - (lift_m + shift_m) * terrain.face_at(lift).normal
+    s_l, d_l, _ = terrain.axis_coordinates(float(contact[0]), float(contact[1]))
+    s_a, _, _ = terrain.axis_coordinates(float(anchor[0]), float(anchor[1]))
+    across = abs(d_l) - terrain.wall_offset_at_s(s_l)
+    d = math.copysign(across + terrain.wall_offset_at_s(s_a), d_l)
+    x, y = terrain.point_from_axis(s_a, d)
+    face = terrain.face_at(np.array([x, y, anchor[2]]))
+    n = face.normal
+    surface = np.array([x, y, (face.offset_m - n[0] * x - n[1] * y) / n[2]]) + shift_m * n
+    return surface + lift_m * n, surface, n.copy()
 
 
 class SwingTrajectory:

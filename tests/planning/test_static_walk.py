@@ -13,10 +13,12 @@ from steepwalk.planning.gait import Event, State
 from steepwalk.planning.open_loop import run_open_loop
 from steepwalk.planning.static_walk import StaticWalkPlanner
 from steepwalk.planning.support import margin, project_xy, support_triangle
+from steepwalk.planning.swing import FootholdOutOfReachError
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_rotation
 from steepwalk.robot.legs import LEG_INDEX, LEGS
 from steepwalk.robot.model import HyqModel
-from steepwalk.terrain import Face, TerrainGeometry
+from steepwalk.shaped_terrain import terrain_from_config
+from steepwalk.terrain import Face, TerrainConfig, TerrainGeometry
 from tests.planning.reference_fill import reference_fill
 
 DT = 0.01
@@ -410,3 +412,67 @@ def test_reference_rate_evaluates_less_and_holds_to_first_order(setup):
         np.testing.assert_allclose(rb.p_feet_des_in_world, ra.p_feet_des_in_world, atol=2e-4)
     # com_in_base (the fill's dearest call) about ten times less often.
     assert slow_calls[0] < 0.15 * fast_calls[0]
+
+
+def _shaped_walk(setup, terrain, n_cycles: int, duration_s: float = 120.0):
+    """An open-loop walk of groove50's gait on ``terrain``: the planner, stance, references."""
+    gait = replace(load_scenario("groove50").gait, n_cycles=n_cycles)
+    pl, st = _planner(setup, gait, terrain=terrain)
+    return pl, st, run_open_loop(pl, duration_s, DT)
+
+
+def _touchdowns(pl):
+    """The feet's stance positions after each touchdown, from the machine's history."""
+    return [h for h in pl.machine.history if h.target is State.LOAD]
+
+
+def test_footholds_on_a_rough_groove_stay_on_it_within_reach_and_limits(setup):
+    """1.5 cm rough walls: each foot lands on the surface; every reference reachable in limits."""
+    _, kin, _ = setup
+    rough = terrain_from_config(TerrainConfig(roughness_m=0.015, roughness_wavelength_m=0.5))
+    pl, st, refs = _shaped_walk(setup, rough, n_cycles=1)
+    assert refs[-1].state is State.DONE and len(_touchdowns(pl)) == 4
+    assert all(r.ik_ok.all() for r in refs)
+    assert min(_min_joint_margin_rad(kin, r.q_joints_des) for r in refs) > 0.0
+    lift = pl.foot_radius_m - pl.penetration_m
+    np.testing.assert_allclose(
+        rough.signed_distances(pl.plan.feet_stance_in_world), lift, atol=5e-4
+    )
+
+    # Each foot kept its place across its wall (the roughness does not push it up or down):
+    # the contact points, the centres less their lift along the normal.
+    def contacts(feet):
+        return feet - lift * rough.normals_at(feet)
+
+    np.testing.assert_allclose(
+        np.abs(contacts(pl.plan.feet_stance_in_world)[:, 1]),
+        np.abs(contacts(st.p_feet_in_world)[:, 1]),
+        atol=1e-3,
+    )
+
+
+def test_feet_follow_diverging_walls(setup):
+    """2 deg divergence: each foot keeps its distance from its wall's line, which moves out."""
+    div = terrain_from_config(TerrainConfig(divergence_deg=2.0))
+    pl, st, _ = _shaped_walk(setup, div, n_cycles=1)
+    feet = pl.plan.feet_stance_in_world
+    lift = pl.foot_radius_m - pl.penetration_m
+    contacts0 = st.p_feet_in_world - lift * div.normals_at(st.p_feet_in_world)
+    widened = []
+    for p0, p in zip(contacts0, feet - lift * div.normals_at(feet), strict=True):
+        s0, d0, _ = div.axis_coordinates(p0[0], p0[1])
+        s, d, _ = div.axis_coordinates(p[0], p[1])
+        assert s > s0 + 0.05
+        w0, w = div.wall_offset_at_s(s0), div.wall_offset_at_s(s)
+        assert abs(d) - w == pytest.approx(abs(d0) - w0, abs=1e-3)
+        assert abs(d) - abs(d0) == pytest.approx(w - w0, abs=1e-3)  # widened with the walls
+        widened.append(w - w0)
+    assert max(widened) > 0.003  # the front feet, on the diverging part (s > 0)
+
+
+def test_walk_ends_with_a_reason_when_the_groove_is_wider_than_the_legs_span(setup):
+    """Walls diverging 25 deg: a foothold leaves the leg's reach and the planner says so."""
+    wide = terrain_from_config(TerrainConfig(divergence_deg=25.0))
+    with pytest.raises(FootholdOutOfReachError, match="wider than the legs span") as info:
+        _shaped_walk(setup, wide, n_cycles=3)
+    assert info.value.leg in LEGS and "along the axis" in str(info.value)
