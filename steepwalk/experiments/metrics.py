@@ -3,7 +3,8 @@
 Everything here reads the simulator's ground truth (for logs and metrics only; the controller
 never sees it). Definitions, as in the ``summary.json`` contract:
 
-* ``distance_m``: forward (world +x) travel of the trunk since the start.
+* ``distance_m``: forward (world +x) travel of the trunk since the start; on a shaped
+  groove (:class:`~steepwalk.shaped_terrain.AxisTerrain`) the travel along its axis.
 * ``max_stance_slip_m``: largest slip of any foot while in stance: the displacement, since that
   stance began (planned stance and true contact), of the foot's material point at the contact,
   i.e. the integral of the sliding velocity the simulator reports. The displacement of the foot
@@ -31,6 +32,7 @@ import numpy as np
 from numba import njit
 
 from steepwalk.robot.legs import N_LEGS
+from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.smallmath import dot3, dot3_einsum
 from steepwalk.terrain import TerrainGeometry
 
@@ -285,7 +287,10 @@ class RunMetrics:
             raise ValueError(f"z_base_des_in_world must be a unit (3,) vector, got {z}")
         self.z_base_des_in_world = z
         self.weight_n = float(weight_n)
+        # A shaped terrain's axis: the walk is measured along it (straight: s = x).
+        self._axis = terrain if isinstance(terrain, AxisTerrain) else None
         self.x0_m = float(p_base0_in_world[0])
+        self.s0_m = self._arc_length(p_base0_in_world) if self._axis is not None else 0.0
         self.h0_m = self._height_above_terrain(p_base0_in_world)
         self._reference = np.array(
             [self.x0_m, self.h0_m, *z, LOADED_FRACTION * self.weight_n], dtype=float
@@ -306,14 +311,26 @@ class RunMetrics:
     def _height_above_terrain(self, p: np.ndarray) -> float:
         # Along the groove's (or slope's) mid-line: in the V the wall height under a trunk that
         # shifts sideways is not the trunk's height above the walk.
-        return float(p[2] - self.terrain.height_at(float(p[0]), 0.0))
+        return float(p[2] - self._midline_height(p))
+
+    def _midline_height(self, p: np.ndarray) -> float:
+        """The terrain's height on its mid-line (y = 0, or a shaped groove's axis) beside p, m."""
+        if self._axis is None:
+            return self.terrain.height_at(float(p[0]), 0.0)
+        s = self._axis.axis_coordinates(float(p[0]), float(p[1]))[0]
+        x, y = self._axis.point_from_axis(s, 0.0)
+        return self.terrain.height_at(float(x), float(y))
+
+    def _arc_length(self, p: np.ndarray) -> float:
+        """Arc length along a shaped groove's axis of the point p (3,), m."""
+        return self._axis.axis_coordinates(float(p[0]), float(p[1]))[0]
 
     def _figure(self, name: str) -> float:
         return float(self._run[name][0])
 
     @property
     def distance_m(self) -> float:
-        """Forward (world +x) travel of the trunk since the start, m."""
+        """Forward (world +x, or along a shaped groove's axis) travel of the trunk, m."""
         return self._figure("distance_m")
 
     @property
@@ -380,10 +397,12 @@ class RunMetrics:
             v_feet_slip_in_world if use_v else self._no_slip_velocity,
             use_v,
             normals,
-            self.terrain.height_at(float(p_base_in_world[0]), 0.0),
+            self._midline_height(p_base_in_world),
             self._reference,
             self.outcome is None,
         )
+        if self._axis is not None:
+            self._run["distance_m"][0] = self._arc_length(p_base_in_world) - self.s0_m
         if code != _NONE:
             drop, tilt = self._figure("drop_m"), self._figure("tilt_deg")
             if code == _FELL:

@@ -24,6 +24,7 @@ from steepwalk.planning.static_walk import MotionReference, StaticWalkPlanner
 from steepwalk.planning.support import com_target, project_xy, support_triangle
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance
 from steepwalk.robot.model import HyqModel
+from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import TerrainGeometry
 
 
@@ -97,10 +98,23 @@ class WalkTask:
             scenario, believed, kinematics, model, start
         )
         self.x0_m = float(start.p_base_in_world[0])
+        self.s0_m = (
+            believed.axis_coordinates(self.x0_m, float(start.p_base_in_world[1]))[0]
+            if isinstance(believed, AxisTerrain)
+            else 0.0
+        )
         self.started = False
         self.stopping = False
         self.steps_completed = 0
         self._last_state = self.reference.state
+
+    def _travelled(self, p_base_in_world: np.ndarray) -> float:
+        """The estimated travel, m: along x, or along the believed groove's axis if it has one."""
+        terrain = self.planner.terrain
+        if isinstance(terrain, AxisTerrain):
+            s = terrain.axis_coordinates(float(p_base_in_world[0]), float(p_base_in_world[1]))[0]
+            return s - self.s0_m
+        return float(p_base_in_world[0]) - self.x0_m
 
     def update(self, t_s: float, est: EstimatedState) -> MotionReference:
         """Advance the plan with the latest estimate."""
@@ -109,7 +123,7 @@ class WalkTask:
             self.planner.start(t_s)
             self.started = True
         if self.started and not self.stopping:
-            travelled = float(est.p_base_in_world[0]) - self.x0_m
+            travelled = self._travelled(est.p_base_in_world)
             cycles_done = gait.n_cycles and self.steps_completed >= gait.n_cycles * len(
                 gait.sequence
             )

@@ -160,26 +160,33 @@ def foothold(
     else:
         anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
     if p_lift_in_world is not None and isinstance(terrain, AxisTerrain):
-        return _across_the_axis(terrain, lift, anchor, offset - face.offset_m,
-                                foot_radius_m - penetration_m)  # fmt: skip
+        return _across_the_axis(
+            terrain, lift, anchor, foot_radius_m - penetration_m, plane == "lift_off"
+        )
     surface = anchor - (normal @ anchor - offset) * normal
     return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
 
 
 def _across_the_axis(
-    terrain: AxisTerrain, lift: np.ndarray, anchor: np.ndarray, shift_m: float, lift_m: float
+    terrain: AxisTerrain, lift: np.ndarray, anchor: np.ndarray, lift_m: float, keep_drift: bool
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A foothold on a shaped terrain: the lift-off's place across its wall, on the surface.
 
-    The anchor's arc length along the axis, the lift-off contact point's distance from its
-    wall's bottom line (``|d| - w(s)``: the stance widens with diverging walls and follows a
-    turn), on the
-    surface there (its tangent plane), moved by ``shift_m`` along the normal (the lift-off's
-    offset from the surface for ``plane = 'lift_off'``, else 0) and the foot centre ``lift_m``
-    above it. The foot keeps its place across the walls whatever the roughness under it.
+    The lift-off's contact point is the foot of the perpendicular from the foot centre to the
+    surface (two tangent-plane steps); the target has the anchor's arc length along the axis
+    and the contact's distance from its wall's bottom line (``|d| - w(s)``: the stance widens
+    with diverging walls and follows a turn), on the surface there (its tangent plane). With
+    ``keep_drift`` (``plane = 'lift_off'``) it is moved along the normal by the lift-off
+    centre's distance from the surface less ``lift_m`` (the estimate's drift), and the foot
+    centre is ``lift_m`` above that. The foot keeps its place across the walls whatever the
+    roughness under it.
     """
-    # The lift-off's contact point: the foot centre less its lift along the normal there.
-    contact = lift - (lift_m + shift_m) * terrain.face_at(lift).normal
+    contact = lift
+    for _ in range(2):
+        face = terrain.face_at(contact)
+        height = float(face.normal @ lift) - face.offset_m
+        contact = lift - height * face.normal
+    shift_m = height - lift_m if keep_drift else 0.0
     s_l, d_l, _ = terrain.axis_coordinates(float(contact[0]), float(contact[1]))
     s_a, _, _ = terrain.axis_coordinates(float(anchor[0]), float(anchor[1]))
     across = abs(d_l) - terrain.wall_offset_at_s(s_l)

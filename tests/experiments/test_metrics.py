@@ -1,9 +1,11 @@
 """Ground-truth metrics: slip from stance start, tangential ratio, fall and slip outcomes."""
 
 import numpy as np
+import pytest
 
 from steepwalk.experiments.metrics import RunMetrics
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.shaped_terrain import terrain_from_config
+from steepwalk.terrain import TerrainConfig, TerrainGeometry
 
 FEET = np.array([[0.37, 0.33, 0.4], [-0.37, 0.33, 0.4], [0.37, -0.33, 0.4], [-0.37, -0.33, 0.4]])
 
@@ -112,3 +114,16 @@ def test_rejects_a_non_unit_desired_axis():
 
     with pytest.raises(ValueError, match="z_base_des_in_world"):
         RunMetrics(TerrainGeometry.from_degrees("flat", 0), 850.0, np.zeros(3), (0, 0, 2.0))
+
+
+def test_distance_is_measured_along_a_turning_grooves_axis():
+    """On a 30 deg turn of radius 2 m the distance is the arc length along the axis."""
+    turn = terrain_from_config(TerrainConfig(turn_deg=30.0, turn_radius_m=2.0))
+    start = np.array([0.0, 0.0, 1.0])
+    m = RunMetrics(turn, 850.0, start)
+    for s in (0.3, 1.0, 1.8, 2.5):
+        x, y = turn.point_from_axis(s, 0.05)
+        p = np.array([x, y, 1.0 + turn.height_at(*turn.point_from_axis(s, 0.0))])
+        _step(m, s, FEET, np.zeros((4, 3)), p_base=p)
+        assert m.distance_m == pytest.approx(s, abs=1e-12)
+    assert m.max_height_drop_m < 1e-12  # the height is taken on the axis, not at y = 0

@@ -14,7 +14,8 @@ from steepwalk.planning.swing import (
 from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.legs import FOOT_RADIUS_M
 from steepwalk.robot.model import HyqModel
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.shaped_terrain import terrain_from_config
+from steepwalk.terrain import TerrainConfig, TerrainGeometry
 
 GAIT = GaitConfig()
 GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
@@ -207,3 +208,34 @@ def test_search_stops_before_singularity():
     res_sv = kin.min_singular_values(kin.inverse(np.tile(p_stop, (4, 1))).q_joints_rad)[0]
     assert res_sv >= GAIT.min_singular_value
     assert np.linalg.norm(p_stop - kin.hip_in_base[0]) < 0.776
+
+
+@pytest.mark.parametrize("plane", ["terrain", "lift_off"])
+def test_foothold_on_a_shaped_groove_keeps_its_place_across_the_wall(plane):
+    """Rough, diverging walls: on the surface, as far from the wall's line as the lift-off.
+
+    The target keeps the lift-off contact's distance from its wall's line, stepLoff ahead of
+    the hip, with the lift-off's drift off the surface kept (``lift_off``).
+    """
+    shaped = terrain_from_config(
+        TerrainConfig(divergence_deg=3.0, roughness_m=0.015, roughness_wavelength_m=0.5)
+    )
+    lift_m = FOOT_RADIUS_M - 0.002
+    contact = np.array([0.6, 0.45, shaped.height_at(0.6, 0.45)])
+    drift = 0.004 if plane == "lift_off" else 0.0  # the estimate 4 mm off the surface
+    n_l = shaped.normal_at(contact)
+    lift = contact + (lift_m + drift) * n_l
+    hip = np.array([0.62, 0.207, 1.2])
+    p, surface, n = foothold(
+        hip, shaped, 0.11, p_lift_in_world=lift, penetration_m=0.002, plane=plane
+    )
+    touch = surface - drift * n  # the drift is measured from the tangent plane at the centre
+    np.testing.assert_allclose(n, shaped.normal_at(touch), atol=1e-12 if drift == 0 else 1e-3)
+    assert shaped.signed_distance(touch) == pytest.approx(0.0, abs=1e-12 if drift == 0 else 1e-4)
+    np.testing.assert_allclose(p, surface + lift_m * n, atol=1e-15)
+    s_l, d_l, _ = shaped.axis_coordinates(*contact[:2])
+    s_t, d_t, _ = shaped.axis_coordinates(*touch[:2])
+    assert abs(d_t) - shaped.wall_offset_at_s(s_t) == pytest.approx(
+        abs(d_l) - shaped.wall_offset_at_s(s_l), abs=2e-4
+    )
+    assert s_t > s_l + 0.15  # a step ahead (stepLoff beyond the hip, measured on the face)
