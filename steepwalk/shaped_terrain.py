@@ -155,6 +155,13 @@ def _surface_kernel(x: float, y: float, par: np.ndarray, modes: np.ndarray) -> t
 
 
 @njit(cache=True)
+def _midline_height_kernel(x: float, y: float, par: np.ndarray, modes: np.ndarray) -> float:
+    """The surface height at the axis point closest to (x, y) (its offset ``d`` taken off), m."""
+    _, d, psi, _ = _axis_kernel(x, y, par)
+    return _surface_kernel(x + d * math.sin(psi), y - d * math.cos(psi), par, modes)[0]
+
+
+@njit(cache=True)
 def _normals_kernel(points: np.ndarray, par: np.ndarray, modes: np.ndarray, out: np.ndarray):
     """``out[i]``: the unit surface normal under ``points[i]`` (x, y), pointing up."""
     for i in range(points.shape[0]):
@@ -264,6 +271,9 @@ class AxisTerrain(Protocol):
     def wall_offset_at_s(self, s_m: float) -> float:
         """How far each groove wall's bottom line is outside the axis at ``s_m``, m."""
 
+    def midline_height_at(self, x_m: float, y_m: float) -> float:
+        """The height of the axis point closest to (x, y), m (the groove's mid-line)."""
+
 
 @dataclass(frozen=True, eq=False)
 class ShapedTerrain:
@@ -301,6 +311,7 @@ class ShapedTerrain:
         par[_P_LEN] = self.length_m
         par[_P_TANDIV] = math.tan(self.divergence_rad)
         object.__setattr__(self, "_par", par)
+        object.__setattr__(self, "_last", [np.zeros((0, 3)), np.zeros((0, 3))])
 
     # -- axis ---------------------------------------------------------------------------------
     def axis_coordinates(self, x_m: float, y_m: float) -> tuple[float, float, float]:
@@ -333,6 +344,10 @@ class ShapedTerrain:
     def surface(self, x_m: float, y_m: float) -> tuple[float, float, float, int]:
         """``(z, dz/dx, dz/dy, face)`` of the surface at (x, y) (see :func:`_surface_kernel`)."""
         return _surface_kernel(float(x_m), float(y_m), self._par, self.modes)
+
+    def midline_height_at(self, x_m: float, y_m: float) -> float:
+        """The height of the axis point closest to (x, y), m (the groove's mid-line)."""
+        return _midline_height_kernel(float(x_m), float(y_m), self._par, self.modes)
 
     def heights(self, xs_m: np.ndarray, ys_m: np.ndarray) -> np.ndarray:
         """Heights (len(ys), len(xs)) on the grid of ``xs_m`` x ``ys_m``, rows along y, m."""
@@ -367,16 +382,28 @@ class ShapedTerrain:
         return Face(name, n, float(n @ np.array([x, y, z])))
 
     def normals_at(self, points_in_world: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """Unit surface normals (n, 3) under each of ``points_in_world`` (n, 3), m."""
+        """Unit surface normals (n, 3) under each of ``points_in_world`` (n, 3), m.
+
+        The last call's points and normals are kept: the backend and the metrics ask for the
+        same four feet every cycle, and the second asks for free.
+        """
         points = np.ascontiguousarray(points_in_world, dtype=float)
         if out is None:
             out = np.empty((len(points), 3))
+        last = self._last  # [points, normals] of the last call
+        if last[0].shape == points.shape and np.array_equal(last[0], points):
+            out[:] = last[1]
+            return out
         _normals_kernel(points, self._par, self.modes, out)
+        last[0], last[1] = points.copy(), out.copy()
         return out
 
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
         """Unit normal (3,) of the surface under ``p_in_world``, pointing into free space."""
-        return self.normals_at(np.asarray(p_in_world, dtype=float).reshape(1, 3))[0]
+        _, gx, gy, _ = _surface_kernel(float(p_in_world[0]), float(p_in_world[1]), self._par,
+                                       self.modes)  # fmt: skip
+        inv = 1.0 / math.sqrt(gx * gx + gy * gy + 1.0)
+        return np.array([-gx * inv, -gy * inv, inv])
 
     def signed_distances(self, points_in_world: np.ndarray) -> np.ndarray:
         """Distance of each point of (..., 3) from the surface, m, positive above (first order).

@@ -360,6 +360,47 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
     return rows
 
 
+TERRAIN_BENCH = (
+    ("planar 50 deg groove", {}),
+    ("groove50-irregular (1.5 cm, 64 modes)", {"roughness_m": 0.015}),
+    ("30 deg turn, 2 deg divergence, 1.5 cm rough", {"turn_deg": 30.0, "divergence_deg": 2.0,
+                                                     "roughness_m": 0.015}),
+)  # fmt: skip
+"""The terrains :func:`terrain_bench_rows` times: ``(name, [terrain] keys)``."""
+
+
+def terrain_bench_rows(repeats: int = 2000) -> list[dict]:
+    """Time the terrain queries of one control cycle, four feet, on planar and shaped terrains.
+
+    A cycle asks the normals under the four feet three times (:meth:`normals_at`: the
+    backend's slip velocity and the metrics at the true feet, which a shaped terrain answers
+    once, and the planner's contact normals at the desired feet) and the mid-line height under
+    the trunk (the metrics).
+    """
+    from steepwalk.experiments.metrics import RunMetrics
+    from steepwalk.shaped_terrain import terrain_from_config
+    from steepwalk.terrain import TerrainConfig
+
+    feet = np.array([[0.75, 0.45, 0.6], [-0.75, 0.45, 0.6], [0.75, -0.45, 0.6],
+                     [-0.75, -0.45, 0.6]])  # fmt: skip
+    base = np.array([0.0, 0.0, 1.1])
+    rows = []
+    for name, keys in TERRAIN_BENCH:
+        terrain = terrain_from_config(TerrainConfig(**keys))
+        metrics = RunMetrics(terrain, 850.0, base)
+        out = np.empty((4, 3))
+
+        def cycle(k, terrain=terrain, metrics=metrics, out=out):
+            shifted = feet + 1e-4 * (k % 100)
+            terrain.normals_at(shifted, out=out)
+            terrain.normals_at(shifted, out=out)
+            metrics._midline_height(base)
+            terrain.normals_at(shifted + 1e-6)  # the planner's: at the desired feet
+
+        rows.append({"name": f"terrain queries of a cycle: {name}", **time_call(cycle, repeats)})
+    return rows
+
+
 def _plain_table(title: str, rows: list[dict]) -> str:
     lines = [title, f"{'':2s}{'benchmark':66s} {'median us':>10s} {'p99 us':>10s} {'n':>6s}"]
     for r in rows:
@@ -387,11 +428,15 @@ def run_bench(repeats: int = 2000) -> str:
         f"{whole['median_us']:.0f} us median",
         "",
         _plain_table("Static-walk planner, per cycle", planner),
+        "",
+        _plain_table("Terrain, per control cycle (four feet)", terrain_bench_rows(repeats)),
     ]
     return "\n".join(lines)
 
 
 __all__ = [
+    "TERRAIN_BENCH",
+    "terrain_bench_rows",
     "cycle_bench_rows",
     "format_table",
     "planner_bench_rows",

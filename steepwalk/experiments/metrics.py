@@ -317,9 +317,7 @@ class RunMetrics:
         """The terrain's height on its mid-line (y = 0, or a shaped groove's axis) beside p, m."""
         if self._axis is None:
             return self.terrain.height_at(float(p[0]), 0.0)
-        s = self._axis.axis_coordinates(float(p[0]), float(p[1]))[0]
-        x, y = self._axis.point_from_axis(s, 0.0)
-        return self.terrain.height_at(float(x), float(y))
+        return self._axis.midline_height_at(float(p[0]), float(p[1]))
 
     def _arc_length(self, p: np.ndarray) -> float:
         """Arc length along a shaped groove's axis of the point p (3,), m."""

@@ -689,8 +689,8 @@ class StaticWalkPlanner:
     def _feet_normals(self, feet: list) -> list[float]:
         """The believed terrain's unit normal under each foot (12 floats, world frame)."""
         normals = self._normals_f
-        if normals is None:
-            return [c for p in feet for c in self.terrain.normal_at(np.asarray(p)).tolist()]
+        if normals is None:  # a terrain that is not faces: one call for the four feet
+            return self.terrain.normals_at(np.asarray(feet, dtype=float)).ravel().tolist()
         face_index = self.terrain.face_index
         nrm = []
         for p in feet:
