@@ -52,7 +52,7 @@ from steepwalk.terrain import Face, TerrainConfig, TerrainGeometry
 TURN_START_M = 0.5
 """Arc length along the axis at which a turning groove's arc begins, m (the issue's 0.5 m)."""
 
-N_MODES = 64
+N_MODES = 32
 """Number of cosine modes of the roughness field."""
 
 _KIND_CODE = {"flat": 0, "slope": 1, "groove": 2}

@@ -362,7 +362,7 @@ def cycle_bench_rows(repeats: int = 2000, scenario: str = "stand50") -> list[dic
 
 TERRAIN_BENCH = (
     ("planar 50 deg groove", {}),
-    ("groove50-irregular (1.5 cm, 64 modes)", {"roughness_m": 0.015}),
+    ("groove50-irregular (1.5 cm, 32 modes)", {"roughness_m": 0.015}),
     ("30 deg turn, 2 deg divergence, 1.5 cm rough", {"turn_deg": 30.0, "divergence_deg": 2.0,
                                                      "roughness_m": 0.015}),
 )  # fmt: skip
@@ -390,12 +390,14 @@ def terrain_bench_rows(repeats: int = 2000) -> list[dict]:
         metrics = RunMetrics(terrain, 850.0, base)
         out = np.empty((4, 3))
 
-        def cycle(k, terrain=terrain, metrics=metrics, out=out):
-            shifted = feet + 1e-4 * (k % 100)
-            terrain.normals_at(shifted, out=out)
-            terrain.normals_at(shifted, out=out)
+        true_feet = [feet + 1e-4 * k for k in range(100)]  # moving feet: no repeated query
+        des_feet = [p + 1e-6 for p in true_feet]
+
+        def cycle(k, terrain=terrain, metrics=metrics, out=out, true=true_feet, des=des_feet):
+            terrain.normals_at(true[k % 100], out=out)
+            terrain.normals_at(true[k % 100], out=out)
             metrics._midline_height(base)
-            terrain.normals_at(shifted + 1e-6)  # the planner's: at the desired feet
+            terrain.normals_at(des[k % 100])  # the planner's: at the desired feet
 
         rows.append({"name": f"terrain queries of a cycle: {name}", **time_call(cycle, repeats)})
     return rows
