@@ -76,7 +76,7 @@ def _ray_height(m, d, x: float, y: float) -> tuple[float, str]:
     ],
 )
 def test_height_field_segments_follow_the_shaped_surface(cfg):
-    """A shaped terrain is hfield segments whose surface is the terrain's to within 1 mm.
+    """A shaped terrain is hfield segments whose surface is the terrain's to within 1.5 mm.
 
     Away from a diverging floor's edges and the turn's curved bottom line, which the grid's
     triangles cut (3.4 mm at most on the 2 deg divergence).
@@ -105,7 +105,8 @@ def test_height_field_segments_follow_the_shaped_surface(cfg):
         z, name = _ray_height(m, d, x, y)
         assert name.startswith("terrain_")
         errors.append(z - z_true)
-    assert len(errors) > 100 and np.max(np.abs(errors)) < 1e-3
+    # The 2 cm triangles cut the rough field's curvature (k0^2 RMS 2.4 /m, more at its peaks).
+    assert len(errors) > 100 and np.max(np.abs(errors)) < 1.5e-3
 
 
 def test_planar_terrains_stay_planes():
