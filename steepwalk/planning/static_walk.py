@@ -19,7 +19,11 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
   target moves up and down the slope relative to the feet's centroid (+-3 cm on 20 deg with the
   mean height instead).
   The trunk is kept level (or at ``GaitConfig.trunk_pitch_deg``) at the heading it had at
-  :meth:`reset` (``omega_des = 0``).
+  :meth:`reset` (``omega_des = 0``); on a terrain with an axis
+  (:class:`~steepwalk.shaped_terrain.AxisTerrain`: a turning groove) each move-CoM also turns
+  it, by a minimum-jerk spline of the yaw over ``t_mcom`` (``omega_des`` its rate about z), to
+  the axis heading at the CoM goal (at 1 kHz references: below, the yaw holds between
+  evaluations).
 * Stance-leg references (sec. 3.1, eq. 13): each stance foot is fixed in world at its touchdown
   point; the exact integral of eq. (13) is ``p_foot_in_base = R_des^T (p_foot - p_base_des)``
   and its velocity ``R_des^T (-v_base_des - omega_des x (p_foot - p_base_des))``; joint angles and
@@ -127,6 +131,8 @@ class PhasePlan:
         workspace_hit: the searching foot has reached the workspace limit in this step.
         R_des: desired trunk orientation, base to world (3, 3).
         feet_stance_in_world: (4, 3) where each stance foot is held, m, world frame.
+        yaw_spline: on a shaped groove's axis (a turn), the trunk's yaw in move-CoM, rad
+            (None: the yaw holds).
     """
 
     phase_start_s: float = 0.0
@@ -139,6 +145,7 @@ class PhasePlan:
     workspace_hit: bool = False
     R_des: np.ndarray = field(default_factory=lambda: np.eye(3))
     feet_stance_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
+    yaw_spline: QuinticSpline | None = None
 
 
 class StaticWalkPlanner:
@@ -234,6 +241,7 @@ class StaticWalkPlanner:
         self._qd_scratch = np.zeros(N_JOINTS)
         self.plan = PhasePlan()
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
+        self._omega_f = [0.0, 0.0, 0.0]  # omega_des, rad/s, world (a turn's yaw rate)
         self._legs = LegScratch(kinematics)
         # Below the 1 kHz control rate the expensive references are held between evaluations.
         self._held = None if gait.reference_rate_hz >= 1000.0 else _HeldReferences(
@@ -282,6 +290,8 @@ class StaticWalkPlanner:
             (np.asarray(p_feet_in_world) - p_base_in_world) @ np.asarray(R_base_to_world)
         ).q_joints_rad
         self.plan.com_spline = self.plan.f_spline = self.plan.swing = None
+        self.plan.yaw_spline = None
+        self._omega_f = [0.0, 0.0, 0.0]
         self._blend = None
         self._initialised = True
         self._fill(self, t_s)
@@ -408,11 +418,15 @@ class StaticWalkPlanner:
             z = self.terrain.footing_height_at(plan.feet_stance_in_world, x, y) + g.height_m
             goal = np.array([x, y, z])
             plan.com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
+            plan.yaw_spline = self._yaw_spline(goal)
             r.com_target = target
             plan.f_spline = None
             plan.workspace_hit = False
             plan.hold_from_s = None
         elif s is State.UNLOAD:
+            if plan.yaw_spline is not None:  # the turn of this move-CoM, to its end
+                self._set_yaw(plan.yaw_spline.evaluate_floats(g.t_move_com_s)[0][0], 0.0)
+                plan.yaw_spline = None
             plan.com_spline = None
             plan.f_spline = min_jerk(g.t_load_s, r.f_max_n[i], 0.0)
         elif s is State.SWING:
@@ -455,6 +469,32 @@ class StaticWalkPlanner:
         elif s is State.DONE:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
+
+    def _yaw_spline(self, com_goal: np.ndarray) -> QuinticSpline | None:
+        """The trunk's yaw from now to the axis heading at the CoM's goal (a turn), or None.
+
+        On a terrain with an axis (:class:`~steepwalk.shaped_terrain.AxisTerrain`) the heading
+        follows the axis: each move-CoM turns the trunk, by a minimum-jerk spline over
+        ``t_move_com``, to the axis heading at its CoM goal. None on a straight axis, on the
+        paper's terrains, or when the heading is already there.
+        """
+        if not isinstance(self.terrain, AxisTerrain):
+            return None
+        goal = self.terrain.axis_coordinates(float(com_goal[0]), float(com_goal[1]))[2]
+        x = self.plan.R_des[:, 0]
+        now = float(np.arctan2(x[1], x[0]))
+        if goal == now:
+            return None
+        return min_jerk(self.gait.t_move_com_s, now, goal)
+
+    def _set_yaw(self, yaw_rad: float, yaw_rate_rad_s: float) -> None:
+        """Desired trunk attitude: ``yaw_rad`` about z, the gait's pitch; its yaw rate."""
+        c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        self.plan.R_des = Rz @ pitch_rotation(np.deg2rad(self.gait.trunk_pitch_deg))
+        self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
+        self._legs.R[:] = self._R_f
+        self._omega_f = [0.0, 0.0, float(yaw_rate_rad_s)]
 
     def _check_reach(self, t_s: float, leg: str, i: int, target: np.ndarray) -> None:
         """Raise :class:`FootholdOutOfReachError` if the swing leg cannot reach ``target``.
@@ -501,6 +541,9 @@ class StaticWalkPlanner:
         r.search_stopped = plan.workspace_hit
         airborne = s is State.SWING or s is State.SEARCH
         com, com_v, com_a, f_max, stance = self._spline_references(tau, airborne, i)
+        if plan.yaw_spline is not None:
+            (yaw,), (yaw_rate,), _ = plan.yaw_spline.evaluate_floats(tau)
+            self._set_yaw(yaw, yaw_rate)
         R_f = self._R_f
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
         cb0, cb1, cb2 = self._com_b(r.q_joints_des)
@@ -520,7 +563,7 @@ class StaticWalkPlanner:
             v_feet[3 * i : 3 * i + 3] = v_sw
         flat_feet = [c for p in feet for c in p]
         self._fbuf[:] = (
-            com + com_v + com_a + base + list(R_f) + [0.0, 0.0, 0.0] + f_max
+            com + com_v + com_a + base + list(R_f) + self._omega_f + f_max
             + flat_feet + v_feet + in_base + q + qd + self._feet_normals(feet)
         )  # fmt: skip
         self._bbuf[:] = stance + ok

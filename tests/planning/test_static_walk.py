@@ -17,7 +17,7 @@ from steepwalk.planning.swing import FootholdOutOfReachError
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_rotation
 from steepwalk.robot.legs import LEG_INDEX, LEGS
 from steepwalk.robot.model import HyqModel
-from steepwalk.shaped_terrain import terrain_from_config
+from steepwalk.shaped_terrain import Axis, ShapedTerrain, terrain_from_config
 from steepwalk.terrain import Face, TerrainConfig, TerrainGeometry
 from tests.planning.reference_fill import reference_fill
 
@@ -98,7 +98,7 @@ def test_com_target_inside_support_triangle_with_margin(walk):
         for k in range(1, len(refs))
         if refs[k - 1].state is State.MOVE_COM and refs[k].state is not State.MOVE_COM
     ]
-    assert len(ends) == 8
+    assert len(ends) == 20
     for r in ends:
         tri = project_xy(support_triangle(r.p_feet_des_in_world, r.swing_leg))
         np.testing.assert_allclose(r.com_in_world[:2], r.com_target.point_xy, atol=1e-6)
@@ -476,3 +476,31 @@ def test_walk_ends_with_a_reason_when_the_groove_is_wider_than_the_legs_span(set
     with pytest.raises(FootholdOutOfReachError, match="wider than the legs span") as info:
         _shaped_walk(setup, wide, n_cycles=3)
     assert info.value.leg in LEGS and "along the axis" in str(info.value)
+
+
+def test_the_trunk_heading_follows_a_turning_axis(setup):
+    """A groove turning right: the desired yaw follows the axis, the feet keep their place.
+
+    A 60 deg turn of 2 m radius from 0.3 m on: after each move-CoM the desired yaw is the
+    axis heading at the CoM; the feet's contacts stay as far from the axis as at the start.
+    """
+    theta = np.deg2rad(50.0)
+    turn = ShapedTerrain("groove", theta, theta, axis=Axis(np.deg2rad(-60.0), 2.0, start_m=0.3))
+    pl, st, refs = _shaped_walk(setup, turn, n_cycles=5, duration_s=300.0)
+    assert refs[-1].state is State.DONE and all(r.ik_ok.all() for r in refs)
+    ends = [
+        refs[k - 1] for k in range(1, len(refs))
+        if refs[k - 1].state is State.MOVE_COM and refs[k].state is not State.MOVE_COM
+    ]  # fmt: skip
+    assert len(ends) == 20
+    for r in ends:
+        _, _, heading = turn.axis_coordinates(r.com_in_world[0], r.com_in_world[1])
+        x = r.R_base_to_world_des[:, 0]
+        assert np.arctan2(x[1], x[0]) == pytest.approx(heading, abs=1e-3)
+    assert np.rad2deg(heading) < -2.0  # it did turn
+    lift = pl.foot_radius_m - pl.penetration_m
+    contacts = pl.plan.feet_stance_in_world - lift * turn.normals_at(pl.plan.feet_stance_in_world)
+    start = st.p_feet_in_world - lift * turn.normals_at(st.p_feet_in_world)
+    d = [abs(turn.axis_coordinates(p[0], p[1])[1]) for p in contacts]
+    d0 = [abs(turn.axis_coordinates(p[0], p[1])[1]) for p in start]
+    np.testing.assert_allclose(d, d0, atol=2e-3)
