@@ -19,6 +19,9 @@ keeps its keys flat (and in their order) and hands each layer its own part:
 :class:`~steepwalk.experiments.beliefs.BeliefErrors`. This module re-exports every section class.
 
 The keys ``terrain.kind``, ``terrain.theta_deg``, ``terrain.mu``, ``terrain.length_m``,
+``terrain.theta_end_deg``, ``terrain.divergence_deg``, ``terrain.turn_deg``,
+``terrain.turn_radius_m``, ``terrain.roughness_m``, ``terrain.roughness_wavelength_m``,
+``terrain.seed``,
 ``controller.mu``, ``controller.rate_hz``, ``controller.slope_error_deg``,
 ``controller.normal_error_deg``,
 ``controller.com_offset_x_m``, ``controller.com_offset_y_m``, ``robot.torque_limits`` and
