@@ -13,6 +13,7 @@ from steepwalk.experiments.beliefs import (
     believed_terrain,
 )
 from steepwalk.robot.model import HyqModel
+from steepwalk.shaped_terrain import ShapedTerrain, terrain_from_config
 from steepwalk.terrain import TerrainConfig
 
 
@@ -29,6 +30,24 @@ def test_normal_error_gives_a_normals_terrain_only_when_set():
     tilted = believed_normals_terrain(told, BeliefErrors(normal_error_deg=10.0))
     assert tilted.kind == told.kind
     assert tilted.theta_rad == pytest.approx(told.theta_rad + math.radians(10.0))
+
+
+def test_a_shaped_terrain_is_told_exactly_with_the_slope_error_on_every_inclination():
+    """Shape keys set: the told terrain is the shaped one, both inclinations offset."""
+    cfg = TerrainConfig(theta_deg=40.0, theta_end_deg=55.0, roughness_m=0.01)
+    told = believed_terrain(cfg, BeliefErrors(slope_error_deg=5.0))
+    assert isinstance(told, ShapedTerrain)
+    assert told.theta_rad == pytest.approx(math.radians(45.0))
+    assert told.theta_end_rad == pytest.approx(math.radians(60.0))
+    exact = believed_terrain(cfg, BeliefErrors())
+    assert exact.height_at(1.0, 0.5) == terrain_from_config(cfg).height_at(1.0, 0.5)
+
+
+def test_a_normal_error_on_a_shaped_terrain_is_refused():
+    """normal_error_deg tilts faces; a shaped terrain has none: a ConfigError names the key."""
+    told = believed_terrain(TerrainConfig(roughness_m=0.01), BeliefErrors())
+    with pytest.raises(ConfigError, match=r"controller\.normal_error_deg = 5\.0 is invalid"):
+        believed_normals_terrain(told, BeliefErrors(normal_error_deg=5.0))
 
 
 def test_com_offset_moves_the_models_com():

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
-from steepwalk.experiments.bench import format_table, qp_bench_rows
+from steepwalk.experiments.bench import (
+    TERRAIN_BENCH,
+    format_table,
+    qp_bench_rows,
+    terrain_bench_rows,
+)
 
 
 def test_qp_bench_rows_structure():
@@ -38,3 +43,10 @@ def test_cycle_bench_rows_cover_the_whole_controller_cycle():
     assert loop["median_us"] >= by_name["whole controller cycle"]["median_us"]
     for r in rows:
         assert 0 < r["median_us"] <= r["p99_us"] and r["n"] == 20
+
+
+def test_terrain_bench_rows_time_each_terrain():
+    """One row per terrain of TERRAIN_BENCH, each with a positive median and its count."""
+    rows = terrain_bench_rows(repeats=50)
+    assert [r["name"].split(": ", 1)[1] for r in rows] == [name for name, _ in TERRAIN_BENCH]
+    assert all(r["median_us"] > 0 and r["n"] == 50 for r in rows)

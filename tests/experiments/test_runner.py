@@ -231,3 +231,21 @@ def test_the_derived_force_channels_split_the_measured_force_about_the_true_norm
             assert log["ft_meas_n"][row, i] == pytest.approx(
                 np.linalg.norm(f - (f @ n) * n), abs=1e-9
             )
+
+
+def test_a_shaped_scenario_builds_height_fields_and_starts_on_them():
+    """groove50-irregular: the world is height fields, the feet start on the rough surface."""
+    from steepwalk.experiments.runner import build_stack, true_terrain
+    from steepwalk.shaped_terrain import ShapedTerrain
+
+    scenario = load_scenario("groove50-irregular")
+    stack = build_stack(scenario)
+    try:
+        assert isinstance(true_terrain(scenario), ShapedTerrain)
+        assert stack.backend.model.nhfield == 7
+        lift = scenario.sim.foot_penetration_m
+        gaps = stack.metrics.terrain.signed_distances(stack.start.p_feet_in_world)
+        radius = stack.true_model.description.foot_radius_m
+        np.testing.assert_allclose(gaps, radius - lift, atol=2e-4)
+    finally:
+        stack.backend.close()
