@@ -22,7 +22,8 @@ from pathlib import Path
 from steepwalk.experiments.run_log import load_log
 from steepwalk.identification.foot_compliance import FootCompliance, fit_foot_compliance
 from steepwalk.robot.legs import FOOT_RADIUS_M
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.shaped_terrain import terrain_from_config
+from steepwalk.terrain import TerrainConfig
 
 __all__ = ["FootCompliance", "fit_foot_compliance", "foot_compliance_from_run"]
 
@@ -47,7 +48,7 @@ def foot_compliance_from_run(run_dir: Path | str, min_force_n: float = 30.0) -> 
         raise ValueError(f"--min-force {min_force_n}: must be >= 0 N")
     log, _ = load_log(run_dir / "log.npz")
     t = json.loads((run_dir / "summary.json").read_text())["config"]["terrain"]
-    terrain = TerrainGeometry.from_degrees(t["kind"], t["theta_deg"], t["length_m"])
+    terrain = terrain_from_config(TerrainConfig(**t))  # planar, or the run's shaped terrain
     distance = terrain.signed_distances(log["p_feet_true_in_world"])  # (T, 4), m
     loaded = log["stance_planned"].astype(bool) & (log["fn_meas_n"] > min_force_n)
     return fit_foot_compliance(FOOT_RADIUS_M - distance[loaded], log["fn_meas_n"][loaded])
