@@ -160,6 +160,12 @@ def foothold(
     else:
         anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
     if p_lift_in_world is not None and isinstance(terrain, AxisTerrain):
+        # The forward coordinate in plan view, along the heading: on a rough face the tangent
+        # plane's tilt along x would otherwise lengthen or shorten the step by the hip's height
+        # over the foot times that tilt (+-7 cm on 1.5 cm roughness).
+        h = np.array([heading_in_world[0], heading_in_world[1], 0.0], dtype=float)
+        h /= np.linalg.norm(h)
+        anchor = lift + ((hip - lift) @ h + step_length_offset_m) * h
         return _across_the_axis(
             terrain, lift, anchor, foot_radius_m - penetration_m, plane == "lift_off"
         )
@@ -173,7 +179,8 @@ def _across_the_axis(
     """A foothold on a shaped terrain: the lift-off's place across its wall, on the surface.
 
     The lift-off's contact point is the foot of the perpendicular from the foot centre to the
-    surface (two tangent-plane steps); the target has the anchor's arc length along the axis
+    surface (two tangent-plane steps); the target has the anchor's (the lift-off moved along
+    the heading in plan view until ``stepLoff`` ahead of the hip) arc length along the axis
     and the contact's distance from its wall's bottom line (``|d| - w(s)``: the stance widens
     with diverging walls and follows a turn), on the surface there (its tangent plane). With
     ``keep_drift`` (``plane = 'lift_off'``) it is moved along the normal by the lift-off

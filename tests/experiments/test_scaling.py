@@ -57,11 +57,27 @@ def test_go2_is_scaled_by_dimension():
     assert go2.controller.mu == hyq.controller.mu and go2.terrain == hyq.terrain
 
 
+def _load_for(scenario: str, name: str):
+    """The scenario for robot ``name``, or None if its walls leave that robot's legs' reach.
+
+    ``groove50-diverging``'s walls (2 deg over 4 m) are beyond the smaller robots' reach: the
+    terrain check refuses them by design, naming ``terrain.divergence_deg``.
+    """
+    try:
+        return load_scenario(scenario, [f"robot.name={name}"])
+    except ConfigError as exc:
+        if exc.key != "terrain.divergence_deg":
+            raise
+        return None
+
+
 @pytest.mark.parametrize("name", ROBOT_NAMES)
 def test_every_robot_loads_every_scenario(name):
     """--set robot.name=NAME gives valid gait, controller and task sections for each scenario."""
     for scenario in available_scenarios():
-        s = load_scenario(scenario, [f"robot.name={name}"])
+        s = _load_for(scenario, name)
+        if s is None:
+            continue
         assert s.robot.name == name and s.gait.height_m > 0
 
 
@@ -109,7 +125,9 @@ def test_every_robots_scaled_stance_is_inside_its_joint_limits(name):
     kin = LegKinematics(model.model, model.description)
     d = model.description
     for scenario in available_scenarios():
-        s = load_scenario(scenario, [f"robot.name={name}"])
+        s = _load_for(scenario, name)
+        if s is None:
+            continue
         st = nominal_stance(
             kin,
             true_terrain(s),

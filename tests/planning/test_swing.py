@@ -238,4 +238,4 @@ def test_foothold_on_a_shaped_groove_keeps_its_place_across_the_wall(plane):
     assert abs(d_t) - shaped.wall_offset_at_s(s_t) == pytest.approx(
         abs(d_l) - shaped.wall_offset_at_s(s_l), abs=2e-4
     )
-    assert s_t > s_l + 0.15  # a step ahead (stepLoff beyond the hip, measured on the face)
+    assert s_t == pytest.approx(hip[0] + 0.11, abs=2e-3)  # stepLoff ahead of the hip, in plan
