@@ -513,7 +513,7 @@ class StaticWalkPlanner:
             raise FootholdOutOfReachError(
                 f"t={t_s:.2f}s: the {leg} foothold at {s:.2f} m along the axis is beyond the "
                 f"leg's reach (base frame {np.round(p, 3).tolist()} m): the groove is wider "
-                "than the legs span",
+                "than the legs span there, or its surface lower than they reach",
                 leg,
                 t_s,
                 p,
