@@ -85,3 +85,11 @@ def test_normals_under_points_pick_the_face_by_the_side_of_the_groove():
     for kind in ("flat", "slope"):
         t = TerrainGeometry.from_degrees(kind, 20.0)
         np.testing.assert_array_equal(t.normals_at(points), np.tile(t.face_normals[0], (4, 1)))
+
+
+def test_a_friction_patch_on_a_shaped_terrain_is_refused():
+    """terrain.patch_mu with a shape key is refused (patches are built on planar faces)."""
+    with pytest.raises(ConfigError, match="terrain.patch_mu = 0.35 is invalid: is not supported"):
+        TerrainConfig(roughness_m=0.01, patch_mu=0.35, patch_from_m=1.0, patch_to_m=1.5)
+    assert not TerrainConfig(patch_mu=0.35, patch_from_m=1.0, patch_to_m=1.5).shaped
+    assert TerrainConfig(turn_deg=10.0).shaped and not TerrainConfig(theta_end_deg=50.0).shaped

@@ -9,6 +9,9 @@
 * ``touch``: :class:`~steepwalk.estimation.touch_terrain.TouchTerrain`, the told terrain as a
   prior, corrected by plane fits through the touchdowns (proprioception).
 
+On a shaped groove the belief's axis (heading, distance, the footholds' places across the
+groove) is the told terrain's (:class:`_AxisOfTold`).
+
 A belief implements the :class:`~steepwalk.terrain.Terrain` protocol, so the planner holds it
 as its terrain: the contact normals of every QP row, the footholds, the swing directions and
 the CoM height reference (eq. 14's) all come from it. Each control cycle the runner feeds it
@@ -25,6 +28,7 @@ import numpy as np
 from steepwalk.estimation.config import TerrainBeliefConfig
 from steepwalk.estimation.map_terrain import MapTerrain
 from steepwalk.estimation.touch_terrain import TouchTerrain
+from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import Terrain
 
 
@@ -47,6 +51,43 @@ class TerrainBelief(Terrain, Protocol):
         """What the belief has learnt, for ``summary.json`` (``terrain_belief``)."""
 
 
+class _AxisOfTold:
+    """The groove axis of a belief: the told terrain's (its axis queries forwarded).
+
+    A shaped groove's axis (:class:`~steepwalk.shaped_terrain.AxisTerrain`) carries the walk's
+    heading, its distance and the footholds' places across the groove; a belief estimates the
+    surface and its normals, not the axis, so it answers these queries with the told terrain's
+    (``given``'s, ``touch``'s prior). Estimating the axis from the two walls' footholds is
+    not done.
+    """
+
+    _axis: AxisTerrain
+
+    def axis_coordinates(self, x_m: float, y_m: float) -> tuple[float, float, float]:
+        """``(s, d, heading)`` of the told terrain's axis."""
+        return self._axis.axis_coordinates(x_m, y_m)
+
+    def point_from_axis(self, s_m: float, d_m: float) -> np.ndarray:
+        """The told axis's world point (x, y) at ``s_m``, ``d_m``."""
+        return self._axis.point_from_axis(s_m, d_m)
+
+    def wall_offset_at_s(self, s_m: float) -> float:
+        """The told walls' offset from the axis at ``s_m``, m."""
+        return self._axis.wall_offset_at_s(s_m)
+
+    def midline_height_at(self, x_m: float, y_m: float) -> float:
+        """The told axis's height near (x, y), m."""
+        return self._axis.midline_height_at(x_m, y_m)
+
+
+class _TouchTerrainOnAxis(_AxisOfTold, TouchTerrain):
+    """``touch`` on a terrain with an axis."""
+
+
+class _MapTerrainOnAxis(_AxisOfTold, MapTerrain):
+    """``map`` on a terrain with an axis."""
+
+
 def make_terrain_belief(
     config: TerrainBeliefConfig,
     told: Terrain,
@@ -64,22 +105,27 @@ def make_terrain_belief(
             touchdown, m (foot radius less the planned penetration).
         seed: ``map``: the noise's seed.
     """
+    on_axis = isinstance(told, AxisTerrain)
     if config.terrain_model == "map":
-        return MapTerrain(
+        belief = (_MapTerrainOnAxis if on_axis else MapTerrain)(
             world,
             resolution_m=config.map_resolution_m,
             noise_m=config.map_noise_m,
             fit_radius_m=config.map_fit_radius_m,
             seed=seed,
         )
-    if config.terrain_model == "touch":
-        return TouchTerrain(
+    elif config.terrain_model == "touch":
+        belief = (_TouchTerrainOnAxis if on_axis else TouchTerrain)(
             told,
             contact_offset_m,
             prior_weight_m2=config.touch_prior_weight_m2,
             fit_radius_m=config.touch_fit_radius_m,
         )
-    return None
+    else:
+        return None
+    if on_axis:
+        belief._axis = told
+    return belief
 
 
 __all__ = ["TerrainBelief", "make_terrain_belief"]

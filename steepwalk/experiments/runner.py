@@ -62,12 +62,14 @@ from steepwalk.experiments.terrain_errors import TerrainErrors, normals_used
 from steepwalk.physics import GRAVITY_M_S2
 from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference
+from steepwalk.planning.swing import FootholdOutOfReachError
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance, nominal_stance
 from steepwalk.robot.legs import N_LEGS
 from steepwalk.robot.model import HyqModel
+from steepwalk.shaped_terrain import terrain_from_config
 from steepwalk.sim.backend import CONTROL_PERIOD_S, Backend, GroundTruth, Observation
 from steepwalk.sim.patches import friction_patch
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.terrain import Terrain
 
 LOG_PERIOD_S = 0.01
 
@@ -83,15 +85,14 @@ def default_out_dir(scenario_name: str) -> Path:
     return Path("runs") / f"{scenario_name}-{stamp}"
 
 
-def controller_terrain(scenario: Scenario) -> TerrainGeometry:
+def controller_terrain(scenario: Scenario) -> Terrain:
     """The terrain the controller is told: the true one with ``slope_error_deg`` added."""
     return believed_terrain(scenario.terrain, scenario.controller.beliefs)
 
 
-def true_terrain(scenario: Scenario) -> TerrainGeometry:
-    """The terrain the simulator builds."""
-    t = scenario.terrain
-    return TerrainGeometry.from_degrees(t.kind, t.theta_deg, t.length_m)
+def true_terrain(scenario: Scenario) -> Terrain:
+    """The terrain the simulator builds (planar at the shape keys' defaults, else shaped)."""
+    return terrain_from_config(scenario.terrain)
 
 
 def controller_model(scenario: Scenario) -> HyqModel:
@@ -518,6 +519,9 @@ class _Run:
         except KeyboardInterrupt as exc:
             self.outcome = self.outcome or "timeout"
             self.error_text = f"interrupted ({exc})" if str(exc) else "interrupted by the user"
+        except FootholdOutOfReachError as exc:  # the terrain, not a defect: its reason alone
+            self.outcome = "error"
+            self.error_text = str(exc)
         except Exception:  # noqa: BLE001 - a crash still leaves its summary and log
             self.outcome = "error"
             self.error_text = traceback.format_exc()

@@ -57,15 +57,33 @@ outside the joint limits, or the foot Jacobian's lowest singular value under a t
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from steepwalk.errors import KinematicsError
 from steepwalk.planning.spline import min_jerk
 from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX
+from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import Terrain
 
 HIP_PROJECTIONS = ("normal", "vertical")  # how :func:`foothold` brings the hip onto the face
 FOOTHOLD_PLANES = ("terrain", "lift_off")  # the surface :func:`foothold` places the foot on
+
+
+class FootholdOutOfReachError(KinematicsError):
+    """A foothold on a shaped terrain that the swing leg cannot reach (a groove too wide).
+
+    Attributes:
+        leg: the swing leg.
+        time_s: when its swing was to start, s.
+        p_target_in_base: the foot-centre target (3,), m, in the desired base frame.
+    """
+
+    def __init__(self, message: str, leg: str, time_s: float, p_target_in_base: np.ndarray):
+        super().__init__(message)
+        self.leg, self.time_s, self.p_target_in_base = leg, time_s, p_target_in_base
 
 
 def forward_on_face(heading_in_world: np.ndarray, normal: np.ndarray) -> np.ndarray:
@@ -141,8 +159,50 @@ def foothold(
         anchor = hip + step_length_offset_m * fwd
     else:
         anchor = lift + ((hip - lift) @ fwd + step_length_offset_m) * fwd
+    if p_lift_in_world is not None and isinstance(terrain, AxisTerrain):
+        # The forward coordinate in plan view, along the heading: on a rough face the tangent
+        # plane's tilt along x would otherwise lengthen or shorten the step by the hip's height
+        # over the foot times that tilt (+-7 cm on 1.5 cm roughness).
+        h = np.array([heading_in_world[0], heading_in_world[1], 0.0], dtype=float)
+        h /= np.linalg.norm(h)
+        anchor = lift + ((hip - lift) @ h + step_length_offset_m) * h
+        return _across_the_axis(
+            terrain, lift, anchor, foot_radius_m - penetration_m, plane == "lift_off"
+        )
     surface = anchor - (normal @ anchor - offset) * normal
     return surface + (foot_radius_m - penetration_m) * normal, surface, normal.copy()
+
+
+def _across_the_axis(
+    terrain: AxisTerrain, lift: np.ndarray, anchor: np.ndarray, lift_m: float, keep_drift: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A foothold on a shaped terrain: the lift-off's place across its wall, on the surface.
+
+    The lift-off's contact point is the foot of the perpendicular from the foot centre to the
+    surface (two tangent-plane steps); the target has the anchor's (the lift-off moved along
+    the heading in plan view until ``stepLoff`` ahead of the hip) arc length along the axis
+    and the contact's distance from its wall's bottom line (``|d| - w(s)``: the stance widens
+    with diverging walls and follows a turn), on the surface there (its tangent plane). With
+    ``keep_drift`` (``plane = 'lift_off'``) it is moved along the normal by the lift-off
+    centre's distance from the surface less ``lift_m`` (the estimate's drift), and the foot
+    centre is ``lift_m`` above that. The foot keeps its place across the walls whatever the
+    roughness under it.
+    """
+    contact = lift
+    for _ in range(2):
+        face = terrain.face_at(contact)
+        height = float(face.normal @ lift) - face.offset_m
+        contact = lift - height * face.normal
+    shift_m = height - lift_m if keep_drift else 0.0
+    s_l, d_l, _ = terrain.axis_coordinates(float(contact[0]), float(contact[1]))
+    s_a, _, _ = terrain.axis_coordinates(float(anchor[0]), float(anchor[1]))
+    across = abs(d_l) - terrain.wall_offset_at_s(s_l)
+    d = math.copysign(across + terrain.wall_offset_at_s(s_a), d_l)
+    x, y = terrain.point_from_axis(s_a, d)
+    face = terrain.face_at(np.array([x, y, anchor[2]]))
+    n = face.normal
+    surface = np.array([x, y, (face.offset_m - n[0] * x - n[1] * y) / n[2]]) + shift_m * n
+    return surface + lift_m * n, surface, n.copy()
 
 
 class SwingTrajectory:

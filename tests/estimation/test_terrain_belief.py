@@ -37,3 +37,19 @@ def test_map_samples_the_world_not_the_told_terrain():
     assert isinstance(b, MapTerrain) and isinstance(b, TerrainBelief)
     n = b.normal_at(np.array([0.3, 0.45, 0.6]))
     assert math.degrees(math.acos(min(1.0, n @ WORLD.faces[0].normal))) < 1e-6
+
+
+def test_a_belief_on_a_turning_groove_answers_with_the_told_axis():
+    """On a shaped groove with an axis, touch and map forward the axis queries to the told one."""
+    from steepwalk.shaped_terrain import AxisTerrain, terrain_from_config
+    from steepwalk.terrain import TerrainConfig
+
+    turn = terrain_from_config(TerrainConfig(turn_deg=30.0, turn_radius_m=2.0))
+    for model in ("touch", "map"):
+        belief = make_terrain_belief(TerrainBeliefConfig(terrain_model=model), turn, turn, 0.02)
+        assert isinstance(belief, AxisTerrain)
+        for x, y in ((0.2, 0.1), (1.5, 0.3), (3.0, 1.2)):
+            assert belief.axis_coordinates(x, y) == turn.axis_coordinates(x, y)
+        assert belief.wall_offset_at_s(1.0) == turn.wall_offset_at_s(1.0)
+    planar = make_terrain_belief(TerrainBeliefConfig(terrain_model="touch"), TOLD, WORLD, 0.02)
+    assert not isinstance(planar, AxisTerrain)
