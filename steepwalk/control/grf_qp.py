@@ -434,6 +434,17 @@ def _stateless(solver: str, facets: int, inscribed: bool) -> GrfQp:
     return qp
 
 
+def _check_bounds(mu: Any, f_min: Any, f_max: Any, c: int) -> tuple[Any, Any, Any]:
+    """``mu``, ``f_min``, ``f_max`` per contact (scalars or (c,)), with ``f_min <= f_max``."""
+    mu_a = _per_contact("mu", mu, c, positive=True, allow_inf=False)
+    fmin_a = _per_contact("f_min", f_min, c, positive=False, allow_inf=False)
+    fmax_a = _per_contact("f_max", f_max, c, positive=False, allow_inf=True)
+    scalars = type(fmin_a) is float and type(fmax_a) is float
+    if (fmin_a > fmax_a) if scalars else np.any(np.greater(fmin_a, fmax_a)):
+        raise ValueError(f"f_min must not exceed f_max for any contact: {fmin_a} > {fmax_a}")
+    return mu_a, fmin_a, fmax_a
+
+
 def _check_alpha(alpha: Any) -> None:
     """``alpha`` must be a finite number > 0 (the QP's Hessian positive definite)."""
     if not (math.isfinite(alpha) if type(alpha) is float else np.isfinite(alpha)) or alpha <= 0:
@@ -515,12 +526,7 @@ def solve_grf(
     t0 = time.perf_counter_ns()
     p, n, b = _check_common(p_feet_rel_com, normals, wrench_des)
     c = p.shape[0]
-    mu_a = _per_contact("mu", mu, c, positive=True, allow_inf=False)
-    fmin_a = _per_contact("f_min", f_min, c, positive=False, allow_inf=False)
-    fmax_a = _per_contact("f_max", f_max, c, positive=False, allow_inf=True)
-    scalars = type(fmin_a) is float and type(fmax_a) is float
-    if (fmin_a > fmax_a) if scalars else np.any(np.greater(fmin_a, fmax_a)):
-        raise ValueError(f"f_min must not exceed f_max for any contact: {fmin_a} > {fmax_a}")
+    mu_a, fmin_a, fmax_a = _check_bounds(mu, f_min, f_max, c)
     s_diag, S_full = _check_S(S)
     W_a = _check_W(W, c)
     _check_alpha(alpha)

@@ -63,7 +63,6 @@ functions of :mod:`steepwalk.robot.leg_kinematics` themselves (bit-identical to 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -71,15 +70,15 @@ from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
 from steepwalk.planning.leg_references import LegScratch, legs_kernel, rates_kernel
 from steepwalk.planning.motion_reference import MotionReference, bind_buffers
-from steepwalk.planning.spline import QuinticSpline, min_jerk
+from steepwalk.planning.phase_plan import PhasePlan, _HeldReferences
+from steepwalk.planning.spline import min_jerk
 from steepwalk.planning.support import com_target, project_xy, support_triangle
 from steepwalk.planning.swing import (
-    FootholdOutOfReachError,
     SwingTrajectory,
     foothold,
-    forward_on_face,
     workspace_limit_reached_xyz,
 )
+from steepwalk.planning.terrain_steps import check_reach, exploration_offset, yaw_spline
 from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
 from steepwalk.shaped_terrain import AxisTerrain
@@ -95,58 +94,6 @@ def _level(R: np.ndarray) -> np.ndarray:
     yaw = np.arctan2(x[1], x[0])
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-class _HeldReferences:
-    """The last full evaluation of the references, the origin of the first-order hold."""
-
-    def __init__(self, period_s: float) -> None:
-        self.period_s = period_s  # time between two evaluations, s
-        self.t_s = -float("inf")
-        self.state: State | None = None
-        self.phase_start_s = 0.0
-        self.q = np.zeros(N_JOINTS)
-        self.qd = np.zeros(N_JOINTS)
-        self.feet = np.zeros((N_LEGS, 3))
-        self.v_feet = np.zeros((N_LEGS, 3))
-        self.com = np.zeros(3)
-        self.base = np.zeros(3)
-
-
-@dataclass
-class PhasePlan:
-    """The plan of the current phase, from which every cycle's references are evaluated.
-
-    Written when a phase starts (and by the search, which may stop at the workspace limit);
-    read by the planner's ``fill`` every cycle.
-
-    Attributes:
-        phase_start_s: start of the current phase (or of a CoM shift), s.
-        com_spline: the desired CoM's minimum-jerk spline, world frame, m (None: hold the CoM).
-        f_spline: the swing leg's ``f_max`` spline, N (None: the nominal bound).
-        swing: the swing foot's trajectory (None outside a swing).
-        swing_start_s: start of the swing, s.
-        hold_from_s: swing time from which the foot reference is held (the touchdown or the
-            workspace limit), s, or None.
-        last_valid_t_sw_s: the last swing time whose reference was inside the workspace, s.
-        workspace_hit: the searching foot has reached the workspace limit in this step.
-        R_des: desired trunk orientation, base to world (3, 3).
-        feet_stance_in_world: (4, 3) where each stance foot is held, m, world frame.
-        yaw_spline: on a shaped groove's axis (a turn), the trunk's yaw in move-CoM, rad
-            (None: the yaw holds).
-    """
-
-    phase_start_s: float = 0.0
-    com_spline: QuinticSpline | None = None
-    f_spline: QuinticSpline | None = None
-    swing: SwingTrajectory | None = None
-    swing_start_s: float = 0.0
-    hold_from_s: float | None = None
-    last_valid_t_sw_s: float = 0.0
-    workspace_hit: bool = False
-    R_des: np.ndarray = field(default_factory=lambda: np.eye(3))
-    feet_stance_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
-    yaw_spline: QuinticSpline | None = None
 
 
 class StaticWalkPlanner:
@@ -178,7 +125,8 @@ class StaticWalkPlanner:
         explore_across_m: active haptic exploration for a terrain learnt by touch: every other
             foothold of each leg is moved this far across the walking direction down the face
             (on level ground toward the trunk), the next one back
-            (:meth:`_exploration_offset`), m; 0 (default) places every foothold where
+            (:func:`~steepwalk.planning.terrain_steps.exploration_offset`), m; 0 (default)
+            places every foothold where
             :func:`~steepwalk.planning.swing.foothold` puts it.
 
     Attributes:
@@ -427,7 +375,7 @@ class StaticWalkPlanner:
             z = self.terrain.footing_height_at(plan.feet_stance_in_world, x, y) + g.height_m
             goal = np.array([x, y, z])
             plan.com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
-            plan.yaw_spline = self._yaw_spline(goal)
+            plan.yaw_spline = yaw_spline(self.terrain, self.gait, self.plan.R_des, goal)
             r.com_target = target
             plan.f_spline = None
             plan.workspace_hit = False
@@ -454,9 +402,11 @@ class StaticWalkPlanner:
                 plane=g.foothold_plane if self.keep_stance_width else "terrain",
             )
             if self.explore_across_m > 0.0:
-                target = target + self._exploration_offset(i, normal, R[:, 0], hip - target)
+                target = target + exploration_offset(
+                    self.explore_across_m, self._explored, i, normal, R[:, 0], hip - target
+                )
             if isinstance(self.terrain, AxisTerrain):
-                self._check_reach(t_s, leg, i, target)
+                check_reach(self.terrain, self.kin, self.ref, self.gait, t_s, leg, i, target)
             plan.swing = SwingTrajectory(
                 plan.feet_stance_in_world[i],
                 target,
@@ -481,43 +431,6 @@ class StaticWalkPlanner:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
 
-    def _exploration_offset(
-        self, i: int, normal: np.ndarray, heading: np.ndarray, to_hip: np.ndarray
-    ) -> np.ndarray:
-        """Active haptic exploration: leg ``i``'s foothold moved down the face, or back (3,), m.
-
-        Every other step of each leg goes ``explore_across_m`` across the walking direction
-        down the face (on a level face: toward the hip, ``to_hip`` from the foothold), the
-        next one back, so that the touchdowns of a wall are not collinear and a plane fit
-        through them determines the wall's inclination
-        (:mod:`steepwalk.estimation.touch_terrain`). Down, not up: 5 cm up the
-        50 deg walls from 0.45 m the legs leave their workspace (IK fails in a move-CoM or
-        load phase of the first cycle, open loop; 8 cm down fails too, 5 cm down does not).
-        """
-        across = np.cross(normal, forward_on_face(heading, normal))
-        if across[2] > 1e-9 or (across[2] > -1e-9 and across @ to_hip < 0.0):
-            across = -across  # down the face; on a level one, toward the hip
-        inward = not self._explored[i]
-        self._explored[i] = inward
-        return (self.explore_across_m if inward else -self.explore_across_m) * across
-
-    def _yaw_spline(self, com_goal: np.ndarray) -> QuinticSpline | None:
-        """The trunk's yaw from now to the axis heading at the CoM's goal (a turn), or None.
-
-        On a terrain with an axis (:class:`~steepwalk.shaped_terrain.AxisTerrain`) the heading
-        follows the axis: each move-CoM turns the trunk, by a minimum-jerk spline over
-        ``t_move_com``, to the axis heading at its CoM goal. None on a straight axis, on the
-        paper's terrains, or when the heading is already there.
-        """
-        if not isinstance(self.terrain, AxisTerrain):
-            return None
-        goal = self.terrain.axis_coordinates(float(com_goal[0]), float(com_goal[1]))[2]
-        x = self.plan.R_des[:, 0]
-        now = float(np.arctan2(x[1], x[0]))
-        if goal == now:
-            return None
-        return min_jerk(self.gait.t_move_com_s, now, goal)
-
     def _set_yaw(self, yaw_rad: float, yaw_rate_rad_s: float) -> None:
         """Desired trunk attitude: ``yaw_rad`` about z, the gait's pitch; its yaw rate."""
         c, s = np.cos(yaw_rad), np.sin(yaw_rad)
@@ -526,29 +439,6 @@ class StaticWalkPlanner:
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
         self._legs.R[:] = self._R_f
         self._omega_f = [0.0, 0.0, float(yaw_rate_rad_s)]
-
-    def _check_reach(self, t_s: float, leg: str, i: int, target: np.ndarray) -> None:
-        """Raise :class:`FootholdOutOfReachError` if the swing leg cannot reach ``target``.
-
-        On a shaped terrain the footholds follow the walls (diverging walls widen the stance),
-        so the walk ends cleanly (outcome ``error``, this message as the reason) when the
-        groove is wider than the legs span: the target (3,) m, world, is checked from the
-        desired base of the swing (the CoM holds still while a foot is in the air) with the
-        search's own workspace test.
-        """
-        r = self.ref
-        p = r.R_base_to_world_des.T @ (np.asarray(target) - r.p_base_in_world)
-        x, y, z = (float(c) for c in p)
-        if workspace_limit_reached_xyz(self.kin, i, x, y, z, self.gait.min_singular_value):
-            s = self.terrain.axis_coordinates(float(target[0]), float(target[1]))[0]
-            raise FootholdOutOfReachError(
-                f"t={t_s:.2f}s: the {leg} foothold at {s:.2f} m along the axis is beyond the "
-                f"leg's reach (base frame {np.round(p, 3).tolist()} m): the groove is wider "
-                "than the legs span there, or its surface lower than they reach",
-                leg,
-                t_s,
-                p,
-            )
 
     # -- references -----------------------------------------------------------------------------
     def _scalar_fill(self, t_s: float) -> None:

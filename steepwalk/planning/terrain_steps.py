@@ -1,0 +1,108 @@
+"""The static walk's steps on terrains beyond the paper's planes: exploration, turns, reach.
+
+Helpers of :class:`~steepwalk.planning.static_walk.StaticWalkPlanner`, each a pure function of
+the planner's state it is given:
+
+* :func:`exploration_offset`: active haptic exploration, footholds alternately moved down a
+  wall and back, so that the touchdowns of a wall determine its inclination (``touch``);
+* :func:`yaw_spline`: on a groove with an axis, each move-CoM turns the trunk to the axis;
+* :func:`check_reach`: a foothold out of the leg's reach ends the walk with a reason.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from steepwalk.planning.config import GaitConfig
+from steepwalk.planning.motion_reference import MotionReference
+from steepwalk.planning.spline import QuinticSpline, min_jerk
+from steepwalk.planning.swing import (
+    FootholdOutOfReachError,
+    forward_on_face,
+    workspace_limit_reached_xyz,
+)
+from steepwalk.robot.leg_kinematics import LegKinematics
+from steepwalk.shaped_terrain import AxisTerrain
+from steepwalk.terrain import Terrain
+
+
+def exploration_offset(
+    explore_across_m: float,
+    explored: list[bool],
+    i: int,
+    normal: np.ndarray,
+    heading: np.ndarray,
+    to_hip: np.ndarray,
+) -> np.ndarray:
+    """Active haptic exploration: leg ``i``'s foothold moved down the face, or back (3,), m.
+
+    Every other step of each leg goes ``explore_across_m`` across the walking direction
+    down the face (on a level face: toward the hip, ``to_hip`` from the foothold), the
+    next one back, so that the touchdowns of a wall are not collinear and a plane fit
+    through them determines the wall's inclination
+    (:mod:`steepwalk.estimation.touch_terrain`). Down, not up: 5 cm up the
+    50 deg walls from 0.45 m the legs leave their workspace (IK fails in a move-CoM or
+    load phase of the first cycle, open loop; 8 cm down fails too, 5 cm down does not).
+    ``explored[i]`` (each leg's last foothold went down) is toggled.
+    """
+    across = np.cross(normal, forward_on_face(heading, normal))
+    if across[2] > 1e-9 or (across[2] > -1e-9 and across @ to_hip < 0.0):
+        across = -across  # down the face; on a level one, toward the hip
+    inward = not explored[i]
+    explored[i] = inward
+    return (explore_across_m if inward else -explore_across_m) * across
+
+
+def yaw_spline(
+    terrain: Terrain, gait: GaitConfig, R_des: np.ndarray, com_goal: np.ndarray
+) -> QuinticSpline | None:
+    """The trunk's yaw from now (``R_des``) to the axis heading at the CoM's goal, or None.
+
+    On a terrain with an axis (:class:`~steepwalk.shaped_terrain.AxisTerrain`) the heading
+    follows the axis: each move-CoM turns the trunk, by a minimum-jerk spline over
+    ``t_move_com``, to the axis heading at its CoM goal. None on a straight axis, on the
+    paper's terrains, or when the heading is already there.
+    """
+    if not isinstance(terrain, AxisTerrain):
+        return None
+    goal = terrain.axis_coordinates(float(com_goal[0]), float(com_goal[1]))[2]
+    x = R_des[:, 0]
+    now = float(np.arctan2(x[1], x[0]))
+    if goal == now:
+        return None
+    return min_jerk(gait.t_move_com_s, now, goal)
+
+
+def check_reach(
+    terrain: AxisTerrain,
+    kin: LegKinematics,
+    ref: MotionReference,
+    gait: GaitConfig,
+    t_s: float,
+    leg: str,
+    i: int,
+    target: np.ndarray,
+) -> None:
+    """Raise :class:`FootholdOutOfReachError` if the swing leg cannot reach ``target``.
+
+    On a shaped terrain the footholds follow the walls (diverging walls widen the stance),
+    so the walk ends cleanly (outcome ``error``, this message as the reason) when the
+    groove is wider than the legs span: the target (3,) m, world, is checked from the
+    desired base of the swing (``ref``: the CoM holds still while a foot is in the air) with
+    the search's own workspace test.
+    """
+    p = ref.R_base_to_world_des.T @ (np.asarray(target) - ref.p_base_in_world)
+    x, y, z = (float(c) for c in p)
+    if workspace_limit_reached_xyz(kin, i, x, y, z, gait.min_singular_value):
+        s = terrain.axis_coordinates(float(target[0]), float(target[1]))[0]
+        raise FootholdOutOfReachError(
+            f"t={t_s:.2f}s: the {leg} foothold at {s:.2f} m along the axis is beyond the "
+            f"leg's reach (base frame {np.round(p, 3).tolist()} m): the groove is wider "
+            "than the legs span there, or its surface lower than they reach",
+            leg,
+            t_s,
+            p,
+        )
+
+
+__all__ = ["check_reach", "exploration_offset", "yaw_spline"]
