@@ -26,6 +26,7 @@ Frames: everything is in the world frame (z up, walking along +x), metres, newto
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass
@@ -39,8 +40,9 @@ from steepwalk.planning.gait import State
 from steepwalk.robot.description import RobotDescription, robot_description
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEGS
 from steepwalk.robot.urdf_parse import parse_urdf
+from steepwalk.shaped_terrain import terrain_from_config
 from steepwalk.sim.world import TERRAIN_MARGIN_M, TERRAIN_WALL_WIDTH_M
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.terrain import Terrain, TerrainConfig, TerrainGeometry
 
 SUMMARY_FILE = "summary.json"
 LOG_FILE = "log.npz"
@@ -163,7 +165,7 @@ class ReplayScene:
     run_dir: Path
     scenario: str
     outcome: str
-    terrain: TerrainGeometry
+    terrain: Terrain
     terrain_vertices_m: np.ndarray
     terrain_triangles: np.ndarray
     grid_segments_m: np.ndarray
@@ -346,29 +348,30 @@ def pyramid_edges(normal: np.ndarray, mu: float, facets: int, inscribed: bool) -
     return edges
 
 
-def friction_pyramids(config: dict, terrain: TerrainGeometry) -> FrictionPyramids:
+def friction_pyramids(config: dict, terrain: Terrain) -> FrictionPyramids:
     """The controller's pyramids and the true cones on every face, from a run's configuration.
 
     The controller's normals are those of its believed terrain (``slope_error_deg``) tilted by
-    ``normal_error_deg``, as :mod:`steepwalk.experiments.tasks` gives them to the planner.
+    ``normal_error_deg``, as :mod:`steepwalk.experiments.tasks` gives them to the planner. On a
+    shaped terrain the faces are its nominal ones (the walls at the start inclination and the
+    floor between diverging walls): the pyramids are drawn on them, not on the local surface.
     """
     c = config["controller"]
-    told = TerrainGeometry(
-        terrain.kind,
-        terrain.theta_rad + math.radians(c["slope_error_deg"] + c["normal_error_deg"]),
-        terrain.length_m,
-    )
+    tilt = math.radians(c["slope_error_deg"] + c["normal_error_deg"])
+    told = TerrainGeometry(terrain.kind, terrain.theta_rad + tilt, terrain.length_m)
+    true_normals = np.array([f.normal for f in terrain.faces])
+    told_normals = np.array([f.normal for f in told.faces])
+    if len(true_normals) > len(told_normals):  # a shaped groove's floor: told as level too
+        told_normals = np.vstack([told_normals, true_normals[len(told_normals) :]])
     facets, inscribed = int(c["friction_facets"]), c["friction_pyramid"] == "inscribed"
     mu_c, mu_t = float(c["mu"]), float(config["terrain"]["mu"])
     return FrictionPyramids(
-        true_normals=terrain.face_normals.copy(),
-        controller_normals=told.face_normals.copy(),
+        true_normals=true_normals,
+        controller_normals=told_normals,
         controller_edges=np.array(
-            [pyramid_edges(n, mu_c, facets, inscribed) for n in told.face_normals]
+            [pyramid_edges(n, mu_c, facets, inscribed) for n in told_normals]
         ),
-        true_edges=np.array(
-            [pyramid_edges(n, mu_t, TRUE_CONE_FACETS, True) for n in terrain.face_normals]
-        ),
+        true_edges=np.array([pyramid_edges(n, mu_t, TRUE_CONE_FACETS, True) for n in true_normals]),
         mu_controller=mu_c,
         mu_true=mu_t,
         facets=facets,
@@ -376,14 +379,47 @@ def friction_pyramids(config: dict, terrain: TerrainGeometry) -> FrictionPyramid
     )
 
 
-def terrain_mesh(terrain: TerrainGeometry) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+SHAPED_GRID_M = 0.05
+"""Cell of the triangulated height grid a shaped terrain is drawn with, m."""
+
+
+def shaped_terrain_mesh(terrain: Terrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A shaped terrain as a triangulated grid of its heights (:data:`SHAPED_GRID_M` cells).
+
+    The grid spans x in [-margin, length + margin] and y in [-2, 2] m (a turning axis stays
+    inside it for the shipped turns); grid lines every :data:`GRID_SPACING_M` along x and y.
+    """
+    x = np.arange(-TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M + 1e-9, SHAPED_GRID_M)
+    y = np.arange(-TERRAIN_WALL_WIDTH_M, TERRAIN_WALL_WIDTH_M + 1e-9, SHAPED_GRID_M)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    Z = np.vectorize(terrain.height_at)(X, Y)
+    vertices = np.stack([X, Y, Z], axis=-1).reshape(-1, 3)
+    nx, ny = X.shape
+    k = (np.arange(nx - 1)[:, None] * ny + np.arange(ny - 1)[None, :]).ravel()
+    triangles = np.concatenate(
+        [np.stack([k, k + ny, k + ny + 1], 1), np.stack([k, k + ny + 1, k + 1], 1)]
+    ).astype(np.uint32)
+    every = max(1, round(GRID_SPACING_M / SHAPED_GRID_M))
+    grid = np.stack([X, Y, Z + 1e-3], axis=-1)  # lifted 1 mm off the surface
+    segments = [
+        np.stack([grid[i, j], grid[i, j + 1]]) for i in range(0, nx, every) for j in range(ny - 1)
+    ] + [np.stack([grid[i, j], grid[i + 1, j]]) for j in range(0, ny, every) for i in range(nx - 1)]
+    return vertices, triangles, np.array(segments)
+
+
+def terrain_mesh(terrain: Terrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Quads of the terrain's faces and lines on them, with the MuJoCo world's visual extent.
+
+    A shaped terrain (not :class:`~steepwalk.terrain.TerrainGeometry`) is drawn as a height
+    grid instead (:func:`shaped_terrain_mesh`).
 
     Returns:
         ``(vertices, triangles, segments)``: (4 F, 3) corners, m; (2 F, 3) triangles facing
         up; (s, 2, 3) grid-line end points, m, every :data:`GRID_SPACING_M` along x and along
         each face's slope.
     """
+    if not isinstance(terrain, TerrainGeometry):
+        return shaped_terrain_mesh(terrain)
     x_lo, x_hi = -TERRAIN_MARGIN_M, terrain.length_m + TERRAIN_MARGIN_M
     if terrain.kind == "groove":
         reach = TERRAIN_WALL_WIDTH_M * math.cos(terrain.theta_rad)
@@ -526,7 +562,8 @@ def load_scene(
     stride = time_stride(len(log["time_s"]), max_frames)
     config = summary["config"]
     t = config["terrain"]
-    terrain = TerrainGeometry.from_degrees(t["kind"], float(t["theta_deg"]), float(t["length_m"]))
+    known = {f.name for f in dataclasses.fields(TerrainConfig)}
+    terrain = terrain_from_config(TerrainConfig(**{k: v for k, v in t.items() if k in known}))
     rows = slice(None, None, stride)
     sel = {k: np.asarray(v[rows], dtype=float) for k, v in log.items()}
     robot = robot_description(str(config.get("robot", {}).get("name") or "hyq"))
@@ -536,7 +573,8 @@ def load_scene(
     )
     feet = sel["p_feet_true_in_world"]
     normals = terrain.normals_at(feet.reshape(-1, 3))
-    face = np.argmax(normals @ terrain.face_normals.T, axis=1).reshape(feet.shape[:2])
+    face_normals = np.array([f.normal for f in terrain.faces])
+    face = np.argmax(normals @ face_normals.T, axis=1).reshape(feet.shape[:2])
     vertices, triangles, segments = terrain_mesh(terrain)
     return ReplayScene(
         run_dir=run_dir,

@@ -240,3 +240,20 @@ def test_another_robots_link_poses_carry_its_logged_feet(go2_scene):
         np.testing.assert_allclose(local, np.tile(expected[:3], (go2_scene.n_frames, 1)), atol=1e-4)
         checked += 1
     assert checked == 4
+
+
+def test_a_shaped_terrain_is_drawn_as_its_height_grid(tmp_path):
+    """A turning groove's scene: the shaped terrain, its grid on the surface, feet on it."""
+    from steepwalk.shaped_terrain import ShapedTerrain
+
+    cfg = load_scenario("groove50-turn", ["controller.terrain_model=given"])
+    run_scenario(cfg, out_dir=tmp_path, duration_s=0.3, progress=False, plots=False)
+    scene = sc.load_scene(tmp_path)
+    assert isinstance(scene.terrain, ShapedTerrain)
+    v = scene.terrain_vertices_m
+    heights = np.array([scene.terrain.height_at(x, y) for x, y, _ in v[::97]])
+    np.testing.assert_allclose(v[::97, 2], heights, atol=1e-12)
+    assert scene.terrain_triangles.max() < len(v) and len(scene.grid_segments_m) > 100
+    d = scene.terrain.signed_distances(scene.p_contact_in_world[scene.stance])
+    assert scene.stance.any() and np.all(np.abs(d) < 3e-3)
+    assert len(scene.pyramids.true_normals) == 3  # the two walls and the floor
