@@ -116,12 +116,15 @@ class WalkTask:
         self.stopping = False
         self.steps_completed = 0
         self._last_state = self.reference.state
+        # Once: a runtime-checkable protocol's isinstance costs about 30 us a call.
+        terrain = self.planner.terrain
+        self._axis = terrain if isinstance(terrain, AxisTerrain) else None
 
     def _travelled(self, p_base_in_world: np.ndarray) -> float:
         """The estimated travel, m: along x, or along the believed groove's axis if it has one."""
-        terrain = self.planner.terrain
-        if isinstance(terrain, AxisTerrain):
-            s = terrain.axis_coordinates(float(p_base_in_world[0]), float(p_base_in_world[1]))[0]
+        axis = self._axis
+        if axis is not None:
+            s = axis.axis_coordinates(float(p_base_in_world[0]), float(p_base_in_world[1]))[0]
             return s - self.s0_m
         return float(p_base_in_world[0]) - self.x0_m
 
