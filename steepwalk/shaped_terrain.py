@@ -47,7 +47,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numba import njit
 
-from steepwalk.terrain import Face, TerrainConfig, TerrainGeometry
+from steepwalk.terrain import Face, PlaneQueries, TerrainConfig, TerrainGeometry
 
 TURN_START_M = 0.5
 """Arc length along the axis at which a turning groove's arc begins, m (the issue's 0.5 m)."""
@@ -421,13 +421,8 @@ class ShapedTerrain:
         """Distance of a point from the terrain, m: positive in free space."""
         return float(self.signed_distances(np.asarray(p_in_world, dtype=float).reshape(1, 3))[0])
 
-    footing_height_at = TerrainGeometry.footing_height_at  # the one mean-plane formula
-
-    def project_to_surface(self, p_in_world: np.ndarray) -> np.ndarray:
-        """Closest point of the tangent plane under ``p`` (orthogonal projection onto it)."""
-        p = np.asarray(p_in_world, dtype=float)
-        f = self.face_at(p)
-        return p - (f.normal @ p - f.offset_m) * f.normal
+    footing_height_at = PlaneQueries.footing_height_at  # the one mean-plane formula
+    project_to_surface = PlaneQueries.project_to_surface  # onto the tangent plane under p
 
 
 def is_shaped(terrain: TerrainConfig) -> bool:

@@ -325,4 +325,32 @@ class TerrainGeometry:
         return p - (f.normal @ p - f.offset_m) * f.normal
 
 
-__all__ = ["Face", "Terrain", "TerrainConfig", "TerrainGeometry"]
+class PlaneQueries:
+    """The :class:`Terrain` queries that follow from ``face_at``: a terrain of local planes.
+
+    For a terrain (an estimated one, a height field) that answers ``face_at`` (the plane under
+    a point) and ``normals_at``: the distance from, and projection onto, the plane under a
+    point, and the footholds' mean plane of :meth:`TerrainGeometry.footing_height_at`.
+    """
+
+    def signed_distance(self, p_in_world: np.ndarray) -> float:
+        """Distance of a point (3,) from the plane under it, m: positive above."""
+        f = self.face_at(p_in_world)
+        return float(f.normal @ np.asarray(p_in_world, dtype=float) - f.offset_m)
+
+    def signed_distances(self, points_in_world: np.ndarray) -> np.ndarray:
+        """:meth:`signed_distance` of every point of (..., 3): shape (...)."""
+        p = np.asarray(points_in_world, dtype=float)
+        flat = p.reshape(-1, 3)
+        return np.array([self.signed_distance(q) for q in flat]).reshape(p.shape[:-1])
+
+    footing_height_at = TerrainGeometry.footing_height_at  # the one mean-plane formula
+
+    def project_to_surface(self, p_in_world: np.ndarray) -> np.ndarray:
+        """Orthogonal projection of a point onto the plane under it."""
+        p = np.asarray(p_in_world, dtype=float)
+        f = self.face_at(p)
+        return p - (f.normal @ p - f.offset_m) * f.normal
+
+
+__all__ = ["Face", "PlaneQueries", "Terrain", "TerrainConfig", "TerrainGeometry"]

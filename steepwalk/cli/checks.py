@@ -111,6 +111,18 @@ def output_file(flag: str, path: str | Path | None) -> None:
         raise ConfigError(f"{flag} {p}: the directory {p.parent} does not exist")
 
 
+def record_extra(record: bool) -> None:
+    """``--record`` needs ``rerun-sdk`` (the extra ``[viz]``): the install hint if it is missing."""
+    if not record:
+        return
+    from steepwalk.viz.rerun_recording import require_rerun
+
+    try:
+        require_rerun()
+    except ValueError as exc:  # the install hint, already naming --record
+        raise ConfigError(str(exc)) from exc
+
+
 __all__ = [
     "at_least",
     "existing_dir",
@@ -120,4 +132,5 @@ __all__ = [
     "output_dir",
     "output_file",
     "positive",
+    "record_extra",
 ]

@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 from steepwalk.cli import checks
-from steepwalk.errors import ConfigError
 from steepwalk.experiments.robustness import (
     CONDITIONS_DIR,
     DEFAULT_CAMPAIGN,
@@ -104,13 +103,7 @@ def check(args: argparse.Namespace) -> None:
         checks.fail(
             "--address", repr(args.address), "must be a Ray address, e.g. auto or host:6379"
         )
-    if getattr(args, "record", False):
-        from steepwalk.viz.rerun_recording import require_rerun
-
-        try:
-            require_rerun()
-        except ValueError as exc:  # the install hint, naming --record
-            raise ConfigError(str(exc)) from exc
+    checks.record_extra(getattr(args, "record", False))
 
 
 def handle(args: argparse.Namespace) -> int:

@@ -54,13 +54,7 @@ def check(args: argparse.Namespace) -> None:
             raise ConfigError(
                 f"--viewer needs a display: {problem} (--video renders an MP4 without one)"
             )
-    if args.record:
-        from steepwalk.viz.rerun_recording import require_rerun
-
-        try:
-            require_rerun()
-        except ValueError as exc:  # the install hint, already naming --record
-            raise ConfigError(str(exc)) from exc
+    checks.record_extra(args.record)
 
 
 def com_file_overrides(path: str | Path) -> list[str]:

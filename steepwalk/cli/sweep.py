@@ -10,7 +10,6 @@ import sys
 from pathlib import Path
 
 from steepwalk.cli import checks
-from steepwalk.errors import ConfigError
 from steepwalk.experiments.sweep import (
     RESULTS_FILE,
     RUNS_DIR,
@@ -89,13 +88,7 @@ def check(args: argparse.Namespace) -> None:
     checks.at_least("--sample-seed", args.sample_seed, 0)
     checks.positive("--run-timeout", args.run_timeout, "s")
     checks.output_dir("--out", args.out)
-    if getattr(args, "record", False):
-        from steepwalk.viz.rerun_recording import require_rerun
-
-        try:
-            require_rerun()
-        except ValueError as exc:  # the install hint, naming --record
-            raise ConfigError(str(exc)) from exc
+    checks.record_extra(getattr(args, "record", False))
 
 
 def handle(args: argparse.Namespace) -> int:

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from steepwalk.terrain import Face, Terrain
+from steepwalk.terrain import Face, PlaneQueries, Terrain
 
 
 @njit(cache=True)
@@ -89,7 +89,7 @@ def local_plane_fits(
     return normals, a
 
 
-class MapTerrain:
+class MapTerrain(PlaneQueries):
     """A terrain belief from a noisy height map of the true surface (see the module docstring).
 
     Args:
@@ -169,38 +169,11 @@ class MapTerrain:
         ix, iy = self._cell(float(p_in_world[0]), float(p_in_world[1]))
         return self.cell_normals[ix, iy].copy()
 
-    def signed_distance(self, p_in_world: np.ndarray) -> float:
-        """Distance of a point (3,) from the plane under it, m: positive above."""
-        f = self.face_at(p_in_world)
-        return float(f.normal @ np.asarray(p_in_world, dtype=float) - f.offset_m)
-
-    def signed_distances(self, points_in_world: np.ndarray) -> np.ndarray:
-        """:meth:`signed_distance` of every point of (..., 3): shape (...)."""
-        p = np.asarray(points_in_world, dtype=float)
-        flat = p.reshape(-1, 3)
-        return np.array([self.signed_distance(q) for q in flat]).reshape(p.shape[:-1])
-
     def height_at(self, x_m: float, y_m: float) -> float:
         """Height z, m, of the fitted plane of the node nearest (x, y)."""
         f = self.face_at(np.array([x_m, y_m, 0.0]))
         n = f.normal
         return float((f.offset_m - n[0] * x_m - n[1] * y_m) / n[2])
-
-    def footing_height_at(self, p_feet_in_world: np.ndarray, x_m: float, y_m: float) -> float:
-        """Height z, m, at (x, y) of the footholds' mean plane, with the map's normals.
-
-        As :meth:`~steepwalk.terrain.TerrainGeometry.footing_height_at`.
-        """
-        p = np.asarray(p_feet_in_world, dtype=float)
-        n = self.normals_at(p).mean(axis=0)
-        dx, dy = x_m - p[:, 0].mean(), y_m - p[:, 1].mean()
-        return float(p[:, 2].mean() - (n[0] * dx + n[1] * dy) / n[2])
-
-    def project_to_surface(self, p_in_world: np.ndarray) -> np.ndarray:
-        """Orthogonal projection of a point onto the plane under it."""
-        p = np.asarray(p_in_world, dtype=float)
-        f = self.face_at(p)
-        return p - (f.normal @ p - f.offset_m) * f.normal
 
     def update(
         self, p_feet_in_world: np.ndarray, contact: np.ndarray, planned_stance: np.ndarray

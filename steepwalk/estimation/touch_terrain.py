@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from steepwalk.estimation.plane_fit import fit_plane
-from steepwalk.terrain import Face, Terrain
+from steepwalk.terrain import Face, PlaneQueries, Terrain
 
 
 @njit(cache=True)
@@ -113,7 +113,7 @@ class TouchFit:
     n_points: int
 
 
-class TouchTerrain:
+class TouchTerrain(PlaneQueries):
     """A terrain belief learnt from touchdowns (see the module docstring).
 
     Args:
@@ -296,40 +296,12 @@ class TouchTerrain:
         """Unit normal (3,) of the plane under a point (3,), m."""
         return self.face_at(p_in_world).normal.copy()
 
-    def signed_distance(self, p_in_world: np.ndarray) -> float:
-        """Distance of a point (3,) from the plane under it, m: positive above."""
-        f = self.face_at(p_in_world)
-        return float(f.normal @ np.asarray(p_in_world, dtype=float) - f.offset_m)
-
-    def signed_distances(self, points_in_world: np.ndarray) -> np.ndarray:
-        """:meth:`signed_distance` of every point of (..., 3): shape (...)."""
-        p = np.asarray(points_in_world, dtype=float)
-        flat = p.reshape(-1, 3)
-        return np.array([self.signed_distance(q) for q in flat]).reshape(p.shape[:-1])
-
     def height_at(self, x_m: float, y_m: float) -> float:
         """Height z, m, of the plane under (x, y) (the plane found at the prior's surface)."""
         f = self.face_at(np.array([x_m, y_m, self.prior.height_at(x_m, y_m)]))
         n = f.normal
         return float((f.offset_m - n[0] * x_m - n[1] * y_m) / n[2])
 
-    def footing_height_at(self, p_feet_in_world: np.ndarray, x_m: float, y_m: float) -> float:
-        """Height z, m, at (x, y) of the footholds' mean plane, with the belief's normals.
-
-        As :meth:`~steepwalk.terrain.TerrainGeometry.footing_height_at`.
-        """
-        p = np.asarray(p_feet_in_world, dtype=float)
-        n = self.normals_at(p).mean(axis=0)
-        dx, dy = x_m - p[:, 0].mean(), y_m - p[:, 1].mean()
-        return float(p[:, 2].mean() - (n[0] * dx + n[1] * dy) / n[2])
-
-    def project_to_surface(self, p_in_world: np.ndarray) -> np.ndarray:
-        """Orthogonal projection of a point onto the plane under it."""
-        p = np.asarray(p_in_world, dtype=float)
-        f = self.face_at(p)
-        return p - (f.normal @ p - f.offset_m) * f.normal
-
-    # -- what it learnt -------------------------------------------------------------------------
     def fits_table(self) -> dict[str, np.ndarray]:
         """Every touchdown's fit as arrays (``terrain_belief.npz`` of a run).
 

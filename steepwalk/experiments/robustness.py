@@ -47,6 +47,7 @@ import dataclasses
 import hashlib
 import json
 import re
+import statistics
 import tomllib
 from collections import Counter
 from dataclasses import dataclass
@@ -270,15 +271,12 @@ def failure_outcome(record: dict[str, Any], shortened: bool) -> str:
 
 def reference_distance_m(records: list[dict[str, Any]]) -> float | None:
     """Median ``distance_m`` of a reference condition's runs that did not raise (None if none)."""
-    d = sorted(
+    d = [
         r["summary"]["distance_m"]
         for r in records
         if r["summary"].get("outcome") != "error" and r["summary"].get("distance_m") is not None
-    )
-    if not d:
-        return None
-    n = len(d)
-    return float(d[n // 2]) if n % 2 else 0.5 * float(d[n // 2 - 1] + d[n // 2])
+    ]
+    return float(statistics.median(d)) if d else None
 
 
 def condition_specs(
