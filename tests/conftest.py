@@ -14,13 +14,16 @@ def xvfb_display():
 
     Xvfb picks a free display number itself (``-displayfd``), so tests running in parallel or
     a display already in use cannot collide; it is killed at the end of the session.
+    ``-noreset``: an X server otherwise resets when its last client disconnects, and a
+    screenshot taken during that reset fails to connect ("X connection failed").
     """
     exe = shutil.which("Xvfb")
     if exe is None:
         pytest.skip("Xvfb is not installed (Debian package xvfb: `make system-deps` as root)")
     read_fd, write_fd = os.pipe()
     proc = subprocess.Popen(
-        [exe, "-displayfd", str(write_fd), "-screen", "0", "1280x800x24", "-nolisten", "tcp"],
+        [exe, "-displayfd", str(write_fd), "-screen", "0", "1280x800x24"]
+        + ["-nolisten", "tcp", "-noreset"],
         pass_fds=(write_fd,),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,

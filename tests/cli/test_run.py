@@ -105,10 +105,18 @@ def test_viewer_without_a_display_is_refused(cli_error, no_run, monkeypatch):
 
 def _screenshot(display: str):
     """The whole X screen as an (h, w, 3) uint8 array."""
+    import time
+
     import numpy as np
     from PIL import ImageGrab
 
-    return np.asarray(ImageGrab.grab(xdisplay=display).convert("RGB"))
+    for attempt in range(5):  # a busy server may refuse one connection; it is not the viewer
+        try:
+            return np.asarray(ImageGrab.grab(xdisplay=display).convert("RGB"))
+        except OSError:
+            if attempt == 4:
+                raise
+            time.sleep(0.2)
 
 
 @pytest.mark.slow
