@@ -3,7 +3,7 @@
 Builds a scenario's stack as ``steepwalk run`` does, runs the closed loop for ``--warm`` seconds
 (3 s of groove50: the first move-CoM), then times ``--cycles`` cycles: the loop's own parts
 (observe, estimate, plan, control: together the summary's ``wbc_cycle_us``) and, by wrapping
-them, the planner's (``_fill``, ``_legs_ik``, ``_joint_rates``, ...) and the whole-body
+them, the planner's (``_fill``, ``legs.solve``, ``legs.com_b``, ...) and the whole-body
 controller's (the stance kernel, the QP's build, DAQP's update and solve, the result, the
 torque kernels). Each wrapper adds about 0.1 us to what it wraps. Prints the median, mean and
 99th percentile of each, us.
@@ -55,9 +55,11 @@ def main() -> None:
     for obj, name, label in (
         (planner.machine.__class__, "update", "plan: state machine"),
         (planner, "_fill", "plan: fill"),
-        (planner, "_com_b", "plan: fill: CoM in the base (cached)"),
-        (planner, "_legs_ik", "plan: fill: feet in base, IK, J, M"),
-        (planner, "_joint_rates", "plan: fill: joint rates (2 CoM calls)"),
+        (planner.legs, "com_b", "plan: fill: CoM in the base (cached)"),
+        (planner.legs, "solve", "plan: fill: legs: IK, J, M, rates, CoM drift"),
+        (planner, "_spline_references", "plan: fill: CoM and f_max splines"),
+        (planner, "_swing_reference", "plan: fill: swing reference"),
+        (planner, "_apply_blend", "plan: landed leg's blend"),
         (planner, "_feet_normals", "plan: fill: normals"),
         (ctrl, "_solve_forces", "control: wrench, QP, eq. (11)"),
         (wbc_module, "_stance_kernel", "control: stance kernel"),

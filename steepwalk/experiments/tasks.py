@@ -22,6 +22,7 @@ from steepwalk.experiments.config import Scenario
 from steepwalk.planning.gait import State
 from steepwalk.planning.static_walk import MotionReference, StaticWalkPlanner
 from steepwalk.planning.support import com_target, project_xy, support_triangle
+from steepwalk.robot.leg_chain import ChainCom
 from steepwalk.robot.leg_kinematics import LegKinematics, NominalStance
 from steepwalk.robot.model import HyqModel
 from steepwalk.shaped_terrain import AxisTerrain
@@ -66,7 +67,7 @@ def _planner_at_start(
     ``controller.terrain_model = "touch"`` the footholds explore the walls
     (``controller.touch_explore_m``).
     """
-    com_in_base = model.com_in_base
+    com_in_base = ChainCom(model.leg_chain, model.body_inertias)  # Pinocchio's CoM, compiled
     normals = believed_normals_terrain(believed, scenario.controller.beliefs)
     planner = StaticWalkPlanner(
         scenario.gait,

@@ -23,14 +23,18 @@ from __future__ import annotations
 
 import math
 import types
+from collections.abc import Callable
 
 import numpy as np
 from numba import njit
 
 from steepwalk.robot import leg_kinematics as _lk
+from steepwalk.robot.leg_chain import ChainCom, leg_chain_kinematics
 from steepwalk.robot.legs import LEGS
 
 _N_LEGS = len(LEGS)
+LAM2 = 1e-3**2
+"""Damping of the joint-rate inverse, m^2: (the smallest singular value kept, 1e-3 m)^2."""
 
 
 @njit(cache=True, inline="always")
@@ -196,10 +200,77 @@ def legs_kernel(
     rates_kernel(J, M, R, v_swing, swing_leg, vbx, vby, vbz, qd)
 
 
-class LegScratch:
-    """The compiled leg numerics' inputs and outputs, allocated once per planner."""
+@njit(cache=True)
+def legs_drift_kernel(
+    consts, R, base, feet, lam2, v_swing, swing_leg, vcx, vcy, vcz, chain, inertias,
+    in_base, q, ok, J, M, qd, com_b, p_feet_b, J_v, J_w, mJ_com,
+) -> None:  # fmt: skip
+    """:func:`legs_kernel` with the base following the CoM as the legs move, in one call.
 
-    def __init__(self, kinematics: _lk.LegKinematics) -> None:
+    The first pass's rates are for the base at the CoM's velocity ``vc``; then the CoM in the
+    base and its Jacobian at the IK's joint angles (:func:`leg_chain_kinematics`) give the CoM's
+    drift ``dc = J_com qd``, and the rates are taken again for ``v_base = vc - R dc`` (the
+    planner's fixed-point correction; ``R`` the desired base rotation).
+
+    Args:
+        consts: (n_legs, n_constants) :func:`leg_constants`.
+        R: (9,) desired base-to-world rotation, row-major.
+        base: (3,) desired base position, m, world frame.
+        feet: (n_legs, 3) foot references, m, world frame.
+        lam2: damping of the joint-rate inverse, m^2.
+        v_swing: (3,) the swing foot's velocity, m/s, world frame.
+        swing_leg: index of the moving foot, or -1 (every foot at rest).
+        vcx: the desired CoM velocity's x, m/s, world frame.
+        vcy: its y, m/s.
+        vcz: its z, m/s.
+        chain: (n_legs, 4, 3, 4) the model's joint placements (:attr:`HyqModel.leg_chain`).
+        inertias: (13, 4) its bodies' masses and levers (:attr:`HyqModel.body_inertias`).
+        in_base: (3 n_legs,) written: the feet in the desired base frame, m.
+        q: (3 n_legs,) written: the IK's joint angles, rad.
+        ok: (n_legs,) written: the IK reached the foot inside the joint limits.
+        J: (n_legs, 9) written: foot Jacobians, row-major, m/rad.
+        M: (n_legs, 6) written: ``(J J^T + lam2 I)^-1``, its 6 unique entries.
+        qd: (3 n_legs,) written: the corrected joint rates, rad/s.
+        com_b: (3,) written: the CoM in the base at ``q``, m.
+        p_feet_b: (n_legs, 3) scratch.
+        J_v: (n_legs, 3, 3) scratch.
+        J_w: (n_legs, 3, 3) scratch.
+        mJ_com: (3, 3 n_legs) scratch.
+    """
+    legs_kernel(consts, R, base, feet, lam2, v_swing, swing_leg, vcx, vcy, vcz,
+                in_base, q, ok, J, M, qd)  # fmt: skip
+    m_total = leg_chain_kinematics(chain, inertias, q, p_feet_b, J_v, J_w, com_b, mJ_com)
+    d0, d1, d2 = 0.0, 0.0, 0.0
+    for j in range(qd.shape[0]):
+        d0 += mJ_com[0, j] * qd[j]
+        d1 += mJ_com[1, j] * qd[j]
+        d2 += mJ_com[2, j] * qd[j]
+    d0, d1, d2 = d0 / m_total, d1 / m_total, d2 / m_total
+    rates_kernel(
+        J, M, R, v_swing, swing_leg,
+        vcx - (R[0] * d0 + R[1] * d1 + R[2] * d2),
+        vcy - (R[3] * d0 + R[4] * d1 + R[5] * d2),
+        vcz - (R[6] * d0 + R[7] * d1 + R[8] * d2),
+        qd,
+    )  # fmt: skip
+
+
+class LegScratch:
+    """The compiled leg numerics' inputs and outputs, allocated once per planner.
+
+    Args:
+        kinematics: the legs' closed-form kinematics (their constants).
+        com: the model's compiled CoM (:class:`~steepwalk.robot.leg_chain.ChainCom`) when the
+            base follows the CoM's drift in the same call (:func:`legs_drift_kernel`), or None.
+    """
+
+    def __init__(self, kinematics: _lk.LegKinematics, com: ChainCom | None = None) -> None:
+        self.com_tables = None if com is None else (com.chain, com.inertias)
+        self.com_b = np.zeros(3)
+        self.drift_scratch = (
+            np.zeros((_N_LEGS, 3)), np.zeros((_N_LEGS, 3, 3)), np.zeros((_N_LEGS, 3, 3)),
+            np.zeros((3, 3 * _N_LEGS)),
+        )  # fmt: skip
         self.consts = leg_constants(kinematics)
         self.R = np.eye(3).reshape(-1).copy()  # R_des, row-major
         self.base = np.zeros(3)
@@ -212,5 +283,146 @@ class LegScratch:
         self.J = np.zeros((_N_LEGS, 9))
         self.M = np.zeros((_N_LEGS, 6))
 
+    def bind(self, in_base: np.ndarray, q: np.ndarray, qd: np.ndarray, ok: np.ndarray) -> None:
+        """Write the kernels' outputs into these arrays (views of a reference's buffers)."""
+        for name, a, like in (("in_base", in_base, self.in_base), ("q", q, self.q),
+                              ("qd", qd, self.qd), ("ok", ok, self.ok)):  # fmt: skip
+            if a.shape != like.shape or a.dtype != like.dtype or not a.flags.c_contiguous:
+                raise ValueError(f"{name}: needs a contiguous {like.dtype} array of {like.shape}")
+            setattr(self, name, a)
 
-__all__ = ["LegScratch", "hypot", "leg_constants", "legs_kernel", "rates_kernel"]
+
+class LegReferences:
+    """The legs' part of a planning cycle: IK, Jacobians and the damped rates of eq. (13).
+
+    The base follows the CoM; as the legs move, the CoM moves in the base and the base's
+    velocity is corrected by that drift, ``v_base = v_com - R dc_b/dq qd`` (one fixed-point
+    step). With a :class:`~steepwalk.robot.leg_chain.ChainCom` the whole cycle is one compiled
+    call (:func:`legs_drift_kernel`); with another callable the drift is taken in NumPy (its
+    ``with_jacobian`` companion, else a directional finite difference); with a constant CoM
+    there is no drift.
+
+    Args:
+        kinematics: the legs' closed-form kinematics.
+        com_in_base: the CoM in the base frame, a constant (3,) or ``q_joints -> (3,)``, m.
+        com_with_jacobian: ``q_joints -> (CoM, dCoM/dq)``; None takes
+            ``com_in_base.with_jacobian`` when there is one.
+
+    Attributes:
+        com_in_base: ``q_joints -> (3,)`` (a constant CoM wrapped as a function).
+        com_varies: ``com_in_base`` depends on the joint angles.
+        scratch: the kernels' :class:`LegScratch` (``R`` the desired base rotation, row-major).
+    """
+
+    def __init__(
+        self,
+        kinematics: _lk.LegKinematics,
+        com_in_base: np.ndarray | Callable[[np.ndarray], np.ndarray],
+        com_with_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
+    ) -> None:
+        self.com_varies = callable(com_in_base)
+        if self.com_varies:
+            self.com_in_base = com_in_base
+        else:
+            c = np.array(com_in_base, dtype=float)
+            self.com_in_base = lambda _q: c
+        if com_with_jacobian is None and self.com_varies:
+            com_with_jacobian = getattr(com_in_base, "with_jacobian", None)
+        self._com_with_jacobian = com_with_jacobian if self.com_varies else None
+        self._cb_key: list[float] | None = None  # joint angles of the cached CoM in the base
+        self._cb_val = (0.0, 0.0, 0.0) if self.com_varies else tuple(
+            np.asarray(self.com_in_base(None), dtype=float).tolist())  # fmt: skip
+        chain_com = com_in_base if isinstance(com_in_base, ChainCom) else None
+        self.scratch = LegScratch(kinematics, chain_com)
+        self._q = np.zeros(3 * _N_LEGS)
+        self._qd = np.zeros(3 * _N_LEGS)
+
+    def bind(self, in_base: np.ndarray, q: np.ndarray, qd: np.ndarray, ok: np.ndarray) -> None:
+        """Write the feet in the base, ``q``, ``qd`` and the IK flags into these arrays."""
+        self.scratch.bind(in_base, q, qd, ok)
+
+    def com_b(self, q_joints: np.ndarray) -> tuple[float, float, float]:
+        """CoM in the base at ``q_joints`` (3 floats), from the cache when ``q`` is unchanged."""
+        if not self.com_varies:
+            return self._cb_val
+        key = q_joints.tolist()
+        if key != self._cb_key:
+            self._cb_val = tuple(np.asarray(self.com_in_base(q_joints), dtype=float).tolist())
+            self._cb_key = key
+        return self._cb_val
+
+    def solve(self, feet_stance, swing_foot, base, v_sw, i: int, com_v, R_f: tuple) -> None:
+        """One cycle's legs: IK, Jacobians, damped inverses and rates, into the bound arrays.
+
+        Args:
+            feet_stance: (4, 3) the stance feet, m, world frame.
+            swing_foot: the swing foot's reference (3 floats, m, world), used with ``v_sw``.
+            base: the desired base position (3 floats, m, world).
+            v_sw: the swing foot's velocity (3 floats, m/s, world), None: every foot at rest.
+            i: the swing leg's index.
+            com_v: the desired CoM velocity (3 floats, m/s, world).
+            R_f: the desired base rotation, 9 floats, row-major (equal to ``scratch.R``).
+        """
+        s = self.scratch
+        s.feet[:] = feet_stance
+        if v_sw is not None:
+            s.feet[i] = swing_foot
+            s.v_swing[:] = v_sw
+        s.base[:] = base
+        swing = -1 if v_sw is None else i
+        if s.com_tables is not None:
+            legs_drift_kernel(
+                s.consts, s.R, s.base, s.feet, LAM2, s.v_swing, swing, com_v[0], com_v[1],
+                com_v[2], *s.com_tables, s.in_base, s.q, s.ok, s.J, s.M, s.qd, s.com_b,
+                *s.drift_scratch,
+            )  # fmt: skip
+            self._cb_key, self._cb_val = s.q.tolist(), tuple(s.com_b.tolist())
+            return
+        legs_kernel(
+            s.consts, s.R, s.base, s.feet, LAM2, s.v_swing, swing,
+            com_v[0], com_v[1], com_v[2], s.in_base, s.q, s.ok, s.J, s.M, s.qd,
+        )  # fmt: skip
+        if self.com_varies:
+            self._numpy_drift(swing, com_v, R_f)
+
+    def _numpy_drift(self, swing: int, com_v, R_f: tuple) -> None:
+        """The rates again for the base corrected by the CoM's drift (a Python ``com_in_base``)."""
+        s = self.scratch
+        q_arr, qd_arr = self._q, self._qd
+        q_arr[:] = s.q
+        q = q_arr.tolist()
+        if self._com_with_jacobian is not None:
+            c_now, J_com = self._com_with_jacobian(q_arr)
+            qd_arr[:] = s.qd
+            dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
+            c_now = np.asarray(c_now, dtype=float).tolist()
+        else:
+            eps = 1e-6
+            np.multiply(s.qd, eps, out=qd_arr)  # the rates of the first pass
+            qd_arr += q_arr  # q + eps qd
+            c_plus = np.array(self.com_in_base(qd_arr), dtype=float)  # a copy
+            c_now = np.asarray(self.com_in_base(q_arr), dtype=float)
+            dc = ((c_plus - c_now) / eps).tolist()
+            c_now = c_now.tolist()
+        self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
+        d0, d1, d2 = dc
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
+        rates_kernel(
+            s.J, s.M, s.R, s.v_swing, swing,
+            com_v[0] - (r00 * d0 + r01 * d1 + r02 * d2),
+            com_v[1] - (r10 * d0 + r11 * d1 + r12 * d2),
+            com_v[2] - (r20 * d0 + r21 * d1 + r22 * d2),
+            s.qd,
+        )  # fmt: skip
+
+
+__all__ = [
+    "LAM2",
+    "LegReferences",
+    "LegScratch",
+    "hypot",
+    "leg_constants",
+    "legs_drift_kernel",
+    "legs_kernel",
+    "rates_kernel",
+]

@@ -68,8 +68,8 @@ import numpy as np
 
 from steepwalk.planning.config import GaitConfig
 from steepwalk.planning.gait import Event, GaitStateMachine, State
-from steepwalk.planning.leg_references import LegScratch, legs_kernel, rates_kernel
-from steepwalk.planning.motion_reference import MotionReference, bind_buffers
+from steepwalk.planning.leg_references import LegReferences
+from steepwalk.planning.motion_reference import FLOAT_FIELDS, MotionReference, bind_buffers
 from steepwalk.planning.phase_plan import PhasePlan, _HeldReferences
 from steepwalk.planning.spline import min_jerk
 from steepwalk.planning.support import com_target, project_xy, support_triangle
@@ -80,12 +80,11 @@ from steepwalk.planning.swing import (
 )
 from steepwalk.planning.terrain_steps import check_reach, exploration_offset, yaw_spline
 from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
-from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS, N_JOINTS
+from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS
 from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import TerrainGeometry
 
 N_LEGS = len(LEGS)
-_LAM2 = 1e-3**2  # damping of the joint-rate inverse, (min singular value 1e-3 m)^2
 
 
 def _level(R: np.ndarray) -> np.ndarray:
@@ -162,18 +161,6 @@ class StaticWalkPlanner:
         self.gait = gait
         self.terrain = terrain
         self.kin = kinematics
-        self.com_varies = callable(com_in_base)
-        if callable(com_in_base):
-            self.com_in_base = com_in_base
-        else:
-            c = np.array(com_in_base, dtype=float)
-            self.com_in_base = lambda _q: c
-        if com_with_jacobian is None and callable(com_in_base):
-            com_with_jacobian = getattr(com_in_base, "with_jacobian", None)
-        self._com_with_jacobian = com_with_jacobian if self.com_varies else None
-        self._cb_key: list[float] | None = None  # joint angles of the cached CoM in the base
-        self._cb_val = tuple(np.asarray(self.com_in_base(None), dtype=float).tolist()) if (
-            not self.com_varies) else (0.0, 0.0, 0.0)  # fmt: skip
         default = type(terrain)
         self._normals_from = normals_terrain
         self._normals_f = (
@@ -192,12 +179,15 @@ class StaticWalkPlanner:
         self.machine = GaitStateMachine(gait)
         self.ref = MotionReference()
         self._fbuf, self._bbuf = bind_buffers(self.ref)
-        self._q_scratch = np.zeros(N_JOINTS)
-        self._qd_scratch = np.zeros(N_JOINTS)
         self.plan = PhasePlan()
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())  # R_des as 9 floats
         self._omega_f = [0.0, 0.0, 0.0]  # omega_des, rad/s, world (a turn's yaw rate)
-        self._legs = LegScratch(kinematics)
+        r = self.ref
+        self.legs = LegReferences(kinematics, com_in_base, com_with_jacobian)
+        self.legs.bind(r.p_feet_des_in_base.reshape(-1), r.q_joints_des, r.qd_joints_des, r.ik_ok)
+        self.com_in_base, self.com_varies = self.legs.com_in_base, self.legs.com_varies
+        self._n_head = sum(getattr(r, n).size for n in FLOAT_FIELDS[: FLOAT_FIELDS.index(
+            "p_feet_des_in_base")])  # fmt: skip
         # Below the 1 kHz control rate the expensive references are held between evaluations.
         self._held = None if gait.reference_rate_hz >= 1000.0 else _HeldReferences(
             1.0 / gait.reference_rate_hz)  # fmt: skip
@@ -233,7 +223,7 @@ class StaticWalkPlanner:
             np.deg2rad(self.gait.trunk_pitch_deg)
         )
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
-        self._legs.R[:] = self._R_f
+        self.legs.scratch.R[:] = self._R_f
         self.plan.feet_stance_in_world[:] = p_feet_in_world
         r = self.ref
         r.com_in_world[:] = com_in_world
@@ -437,7 +427,7 @@ class StaticWalkPlanner:
         Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         self.plan.R_des = Rz @ pitch_rotation(np.deg2rad(self.gait.trunk_pitch_deg))
         self._R_f = tuple(self.plan.R_des.reshape(-1).tolist())
-        self._legs.R[:] = self._R_f
+        self.legs.scratch.R[:] = self._R_f
         self._omega_f = [0.0, 0.0, float(yaw_rate_rad_s)]
 
     # -- references -----------------------------------------------------------------------------
@@ -446,10 +436,12 @@ class StaticWalkPlanner:
 
         The same numbers, to rounding, as the plain NumPy evaluation of the tests
         (``tests/planning/reference_fill.py``). The reference's float arrays are views into one
-        buffer (:func:`~steepwalk.planning.motion_reference.bind_buffers`), written once
-        per cycle. ``com_in_base`` is called
-        once per cycle with a ``com_with_jacobian`` companion, twice without (its value at the
-        previous joint references is cached from the last cycle).
+        buffer (:func:`~steepwalk.planning.motion_reference.bind_buffers`): the compiled legs
+        write the feet in the base, joint angles and rates and IK flags into it, the rest is
+        written in two slices. ``com_in_base`` is called once per cycle with a
+        ``com_with_jacobian`` companion, twice without (its value at the previous joint
+        references is cached from the last cycle), not at all when it is a
+        :class:`~steepwalk.robot.leg_chain.ChainCom` (compiled into the legs' call).
         """
         r, m, plan = self.ref, self.machine, self.plan
         s = m.state
@@ -467,7 +459,7 @@ class StaticWalkPlanner:
             self._set_yaw(yaw, yaw_rate)
         R_f = self._R_f
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
-        cb0, cb1, cb2 = self._com_b(r.q_joints_des)
+        cb0, cb1, cb2 = self.legs.com_b(r.q_joints_des)
         base = [
             com[0] - (r00 * cb0 + r01 * cb1 + r02 * cb2),
             com[1] - (r10 * cb0 + r11 * cb1 + r12 * cb2),
@@ -477,17 +469,18 @@ class StaticWalkPlanner:
         v_sw = None
         if airborne and plan.swing is not None:
             feet[i], v_sw = self._swing_reference(t_s, s is State.SEARCH, i, base)
-        in_base, q, ok, jac = self._legs_ik(feet, base, v_sw, i, com_v)
-        qd = self._joint_rates(jac, v_sw, i, com_v, q)
+        # Writes the feet in the base, q, qd and the IK flags into the reference's buffer.
+        self.legs.solve(plan.feet_stance_in_world, feet[i], base, v_sw, i, com_v, R_f)
         v_feet = [0.0] * 12
         if v_sw is not None:
             v_feet[3 * i : 3 * i + 3] = v_sw
         flat_feet = [c for p in feet for c in p]
-        self._fbuf[:] = (
-            com + com_v + com_a + base + list(R_f) + self._omega_f + f_max
-            + flat_feet + v_feet + in_base + q + qd + self._feet_normals(feet)
-        )  # fmt: skip
-        self._bbuf[:] = stance + ok
+        fbuf = self._fbuf
+        fbuf[: self._n_head] = (
+            com + com_v + com_a + base + list(R_f) + self._omega_f + f_max + flat_feet + v_feet
+        )
+        fbuf[self._n_head + 36 :] = self._feet_normals(feet)
+        self._bbuf[:N_LEGS] = stance
 
     def _spline_references(self, tau: float, airborne: bool, i: int) -> tuple[list, ...]:
         """The references that are splines of the phase time ``tau`` (s), as Python floats.
@@ -589,67 +582,6 @@ class StaticWalkPlanner:
             plan.last_valid_t_sw_s = t_sw
         return p, v
 
-    def _legs_ik(self, feet: list, base: list[float], v_sw, i: int, com_v: list[float]):
-        """Feet in the desired base frame, IK, Jacobians, damped inverses and rates, per leg.
-
-        One compiled call (:func:`~steepwalk.planning.leg_references.legs_kernel`); its joint
-        rates, for the base moving with the CoM (``com_v``, m/s) and the swing foot ``i`` at
-        ``v_sw`` (3 floats or None), are left in the scratch for :meth:`_joint_rates`.
-
-        Returns:
-            ``(p_feet_in_base (12 floats), q (12 floats), ik_ok (4 bools), (J, M))`` with
-            ``J`` (4, 9) the foot Jacobians (row-major) and ``M`` (4, 6) the unique entries of
-            ``(J J^T + lambda^2 I)^-1``.
-        """
-        s = self._legs
-        s.feet[:] = self.plan.feet_stance_in_world
-        if v_sw is not None:
-            s.feet[i] = feet[i]
-            s.v_swing[:] = v_sw
-        s.base[:] = base
-        legs_kernel(
-            s.consts, s.R, s.base, s.feet, _LAM2, s.v_swing, -1 if v_sw is None else i,
-            com_v[0], com_v[1], com_v[2], s.in_base, s.q, s.ok, s.J, s.M, s.qd,
-        )  # fmt: skip
-        return s.in_base.tolist(), s.q.tolist(), s.ok.tolist(), (s.J, s.M)
-
-    def _joint_rates(self, jac, v_sw, i: int, com_v: list[float], q: list[float]) -> list[float]:
-        """Eq. (13), integrated: the joint rates (12 floats) for the feet at rest in world.
-
-        The feet's velocities are taken relative to the desired base frame (``omega_des`` is
-        zero). The base moves with the CoM minus the drift of the CoM in the base as the legs
-        move: ``v_base = v_com - R dc_b/dq qd``, one fixed-point correction.
-        """
-        if not self.com_varies:
-            return self._legs.qd.tolist()  # the rates of _legs_ik's pass
-        q_arr = self._q_scratch
-        q_arr[:] = q
-        qd_arr = self._qd_scratch
-        if self._com_with_jacobian is not None:
-            c_now, J_com = self._com_with_jacobian(q_arr)
-            qd_arr[:] = self._legs.qd
-            dc = (np.asarray(J_com, dtype=float) @ qd_arr).tolist()
-            c_now = np.asarray(c_now, dtype=float).tolist()
-        else:
-            eps = 1e-6
-            np.multiply(self._legs.qd, eps, out=qd_arr)  # the rates of the first pass
-            qd_arr += q_arr  # q + eps qd
-            c_plus = np.array(self.com_in_base(qd_arr), dtype=float)  # a copy
-            c_now = np.asarray(self.com_in_base(q_arr), dtype=float)
-            dc = ((c_plus - c_now) / eps).tolist()
-            c_now = c_now.tolist()
-        self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
-        d0, d1, d2 = dc
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._R_f
-        return self._rates(
-            jac,
-            v_sw,
-            i,
-            com_v[0] - (r00 * d0 + r01 * d1 + r02 * d2),
-            com_v[1] - (r10 * d0 + r11 * d1 + r12 * d2),
-            com_v[2] - (r20 * d0 + r21 * d1 + r22 * d2),
-        )
-
     def _feet_normals(self, feet: list) -> list[float]:
         """The believed terrain's unit normal under each foot (12 floats, world frame)."""
         normals = self._normals_f
@@ -660,24 +592,6 @@ class StaticWalkPlanner:
         for p in feet:
             nrm += normals[face_index(p)]
         return nrm
-
-    def _rates(self, jac, v_sw, i: int, vbx: float, vby: float, vbz: float) -> list[float]:
-        """Damped joint rates (12,) for feet at rest in world (the swing foot at ``v_sw``)."""
-        s = self._legs
-        if v_sw is not None:
-            s.v_swing[:] = v_sw
-        rates_kernel(*jac, s.R, s.v_swing, -1 if v_sw is None else i, vbx, vby, vbz, s.qd)
-        return s.qd.tolist()
-
-    def _com_b(self, q_joints: np.ndarray) -> tuple[float, float, float]:
-        """CoM in the base at ``q_joints`` (3 floats), from the cache when ``q`` is unchanged."""
-        if not self.com_varies:
-            return self._cb_val
-        key = q_joints.tolist()
-        if key != self._cb_key:
-            self._cb_val = tuple(np.asarray(self.com_in_base(q_joints), dtype=float).tolist())
-            self._cb_key = key
-        return self._cb_val
 
 
 __all__ = ["Event", "MotionReference", "PhasePlan", "StaticWalkPlanner"]

@@ -143,4 +143,50 @@ def leg_chain_kinematics(
     return m_total
 
 
-__all__ = ["leg_chain_kinematics"]
+class ChainCom:
+    """The whole-body CoM in the base as a function of the joint angles, compiled.
+
+    :func:`leg_chain_kinematics`'s CoM and CoM Jacobian behind the planner's
+    ``q_joints -> CoM`` interface (``com_in_base`` and its ``with_jacobian`` companion of
+    :class:`~steepwalk.planning.static_walk.StaticWalkPlanner`): one compiled call instead of
+    Pinocchio's ``centerOfMass``, with the same model's tables (equal to Pinocchio to 1e-14, not
+    to the bit). Buffers are kept; the returned arrays are copies.
+
+    Args:
+        chain: (4, 4, 3, 4) the joint placements and foot frames (:attr:`HyqModel.leg_chain`).
+        inertias: (13, 4) mass and lever of every body (:attr:`HyqModel.body_inertias`).
+
+    Attributes:
+        chain, inertias: the tables, as contiguous float arrays (the compiled callers' inputs).
+    """
+
+    def __init__(self, chain: np.ndarray, inertias: np.ndarray) -> None:
+        self.chain = np.ascontiguousarray(chain, dtype=float)
+        self.inertias = np.ascontiguousarray(inertias, dtype=float)
+        n_legs = self.chain.shape[0]
+        self._p_feet = np.empty((n_legs, 3))
+        self._J_v = np.empty((n_legs, 3, 3))
+        self._J_w = np.empty((n_legs, 3, 3))
+        self._com = np.empty(3)
+        self._mJ_com = np.empty((3, 3 * n_legs))
+        self._q = np.empty(3 * n_legs)
+
+    def _evaluate(self, q_joints: np.ndarray) -> float:
+        self._q[:] = q_joints
+        return leg_chain_kinematics(
+            self.chain, self.inertias, self._q, self._p_feet, self._J_v, self._J_w,
+            self._com, self._mJ_com,
+        )  # fmt: skip
+
+    def __call__(self, q_joints: np.ndarray) -> np.ndarray:
+        """The CoM (3,) in the base frame at ``q_joints`` (12,), m."""
+        self._evaluate(q_joints)
+        return self._com.copy()
+
+    def with_jacobian(self, q_joints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The CoM (3,), m, and its Jacobian ``dc/dq`` (3, 12), m/rad, base frame."""
+        m_total = self._evaluate(q_joints)
+        return self._com.copy(), self._mJ_com / m_total
+
+
+__all__ = ["ChainCom", "leg_chain_kinematics"]

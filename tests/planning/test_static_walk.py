@@ -14,6 +14,7 @@ from steepwalk.planning.open_loop import run_open_loop
 from steepwalk.planning.static_walk import StaticWalkPlanner
 from steepwalk.planning.support import margin, project_xy, support_triangle
 from steepwalk.planning.swing import FootholdOutOfReachError
+from steepwalk.robot.leg_chain import ChainCom
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_rotation
 from steepwalk.robot.legs import LEG_INDEX, LEGS
 from steepwalk.robot.model import HyqModel
@@ -250,6 +251,29 @@ def test_scalar_fill_equals_reference_fill(setup):
         for name, v in x.__dict__.items():
             if isinstance(v, np.ndarray):
                 np.testing.assert_allclose(v, getattr(y, name), atol=1e-9, err_msg=name)
+
+
+def test_compiled_com_drift_equals_the_reference_fill(setup):
+    """With a ChainCom the drift is in the legs' compiled call: the NumPy references (1e-7).
+
+    The reference's drift is a finite difference (step 1e-6), the compiled one the analytic
+    CoM Jacobian: the joint rates differ by about 1e-8 rad/s, everything else to rounding.
+    """
+    hyq, kin, _ = setup
+    chain_com = ChainCom(hyq.leg_chain, hyq.body_inertias)
+    fast, _ = _planner((hyq, kin, chain_com), GaitConfig(n_cycles=1))
+    assert fast.legs.scratch.com_tables is not None  # the fused path is the one under test
+    ref, _ = _planner(setup, GaitConfig(n_cycles=1), fill=reference_fill)
+    a, b = run_open_loop(fast, 30.0, 0.02), run_open_loop(ref, 30.0, 0.02)
+    assert len(a) == len(b)
+    moving = 0
+    for x, y in zip(a, b, strict=True):
+        assert x.state is y.state
+        moving += bool(np.abs(y.qd_joints_des).max() > 1e-3)
+        for name, v in x.__dict__.items():
+            if isinstance(v, np.ndarray):
+                np.testing.assert_allclose(v, getattr(y, name), atol=1e-7, err_msg=name)
+    assert moving > len(a) // 4  # the legs move: the drift is exercised
 
 
 def test_touchdown_joint_reference_is_bumpless(setup):

@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 
 from steepwalk.robot.description import ROBOT_NAMES, robot_description
-from steepwalk.robot.leg_chain import leg_chain_kinematics
+from steepwalk.robot.leg_chain import ChainCom, leg_chain_kinematics
 from steepwalk.robot.leg_kinematics import LegKinematics
 from steepwalk.robot.model import HyqModel
 
@@ -65,3 +65,23 @@ def test_every_robots_compiled_chain_equals_pinocchio(name):
         for i in range(4):
             J = m.foot_jacobian_in_world(i)[:, 6 + 3 * i : 9 + 3 * i]
             np.testing.assert_allclose(Jv[i], J, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["hyq", "go2"])
+def test_chain_com_is_the_models_com_and_its_jacobian_the_derivative(name):
+    """ChainCom: HyqModel.com_in_base to 1e-14; with_jacobian's J against central differences."""
+    rng = np.random.default_rng(8)
+    m = HyqModel(description=robot_description(name), extra_trunk_mass_kg=2.0)
+    com = ChainCom(m.leg_chain, m.body_inertias)
+    for _ in range(10):
+        q = rng.uniform(-np.pi, np.pi, 12)
+        c = com(q)
+        np.testing.assert_allclose(c, m.com_in_base(q), rtol=0, atol=1e-14)
+        c2, J = com.with_jacobian(q)
+        assert np.array_equal(c, c2) and J.shape == (3, 12)
+        h = 1e-6
+        J_fd = np.column_stack([(com(q + h * e) - com(q - h * e)) / (2 * h) for e in np.eye(12)])
+        np.testing.assert_allclose(J, J_fd, rtol=0, atol=1e-9)
+    c = com(q)
+    c[:] = 0.0  # a copy: the next call is not disturbed
+    np.testing.assert_allclose(com(q), m.com_in_base(q), rtol=0, atol=1e-14)
