@@ -2,7 +2,7 @@
 
 Builds a scenario's stack as ``steepwalk run`` does, runs the closed loop for ``--warm`` seconds
 (3 s of groove50: the first move-CoM), then times ``--cycles`` cycles: the loop's own parts
-(observe, estimate, plan, control: together the summary's ``wbc_cycle_us``) and, by wrapping
+(observe, estimate, plan, the slip monitor, control: together the summary's ``wbc_cycle_us``) and, by wrapping
 them, the planner's (``_fill``, ``legs.solve``, ``legs.com_b``, ...) and the whole-body
 controller's (the stance kernel, the QP's build, DAQP's update and solve, the result, the
 torque kernels). Each wrapper adds about 0.1 us to what it wraps. Prints the median, mean and
@@ -71,7 +71,7 @@ def main() -> None:
         (wbc_module, "_joint_torque_kernel", "control: eq. (12) kernel"),
     ):
         _probe(samples, active, obj, name, label)
-    parts = ("observe", "estimate", "plan", "control", "cycle (wbc_cycle_us)")
+    parts = ("observe", "estimate", "plan", "slip monitor", "control", "cycle (wbc_cycle_us)")
     loop = {p: [] for p in parts}
     clock = time.perf_counter_ns
     warm = int(round(args.warm / 1e-3))
@@ -83,13 +83,16 @@ def main() -> None:
         est = stack.estimate(obs)
         t2 = clock()
         ref = stack.task.update(obs.time_s, est)
+        t3a = clock()
+        stack.slip.update(est, ref.stance, ref.normals_in_world)
         t3 = clock()
         tau = ctrl.update(est, ref)
         t4 = clock()
         backend.step(tau)
         stack.judge(ref)
         if active[0]:
-            for p, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t4 - t0), strict=True):
+            dts = (t1 - t0, t2 - t1, t3a - t2, t3 - t3a, t4 - t3, t4 - t0)
+            for p, dt in zip(parts, dts, strict=True):
                 loop[p].append(dt)
     backend.close()
     print(f"{'part':44s} {'median us':>10s} {'mean us':>9s} {'p99 us':>9s} {'n':>6s}")

@@ -136,12 +136,26 @@ def _median3(a: np.ndarray, m: np.ndarray, out: np.ndarray) -> None:
 
 @njit(cache=True)
 def _slip_kernel(
-    v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, planned, contact, alpha,
-    threshold, align_min, n_hold, n_settle, min_fn, v_feet, v_filt, count, stance_age, speed, ratio,
-    slipping, alignment, raw_speed,
+    v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, planned, contact, params,
+    floats, ints, slipping,
 ):  # fmt: skip
-    """One period of :class:`SlipDetector` (eq. S1, the median, the filter, the hold)."""
+    """One period of :class:`SlipDetector` (eq. S1, the median, the filter, the hold).
+
+    ``params`` is ``(alpha, threshold, align_min, n_hold, n_settle, min_fn)``; ``floats`` and
+    ``ints`` are the detector's state (:data:`_FLOAT_STATE`, :data:`_INT_STATE`), packed so
+    that the call has few arguments. Returns the number of slipping feet.
+    """
     n_legs = p_contacts.shape[0]
+    alpha, threshold, align_min, min_fn = params[0], params[1], params[2], params[5]
+    n_hold, n_settle = int(params[3]), int(params[4])
+    v_feet = floats[0 : 3 * n_legs].reshape((n_legs, 3))
+    v_filt = floats[3 * n_legs : 6 * n_legs].reshape((n_legs, 3))
+    speed = floats[6 * n_legs : 7 * n_legs]
+    ratio = floats[7 * n_legs : 8 * n_legs]
+    alignment = floats[8 * n_legs : 9 * n_legs]
+    raw_speed = floats[9 * n_legs : 10 * n_legs]
+    count = ints[0:n_legs]
+    stance_age = ints[n_legs : 2 * n_legs]
     watched = np.zeros(n_legs, dtype=np.bool_)
     n_watched = 0
     for i in range(n_legs):
@@ -211,6 +225,19 @@ def _slip_kernel(
         sliding = s > threshold and (alignment[i] >= align_min or fn <= min_fn)
         count[i] = count[i] + 1 if sliding else 0
         slipping[i] = count[i] >= n_hold
+    n_slipping = 0
+    for i in range(n_legs):
+        n_slipping += slipping[i]
+    return n_slipping
+
+
+_FLOAT_STATE = (
+    ("_v_feet", 3), ("_v_filt", 3), ("speed_m_s", 1), ("force_ratio", 1), ("alignment", 1),
+    ("raw_speed_m_s", 1),
+)  # fmt: skip
+"""The detector's float state in :func:`_slip_kernel`'s buffer: name and columns per leg."""
+_INT_STATE = ("_count", "_age")
+"""Its integer state (consecutive sliding periods, periods in stance), in that order."""
 
 
 class SlipDetector:
@@ -232,6 +259,7 @@ class SlipDetector:
             friction does; NaN in swing, while settling or without a force).
         raw_speed_m_s: (n_legs,) the unfiltered tangential speed of eq. (S1) (relative to
             the median), m/s.
+        n_slipping: how many feet :attr:`slipping` flags.
     """
 
     def __init__(self, config: SlipConfig, n_legs: int, period_s: float) -> None:
@@ -240,15 +268,23 @@ class SlipDetector:
         self._alpha = 1.0 - math.exp(-2.0 * math.pi * config.slip_filter_hz * period_s)
         self._n_hold = max(1, int(round(config.slip_hold_s / period_s)))
         self._n_settle = int(round(config.slip_settle_s / period_s))
-        self._v_filt = np.zeros((n_legs, 3))
-        self._v_feet = np.zeros((n_legs, 3))
-        self._count = np.zeros(n_legs, dtype=np.int64)
-        self._age = np.zeros(n_legs, dtype=np.int64)
-        self.speed_m_s = np.zeros(n_legs)
-        self.force_ratio = np.full(n_legs, np.nan)
+        self._floats = np.zeros(n_legs * sum(cols for _, cols in _FLOAT_STATE))
+        k = 0
+        for name, cols in _FLOAT_STATE:
+            view = self._floats[k : k + cols * n_legs]
+            setattr(self, name, view.reshape(n_legs, cols) if cols > 1 else view)
+            k += cols * n_legs
+        self.force_ratio[:] = np.nan
+        self.alignment[:] = np.nan
+        self._ints = np.zeros(len(_INT_STATE) * n_legs, dtype=np.int64)
+        for j, name in enumerate(_INT_STATE):
+            setattr(self, name, self._ints[j * n_legs : (j + 1) * n_legs])
         self.slipping = np.zeros(n_legs, dtype=bool)
-        self.alignment = np.full(n_legs, np.nan)
-        self.raw_speed_m_s = np.zeros(n_legs)
+        self.n_slipping = 0
+        self._params = np.array([
+            self._alpha, config.slip_speed_threshold_m_s, config.slip_alignment_min,
+            self._n_hold, self._n_settle, config.slip_min_normal_n,
+        ])  # fmt: skip
 
     def update(
         self,
@@ -279,14 +315,10 @@ class SlipDetector:
             contact: (n_legs,) bool, detected contact: a planned stance foot is watched only
                 while in contact.
         """
-        c = self.config
-        _slip_kernel(
+        self.n_slipping = _slip_kernel(
             v_base_in_world, omega_base_in_world, p_base_in_world, p_contacts_in_world,
             J_legs_in_world, qd_joints_rad_s, f_feet_in_world, normals_in_world, planned_stance,
-            contact, self._alpha, c.slip_speed_threshold_m_s, c.slip_alignment_min, self._n_hold,
-            self._n_settle,
-            c.slip_min_normal_n, self._v_feet, self._v_filt, self._count, self._age,
-            self.speed_m_s, self.force_ratio, self.slipping, self.alignment, self.raw_speed_m_s,
+            contact, self._params, self._floats, self._ints, self.slipping,
         )  # fmt: skip
         return self.slipping
 
@@ -379,7 +411,7 @@ class SlipMonitor:
             est.p_contacts_in_world, est.J_legs_in_world, est.qd_joints_rad_s,
             est.f_feet_in_world, normals_in_world, planned_stance, est.contact,
         )  # fmt: skip
-        if not self._measured and not slipping.any():
+        if not self._measured and self.detector.n_slipping == 0:
             return self.mu_assumed  # nothing measured yet: every foot keeps the default
         self._measured = True
         det = self.detector

@@ -32,7 +32,9 @@ class TerrainErrors:
 
     def __init__(self, world: Terrain, capacity: int = 1024) -> None:
         self.world = world
-        self._angles_deg = np.empty(4 * capacity)
+        self._p_feet = np.empty((capacity, 4, 3))
+        self._stance = np.empty((capacity, 4), dtype=bool)
+        self._used = np.empty((capacity, 4, 3))
         self._n = 0
         self.max_heading_error_deg = 0.0
 
@@ -43,7 +45,7 @@ class TerrainErrors:
         stance: np.ndarray,
         normals_used_in_world: np.ndarray,
     ) -> None:
-        """Add one sample.
+        """Add one sample (kept; the angles are taken at once, off the loop, when asked for).
 
         Args:
             p_feet_in_world: (4, 3) true foot centres, m, world.
@@ -55,21 +57,28 @@ class TerrainErrors:
         yaw = abs(math.degrees(math.atan2(R[1, 0], R[0, 0])))
         if yaw > self.max_heading_error_deg:
             self.max_heading_error_deg = yaw
-        if not stance.any():
-            return
-        true_n = self.world.normals_at(p_feet_in_world)[stance]
-        used = normals_used_in_world[stance]
-        cos = np.einsum("ij,ij->i", true_n, used) / np.linalg.norm(used, axis=1)
-        angles = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
-        if self._n + len(angles) > len(self._angles_deg):
-            self._angles_deg = np.concatenate([self._angles_deg, np.empty_like(self._angles_deg)])
-        self._angles_deg[self._n : self._n + len(angles)] = angles
-        self._n += len(angles)
+        n = self._n
+        if n == len(self._stance):
+            self._p_feet, self._stance, self._used = (
+                np.concatenate([a, np.empty_like(a)])
+                for a in (self._p_feet, self._stance, self._used)
+            )
+        self._p_feet[n] = p_feet_in_world
+        self._stance[n] = stance
+        self._used[n] = normals_used_in_world
+        self._n = n + 1
 
     @property
     def angles_deg(self) -> np.ndarray:
-        """Every sampled stance foot's normal error, deg."""
-        return self._angles_deg[: self._n]
+        """Every sampled stance foot's normal error, deg (sample by sample, legs in order)."""
+        stance = self._stance[: self._n]
+        p = self._p_feet[: self._n][stance]
+        if len(p) == 0:
+            return np.empty(0)
+        true_n = self.world.normals_at(p)
+        used = self._used[: self._n][stance]
+        cos = np.einsum("ij,ij->i", true_n, used) / np.linalg.norm(used, axis=1)
+        return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
     def normal_error_deg(self) -> dict:
         """``{median, p95, max}`` of the normal errors, deg (each None without a sample)."""
