@@ -33,6 +33,7 @@ belief learnt: touches and the conditioning of their fits).
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import signal
@@ -329,6 +330,10 @@ class _Run:
         previous_sigterm = None
         if threading.current_thread() is threading.main_thread():
             previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
+        # What exists before the loop stays; the collector need not scan it every few hundred
+        # cycles (a few % of the loop's time). Unfrozen after, so nothing outlives the run.
+        gc.collect()
+        gc.freeze()
         loop_wall0 = time.perf_counter()
         try:
             if phase_ns is None:
@@ -345,6 +350,7 @@ class _Run:
             self.outcome = "error"
             self.error_text = traceback.format_exc()
         finally:
+            gc.unfreeze()
             progress.close()
             if previous_sigterm is not None:
                 signal.signal(signal.SIGTERM, previous_sigterm)
