@@ -38,12 +38,36 @@ FAULTS: tuple[str, ...] = (
 """The faults counted, the keys of :attr:`LoopGuard.counts`."""
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _finite(a: np.ndarray) -> bool:
     """True when every entry of the flat array ``a`` is finite."""
     for k in range(a.shape[0]):
         if not np.isfinite(a[k]):
             return False
+    return True
+
+
+@njit(cache=True)
+def _observation_finite(time_s, q, qd, tau, omega, acc, R) -> bool:
+    """True when the time stamp and every entry of the observation's arrays are finite."""
+    return (
+        np.isfinite(time_s)
+        and _finite(q)
+        and _finite(qd)
+        and _finite(tau)
+        and _finite(omega)
+        and _finite(acc)
+        and _finite_2d(R)
+    )
+
+
+@njit(cache=True, inline="always")
+def _finite_2d(a: np.ndarray) -> bool:
+    """True when every entry of the 2-D array ``a`` (any layout) is finite."""
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            if not np.isfinite(a[i, j]):
+                return False
     return True
 
 
@@ -97,16 +121,10 @@ class LoopGuard:
 
     def accept(self, obs: Observation) -> bool:
         """True when ``obs`` is finite and newer than the last accepted one (counted if not)."""
-        ok = math.isfinite(obs.time_s)
-        for a in (
-            obs.q_joints_rad,
-            obs.qd_joints_rad_s,
-            obs.tau_joints_measured_nm,
-            obs.omega_base_in_base_rad_s,
-            obs.acc_base_in_base_m_s2,
-        ):
-            ok = ok and _finite(a)
-        ok = ok and _finite(obs.R_base_to_world.reshape(-1))
+        ok = _observation_finite(
+            obs.time_s, obs.q_joints_rad, obs.qd_joints_rad_s, obs.tau_joints_measured_nm,
+            obs.omega_base_in_base_rad_s, obs.acc_base_in_base_m_s2, obs.R_base_to_world,
+        )  # fmt: skip
         if not ok:
             self.counts["nonfinite_observation"] += 1
             return False
