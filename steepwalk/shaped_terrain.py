@@ -172,6 +172,41 @@ def _normals_kernel(points: np.ndarray, par: np.ndarray, modes: np.ndarray, out:
         out[i, 2] = inv
 
 
+_CACHE_ROWS = 16
+"""Up to how many points the last normals query is kept for a repeat (four feet are asked)."""
+
+
+@njit(cache=True)
+def _cached_normals_kernel(points, par, modes, out, last_points, last_normals, last_n) -> None:
+    """:func:`_normals_kernel`, or the last call's normals when the points are the same.
+
+    ``last_n[0]`` rows of ``last_points`` / ``last_normals`` hold the last call (0: none);
+    points compare as ``np.array_equal`` does (by value, NaN never equal).
+    """
+    n = points.shape[0]
+    if last_n[0] == n and n > 0:
+        same = True
+        for i in range(n):
+            if (points[i, 0] != last_points[i, 0] or points[i, 1] != last_points[i, 1]
+                    or points[i, 2] != last_points[i, 2]):  # fmt: skip
+                same = False
+                break
+        if same:
+            for i in range(n):
+                out[i, 0], out[i, 1], out[i, 2] = (
+                    last_normals[i, 0], last_normals[i, 1], last_normals[i, 2])  # fmt: skip
+            return
+    _normals_kernel(points, par, modes, out)
+    if n <= last_points.shape[0]:
+        for i in range(n):
+            for k in range(3):
+                last_points[i, k] = points[i, k]
+                last_normals[i, k] = out[i, k]
+        last_n[0] = n
+    else:
+        last_n[0] = 0
+
+
 @njit(cache=True)
 def _heights_kernel(xs: np.ndarray, ys: np.ndarray, par: np.ndarray, modes: np.ndarray, out):
     """``out[i, j]``: the surface height at ``(xs[j], ys[i])`` (a grid, rows along y), m."""
@@ -311,7 +346,8 @@ class ShapedTerrain:
         par[_P_LEN] = self.length_m
         par[_P_TANDIV] = math.tan(self.divergence_rad)
         object.__setattr__(self, "_par", par)
-        object.__setattr__(self, "_last", [np.zeros((0, 3)), np.zeros((0, 3))])
+        last = (np.zeros((_CACHE_ROWS, 3)), np.zeros((_CACHE_ROWS, 3)), np.zeros(1, np.int64))
+        object.__setattr__(self, "_last", last)  # the last normals query: points, normals, rows
 
     # -- axis ---------------------------------------------------------------------------------
     def axis_coordinates(self, x_m: float, y_m: float) -> tuple[float, float, float]:
@@ -390,12 +426,7 @@ class ShapedTerrain:
         points = np.ascontiguousarray(points_in_world, dtype=float)
         if out is None:
             out = np.empty((len(points), 3))
-        last = self._last  # [points, normals] of the last call
-        if last[0].shape == points.shape and np.array_equal(last[0], points):
-            out[:] = last[1]
-            return out
-        _normals_kernel(points, self._par, self.modes, out)
-        last[0], last[1] = points.copy(), out.copy()
+        _cached_normals_kernel(points, self._par, self.modes, out, *self._last)
         return out
 
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:

@@ -153,6 +153,17 @@ def test_normals_of_repeated_points_come_from_the_last_call():
     expected = np.array([t.normal_at(p) for p in moved])
     np.testing.assert_allclose(t.normals_at(moved, out=out), expected, atol=1e-15)
     np.testing.assert_allclose(t.normals_at(feet), first, atol=0)
+    one_moved = feet.copy()
+    one_moved[3, 2] += 1e-3  # only z changes: the normal does not, but it is asked again
+    np.testing.assert_array_equal(t.normals_at(one_moved), first)
+    many = np.vstack([moved] * 5)  # 20 points: more than the cache keeps, still right
+    np.testing.assert_allclose(t.normals_at(many), np.vstack([expected] * 5), atol=1e-15)
+    np.testing.assert_allclose(t.normals_at(many), np.vstack([expected] * 5), atol=1e-15)
+    with_nan = feet.copy()
+    with_nan[0, 0] = np.nan  # never equal to itself: computed each time (NaN normal)
+    assert np.isnan(t.normals_at(with_nan)[0]).any()
+    assert np.isnan(t.normals_at(with_nan)[0]).any()
+    np.testing.assert_array_equal(t.normals_at(with_nan)[1:], first[1:])
 
 
 @pytest.mark.parametrize(
