@@ -139,23 +139,34 @@ def _slip_kernel(
     v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, planned, contact, params,
     floats, ints, slipping,
 ):  # fmt: skip
-    """One period of :class:`SlipDetector` (eq. S1, the median, the filter, the hold).
+    """One period of :class:`SlipDetector` (:func:`_slip_step`) on its packed state.
 
     ``params`` is ``(alpha, threshold, align_min, n_hold, n_settle, min_fn)``; ``floats`` and
     ``ints`` are the detector's state (:data:`_FLOAT_STATE`, :data:`_INT_STATE`), packed so
     that the call has few arguments. Returns the number of slipping feet.
     """
+    n = p_contacts.shape[0]
+    _slip_step(
+        v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, planned, contact,
+        params[0], params[1], params[2], int(params[3]), int(params[4]), params[5],
+        floats[0 : 3 * n].reshape((n, 3)), floats[3 * n : 6 * n].reshape((n, 3)), ints[0:n],
+        ints[n : 2 * n], floats[6 * n : 7 * n], floats[7 * n : 8 * n], slipping,
+        floats[8 * n : 9 * n], floats[9 * n : 10 * n],
+    )  # fmt: skip
+    n_slipping = 0
+    for i in range(n):
+        n_slipping += slipping[i]
+    return n_slipping
+
+
+@njit(cache=True, inline="always")
+def _slip_step(
+    v_base, omega, p_base, p_contacts, J_legs, qd, f_feet, normals, planned, contact, alpha,
+    threshold, align_min, n_hold, n_settle, min_fn, v_feet, v_filt, count, stance_age, speed, ratio,
+    slipping, alignment, raw_speed,
+):  # fmt: skip
+    """Eq. (S1) per stance foot, the median of the watched feet, the filter and the hold."""
     n_legs = p_contacts.shape[0]
-    alpha, threshold, align_min, min_fn = params[0], params[1], params[2], params[5]
-    n_hold, n_settle = int(params[3]), int(params[4])
-    v_feet = floats[0 : 3 * n_legs].reshape((n_legs, 3))
-    v_filt = floats[3 * n_legs : 6 * n_legs].reshape((n_legs, 3))
-    speed = floats[6 * n_legs : 7 * n_legs]
-    ratio = floats[7 * n_legs : 8 * n_legs]
-    alignment = floats[8 * n_legs : 9 * n_legs]
-    raw_speed = floats[9 * n_legs : 10 * n_legs]
-    count = ints[0:n_legs]
-    stance_age = ints[n_legs : 2 * n_legs]
     watched = np.zeros(n_legs, dtype=np.bool_)
     n_watched = 0
     for i in range(n_legs):
@@ -225,10 +236,6 @@ def _slip_kernel(
         sliding = s > threshold and (alignment[i] >= align_min or fn <= min_fn)
         count[i] = count[i] + 1 if sliding else 0
         slipping[i] = count[i] >= n_hold
-    n_slipping = 0
-    for i in range(n_legs):
-        n_slipping += slipping[i]
-    return n_slipping
 
 
 _FLOAT_STATE = (
