@@ -77,6 +77,10 @@ FIGURE_FILE = "robustness.png"
 _TOP_KEYS = ("description", "conditions", "reference", "min_progress")
 DEFAULT_MIN_PROGRESS = 0.8
 """A shortened run that neither falls nor slips needs this fraction of the reference's distance."""
+PROBE_SEEDS = 2
+"""Seeds a condition runs first: when they give the same run, the seed acts on nothing in it."""
+TIMING_FIELDS = ("wall_time_s", "realtime_factor", "qp_solve_us", "wbc_cycle_us")
+"""Summary fields of the wall clock, which differ between two runs of the same simulation."""
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 
 
@@ -279,6 +283,17 @@ def reference_distance_m(records: list[dict[str, Any]]) -> float | None:
     return float(statistics.median(d)) if d else None
 
 
+def same_run(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Whether two recorded runs simulated the same thing: summaries equal but for timings.
+
+    Floats compare exactly (a NaN anywhere makes them differ, which only costs the seeds).
+    """
+    if a.get("failed") or b.get("failed"):
+        return False
+    sa, sb = ({k: v for k, v in r["summary"].items() if k not in TIMING_FIELDS} for r in (a, b))
+    return sa == sb
+
+
 def condition_specs(
     scenario: str,
     campaign: Campaign,
@@ -429,7 +444,8 @@ def markdown(report: dict[str, Any]) -> str:
         "",
         f"{report['success_rule']}. Runs that raised (outcome `error`) are software defects and "
         "runs over the wall-time limit are not judged: both are counted apart, outside the rate. "
-        "Interval: Wilson 95 %.",
+        "Interval: Wilson 95 %. A condition whose seeds 0 and 1 ran the same simulation "
+        "(nothing in it is random) is run once: it is one run, not a rate.",
         "",
         "| condition | overrides | runs | successes / judged | success rate | Wilson 95 % "
         "| failures by reason | software defects | over wall-time limit |",
@@ -440,8 +456,10 @@ def markdown(report: dict[str, Any]) -> str:
         ci_s = "-" if ci is None else f"[{_pct(ci[0])}, {_pct(ci[1])}]"
         reasons = "; ".join(f"{k} ({n})" for k, n in c["failures_by_reason"].items()) or "none"
         ov = ", ".join(f"`{o}`" for o in c["overrides"]) or "none"
+        runs = f"{c['runs']} (deterministic: seeds 0 and 1 ran the same)" if c.get(
+            "deterministic") else c["runs"]  # fmt: skip
         lines.append(
-            f"| {c['name']} | {ov} | {c['runs']} | {c['successes']} / {c['judged']} | "
+            f"| {c['name']} | {ov} | {runs} | {c['successes']} / {c['judged']} | "
             f"{_pct(c['success_rate'])} | {ci_s} | {reasons} | {c['software_defects']} | "
             f"{c['wall_timeouts']} |"
         )
@@ -464,6 +482,11 @@ def plot(report: dict[str, Any], path: Path) -> None:
             continue
         lo, hi = c["wilson95"]
         p = c["success_rate"]
+        if c.get("deterministic"):  # one distinct run: its outcome, no interval
+            ax.plot([i], [p], "s", color="C1")
+            ax.annotate("same run\nevery seed", (i, p), textcoords="offset points",
+                        xytext=(0, 6), ha="center", fontsize=7)  # fmt: skip
+            continue
         ax.errorbar([i], [p], yerr=[[p - lo], [hi - p]], fmt="o", capsize=5, color="C0")
         ax.annotate(
             f"{c['successes']}/{c['judged']}",
@@ -485,18 +508,25 @@ def plot(report: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
+def _records(sub: Path, spec: SweepSpec) -> list[dict[str, Any]]:
+    """The recorded runs of ``spec`` in the sweep directory ``sub``, by seed."""
+    wanted = {r.run_id for r in expand(spec)}
+    return sorted((r for r in load_results(sub) if r["run_id"] in wanted), key=lambda r: r["seed"])
+
+
 @dataclass
 class CampaignResult:
-    """What :func:`run_campaign` did: the report and each condition's sweep result."""
+    """What :func:`run_campaign` did: the report, each condition's sweep and seed probe."""
 
     out_dir: Path
     report: dict[str, Any]
     sweeps: dict[str, SweepResult]
+    probes: dict[str, SweepResult] = dataclasses.field(default_factory=dict)
 
     @property
     def ran(self) -> int:
-        """Runs executed by this call (not already recorded)."""
-        return sum(len(s.records) for s in self.sweeps.values())
+        """Runs executed by this call (not already recorded), the seed probes' included."""
+        return sum(len(s.records) for s in (*self.sweeps.values(), *self.probes.values()))
 
 
 def run_campaign(
@@ -537,28 +567,38 @@ def run_campaign(
     (out_dir / CAMPAIGN_FILE).write_text(json.dumps(asked, indent=2) + "\n")
     sweeps: dict[str, SweepResult] = {}
     records: dict[str, list[dict[str, Any]]] = {}
+    deterministic: set[str] = set()
+    probes: dict[str, SweepResult] = {}
+    sweep_args = {"workers": workers, "address": address, "run_timeout_s": run_timeout_s,
+                  "run_fn": run_fn, "progress": progress}  # fmt: skip
     for cond, spec in specs:
         sub = out_dir / CONDITIONS_DIR / cond.name
+        # Seeds 0 and 1 first: when they give the same run the seed acts on nothing in this
+        # condition (no noise, no random push), and the other seeds would repeat that run.
+        probe = dataclasses.replace(spec, seeds=min(seeds, PROBE_SEEDS))
+        if seeds > PROBE_SEEDS:
+            if progress:
+                print(f"condition {cond.name}: seeds 0 and 1 first", flush=True)
+            probes[cond.name] = run_sweep(probe, sub, **sweep_args)
+            first = _records(sub, probe)
+            if len(first) == PROBE_SEEDS and same_run(*first):
+                deterministic.add(cond.name)
+                records[cond.name] = first[:1]
+                continue
         if progress:
             print(f"condition {cond.name}: {seeds} runs", flush=True)
-        sweeps[cond.name] = run_sweep(
-            spec,
-            sub,
-            workers=workers,
-            address=address,
-            run_timeout_s=run_timeout_s,
-            run_fn=run_fn,
-            progress=progress,
-        )
-        wanted = {r.run_id for r in expand(spec)}
-        records[cond.name] = [r for r in load_results(sub) if r["run_id"] in wanted]
+        sweeps[cond.name] = run_sweep(spec, sub, **sweep_args)
+        records[cond.name] = _records(sub, spec)
     shortened = duration_s is not None
     min_distance_m = None
     if shortened and campaign.reference is not None:
         ref = reference_distance_m(records[campaign.reference])
         min_distance_m = None if ref is None else campaign.min_progress * ref
     rows = [
-        summarise_condition(cond, records[cond.name], seeds, shortened, min_distance_m)
+        {
+            **summarise_condition(cond, records[cond.name], seeds, shortened, min_distance_m),
+            "deterministic": cond.name in deterministic,
+        }
         for cond, _ in specs
     ]
     report = {
@@ -572,7 +612,7 @@ def run_campaign(
     (out_dir / JSON_FILE).write_text(json.dumps(report, indent=2) + "\n")
     (out_dir / MD_FILE).write_text(markdown(report))
     plot(report, out_dir / FIGURE_FILE)
-    return CampaignResult(out_dir, report, sweeps)
+    return CampaignResult(out_dir, report, sweeps, probes)
 
 
 __all__ = [

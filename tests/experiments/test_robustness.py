@@ -28,6 +28,7 @@ def _fake_run(scenario, out_dir=None, **kwargs):
         "scenario": scenario.name,
         "outcome": outcome,
         "outcome_reason": reason,
+        "distance_m": 0.3 + 1e-3 * seed,  # every seed a different run
         "config": scenario.to_dict(),
     }
 
@@ -249,3 +250,50 @@ def test_a_ci_sized_campaign_end_to_end(tmp_path):
     assert math.isclose(hi, 1.0) and 0.3 < lo < 0.4
     assert len(sw.load_results(tmp_path / rb.CONDITIONS_DIR / "torque_noise")) == 2
     assert res.ran == 2
+
+
+def _same_every_seed(scenario, out_dir=None, **kwargs):
+    """An instant run on which the seed acts only with torque noise (then seed 2 falls)."""
+    noisy = scenario.nuisance.torque_noise_nm > 0.0
+    seed = scenario.nuisance.seed if noisy else 0
+    fell = noisy and seed == 2
+    return {f: 0.0 for f in sw.SUMMARY_FIELDS} | {
+        "scenario": scenario.name,
+        "outcome": "fell" if fell else "timeout",
+        "outcome_reason": "t=0.10s: trunk dropped 0.100 m, tilted 3.0 deg" if fell else "",
+        "distance_m": 0.3 + 1e-3 * seed,
+        "wall_time_s": 0.1 + scenario.nuisance.seed,  # timings differ between any two runs
+        "realtime_factor": 1.0 + scenario.nuisance.seed,
+    }
+
+
+def test_a_condition_whose_seeds_run_the_same_runs_once(tmp_path):
+    """Seeds 0 and 1 equal but for timings: one run, flagged, not a rate; else every seed."""
+    res = rb.run_campaign(
+        "stand50", CAMPAIGN, tmp_path, seeds=5, duration_s=0.2, workers=0,
+        run_fn=_same_every_seed, progress=False,
+    )  # fmt: skip
+    none, noisy = res.report["conditions"]
+    assert none["deterministic"] and (none["runs"], none["judged"], none["successes"]) == (1, 1, 1)
+    assert not noisy["deterministic"] and (noisy["runs"], noisy["failures"]) == (5, 1)
+    assert res.ran == 2 + 5  # the none condition's two probe seeds, then the noisy one's five
+    assert len(sw.load_results(tmp_path / rb.CONDITIONS_DIR / "none")) == 2
+    assert "(deterministic: seeds 0 and 1 ran the same)" in (tmp_path / rb.MD_FILE).read_text()
+
+    def must_not_run(*a, **k):
+        raise AssertionError("a recorded run ran again")
+
+    again = rb.run_campaign(
+        "stand50", CAMPAIGN, tmp_path, seeds=5, duration_s=0.2, workers=0,
+        run_fn=must_not_run, progress=False,
+    )  # fmt: skip
+    assert again.ran == 0 and again.report["conditions"] == res.report["conditions"]
+
+
+def test_same_run_ignores_the_clock_only():
+    """Two records are the same run when only wall-clock fields differ; failed ones never."""
+    a = {"summary": {"distance_m": 0.3, "wall_time_s": 1.0, "qp_solve_us": {"median": 9.0}}}
+    b = {"summary": {"distance_m": 0.3, "wall_time_s": 2.0, "qp_solve_us": {"median": 8.0}}}
+    assert rb.same_run(a, b)
+    assert not rb.same_run(a, {"summary": {**b["summary"], "distance_m": 0.3000000001}})
+    assert not rb.same_run(a, {**b, "failed": True})

@@ -98,9 +98,12 @@ def test_a_worker_killed_mid_campaign_loses_and_repeats_nothing(ray_cluster, tmp
         Path(starts, f"{seed}-{os.getpid()}-{time.monotonic_ns()}").write_text("")
         time.sleep(2.0)
         return {f: 0.0 for f in sw.SUMMARY_FIELDS} | {
-            "scenario": scenario.name, "outcome": "timeout", "outcome_reason": "",
-            "distance_m": 0.3, "config": scenario.to_dict(),
-        }  # fmt: skip
+            "scenario": scenario.name,
+            "outcome": "timeout",
+            "outcome_reason": "",
+            "distance_m": 0.3 + 1e-3 * seed,  # a different run per seed: all four run
+            "config": scenario.to_dict(),
+        }
 
     campaign = rb.campaign_from_dict({"conditions": {"none": {}}})
     out = tmp_path / "c"
