@@ -57,7 +57,10 @@ Decisions where the paper leaves room (each is a docstring claim the tests check
 
 The per-leg numerics (feet in the desired base frame, IK, Jacobians, damped joint rates) are
 the compiled kernels of :mod:`steepwalk.planning.leg_references`, which compile the scalar
-functions of :mod:`steepwalk.robot.leg_kinematics` themselves (bit-identical to them).
+functions of :mod:`steepwalk.robot.leg_kinematics` themselves (bit-identical to them), behind
+its :class:`~steepwalk.planning.leg_references.LegReferences`. With the model's compiled CoM
+(:class:`~steepwalk.robot.leg_chain.ChainCom`, what the closed loop passes) the CoM's drift in
+the base, eq. (13)'s base-velocity correction, is in the same compiled call.
 """
 
 from __future__ import annotations
