@@ -2,9 +2,9 @@
 
 Builds a scenario's stack as ``steepwalk run`` does, runs the closed loop for ``--warm`` seconds
 (3 s of groove50: the first move-CoM), then times ``--cycles`` cycles: the loop's own parts
-(observe, estimate, plan, the slip monitor, control: together the summary's ``wbc_cycle_us``) and, by wrapping
-them, the planner's (``_fill``, ``legs.solve``, ``legs.com_b``, ...) and the whole-body
-controller's (the stance kernel, the QP's build, DAQP's update and solve, the result, the
+(observe, estimate, plan, the slip monitor, control: together the summary's ``wbc_cycle_us``)
+and, by wrapping them, the planner's (``_fill``, ``legs.solve``, ``legs.com_b``, ...) and the
+whole-body controller's (the stance kernel, the QP's build, DAQP's update and solve, the result, the
 torque kernels). Each wrapper adds about 0.1 us to what it wraps. Prints the median, mean and
 99th percentile of each, us.
 

@@ -15,7 +15,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import matplotlib
@@ -23,17 +22,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from steepwalk.experiments.sweep import load_results  # noqa: E402
 from steepwalk.robot.legs import JOINT_NAMES  # noqa: E402
 
 
 def _records(sweep_dir: Path) -> list[dict]:
     """``(theta, summary)`` of each finished run, by angle."""
-    rows = []
-    for line in (sweep_dir / "results.jsonl").read_text().splitlines():
-        r = json.loads(line)
-        if r.get("failed"):
-            continue
-        rows.append((float(r["overrides"]["terrain.theta_deg"]), r["summary"]))
+    rows = [
+        (float(r["overrides"]["terrain.theta_deg"]), r["summary"])
+        for r in load_results(sweep_dir)
+        if not r.get("failed")
+    ]
     return sorted(rows, key=lambda row: row[0])
 
 

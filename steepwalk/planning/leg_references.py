@@ -245,12 +245,33 @@ def legs_drift_kernel(
         d0 += mJ_com[0, j] * qd[j]
         d1 += mJ_com[1, j] * qd[j]
         d2 += mJ_com[2, j] * qd[j]
-    d0, d1, d2 = d0 / m_total, d1 / m_total, d2 / m_total
+    drift_rates_kernel(J, M, R, v_swing, swing_leg, vcx, vcy, vcz,
+                       d0 / m_total, d1 / m_total, d2 / m_total, qd)  # fmt: skip
+
+
+@njit(cache=True)
+def drift_rates_kernel(J, M, R, v_swing, swing_leg, vcx, vcy, vcz, dcx, dcy, dcz, qd) -> None:
+    """:func:`rates_kernel` for the base at ``v_base = v_com - R dc``: the CoM's drift removed.
+
+    Args:
+        J: (n_legs, 9) foot Jacobians from :func:`legs_kernel`.
+        M: (n_legs, 6) their damped inverses from :func:`legs_kernel`.
+        R: (9,) desired base-to-world rotation, row-major.
+        v_swing: (3,) the swing foot's velocity, m/s, world frame.
+        swing_leg: index of the moving foot, or -1 (every foot at rest).
+        vcx: the desired CoM velocity's x, m/s, world frame.
+        vcy: its y, m/s.
+        vcz: its z, m/s.
+        dcx: the CoM's drift in the base ``dc_b/dq qd``, x, m/s, base axes.
+        dcy: its y, m/s.
+        dcz: its z, m/s.
+        qd: (3 n_legs,) written: joint rates, rad/s.
+    """
     rates_kernel(
         J, M, R, v_swing, swing_leg,
-        vcx - (R[0] * d0 + R[1] * d1 + R[2] * d2),
-        vcy - (R[3] * d0 + R[4] * d1 + R[5] * d2),
-        vcz - (R[6] * d0 + R[7] * d1 + R[8] * d2),
+        vcx - (R[0] * dcx + R[1] * dcy + R[2] * dcz),
+        vcy - (R[3] * dcx + R[4] * dcy + R[5] * dcz),
+        vcz - (R[6] * dcx + R[7] * dcy + R[8] * dcz),
         qd,
     )  # fmt: skip
 
@@ -351,7 +372,7 @@ class LegReferences:
             self._cb_key = key
         return self._cb_val
 
-    def solve(self, feet_stance, swing_foot, base, v_sw, i: int, com_v, R_f: tuple) -> None:
+    def solve(self, feet_stance, swing_foot, base, v_sw, i: int, com_v) -> None:
         """One cycle's legs: IK, Jacobians, damped inverses and rates, into the bound arrays.
 
         Args:
@@ -361,7 +382,8 @@ class LegReferences:
             v_sw: the swing foot's velocity (3 floats, m/s, world), None: every foot at rest.
             i: the swing leg's index.
             com_v: the desired CoM velocity (3 floats, m/s, world).
-            R_f: the desired base rotation, 9 floats, row-major (equal to ``scratch.R``).
+
+        The desired base rotation is ``scratch.R`` (9 floats, row-major), set by the planner.
         """
         s = self.scratch
         s.feet[:] = feet_stance
@@ -383,9 +405,9 @@ class LegReferences:
             com_v[0], com_v[1], com_v[2], s.in_base, s.q, s.ok, s.J, s.M, s.qd,
         )  # fmt: skip
         if self.com_varies:
-            self._numpy_drift(swing, com_v, R_f)
+            self._numpy_drift(swing, com_v)
 
-    def _numpy_drift(self, swing: int, com_v, R_f: tuple) -> None:
+    def _numpy_drift(self, swing: int, com_v) -> None:
         """The rates again for the base corrected by the CoM's drift (a Python ``com_in_base``)."""
         s = self.scratch
         q_arr, qd_arr = self._q, self._qd
@@ -405,21 +427,15 @@ class LegReferences:
             dc = ((c_plus - c_now) / eps).tolist()
             c_now = c_now.tolist()
         self._cb_key, self._cb_val = q, tuple(c_now)  # c_b at these q for the next cycle
-        d0, d1, d2 = dc
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = R_f
-        rates_kernel(
-            s.J, s.M, s.R, s.v_swing, swing,
-            com_v[0] - (r00 * d0 + r01 * d1 + r02 * d2),
-            com_v[1] - (r10 * d0 + r11 * d1 + r12 * d2),
-            com_v[2] - (r20 * d0 + r21 * d1 + r22 * d2),
-            s.qd,
-        )  # fmt: skip
+        drift_rates_kernel(s.J, s.M, s.R, s.v_swing, swing, com_v[0], com_v[1], com_v[2],
+                           dc[0], dc[1], dc[2], s.qd)  # fmt: skip
 
 
 __all__ = [
     "LAM2",
     "LegReferences",
     "LegScratch",
+    "drift_rates_kernel",
     "hypot",
     "leg_constants",
     "legs_drift_kernel",

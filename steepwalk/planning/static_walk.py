@@ -189,8 +189,10 @@ class StaticWalkPlanner:
         self.legs = LegReferences(kinematics, com_in_base, com_with_jacobian)
         self.legs.bind(r.p_feet_des_in_base.reshape(-1), r.q_joints_des, r.qd_joints_des, r.ik_ok)
         self.com_in_base, self.com_varies = self.legs.com_in_base, self.legs.com_varies
-        self._n_head = sum(getattr(r, n).size for n in FLOAT_FIELDS[: FLOAT_FIELDS.index(
-            "p_feet_des_in_base")])  # fmt: skip
+        # The buffer's slices the fill writes (the legs write the ones between).
+        offsets = np.cumsum([0] + [getattr(r, n).size for n in FLOAT_FIELDS])
+        self._n_head = int(offsets[FLOAT_FIELDS.index("p_feet_des_in_base")])
+        self._normals_from_k = int(offsets[FLOAT_FIELDS.index("normals_in_world")])
         # Below the 1 kHz control rate the expensive references are held between evaluations.
         self._held = None if gait.reference_rate_hz >= 1000.0 else _HeldReferences(
             1.0 / gait.reference_rate_hz)  # fmt: skip
@@ -473,7 +475,7 @@ class StaticWalkPlanner:
         if airborne and plan.swing is not None:
             feet[i], v_sw = self._swing_reference(t_s, s is State.SEARCH, i, base)
         # Writes the feet in the base, q, qd and the IK flags into the reference's buffer.
-        self.legs.solve(plan.feet_stance_in_world, feet[i], base, v_sw, i, com_v, R_f)
+        self.legs.solve(plan.feet_stance_in_world, feet[i], base, v_sw, i, com_v)
         v_feet = [0.0] * 12
         if v_sw is not None:
             v_feet[3 * i : 3 * i + 3] = v_sw
@@ -482,7 +484,7 @@ class StaticWalkPlanner:
         fbuf[: self._n_head] = (
             com + com_v + com_a + base + list(R_f) + self._omega_f + f_max + flat_feet + v_feet
         )
-        fbuf[self._n_head + 36 :] = self._feet_normals(feet)
+        fbuf[self._normals_from_k :] = self._feet_normals(feet)
         self._bbuf[:N_LEGS] = stance
 
     def _spline_references(self, tau: float, airborne: bool, i: int) -> tuple[list, ...]:
