@@ -65,6 +65,10 @@ class EstimatorConfig:
             a stance foot's kinematics, m/s.
         fused_foot_drift_m_sqrt_s: ``fused``: process noise of a stance foot's position (its
             rolling, sinking and slipping), m/sqrt(s); a swing foot's is 1000 times larger.
+        fused_slip_gate_m_s: ``fused``: a stance foot whose kinematic base velocity differs
+            from the filter's prediction by more than this is taken as slipping in that update
+            (:mod:`~steepwalk.estimation.fused`, item 5), m/s; 0 (the default) turns the gate
+            off, the estimator of the campaigns measured before it existed.
     """
 
     contact_threshold_n: float = 30.0
@@ -80,6 +84,7 @@ class EstimatorConfig:
     fused_foot_position_noise_m: float = 0.002
     fused_foot_velocity_noise_m_s: float = 0.02
     fused_foot_drift_m_sqrt_s: float = 0.001
+    fused_slip_gate_m_s: float = 0.0
 
     def __post_init__(self) -> None:
         check_range(SECTION + "contact_threshold_n", self.contact_threshold_n, 0.0, 1e4)
@@ -104,6 +109,7 @@ class EstimatorConfig:
             "fused_foot_drift_m_sqrt_s",
         ):
             check_range(p + key, getattr(self, key), 0.0, 10.0, lo_open=True)
+        check_range(p + "fused_slip_gate_m_s", self.fused_slip_gate_m_s, 0.0, 10.0)
 
     @property
     def foot_compliance_m_per_n(self) -> float:

@@ -27,6 +27,15 @@ the paper's) takes each sensor as it comes, this one filters them:
    ``v_i^b`` its velocity relative to the base (noise ``fused_foot_velocity_noise_m_s``); a
    swing foot's measurements have 1000 times the noise (the filter follows it loosely, so that
    at touchdown its state is where it landed).
+5. **slip gate** (``fused_slip_gate_m_s``, 0 = off, the default): a stance foot whose
+   base-velocity measurement ``-(omega x r_i + R v_i^b)`` differs from the predicted base
+   velocity ``v + a dt`` by more than the gate is taken as slipping in that update: it gets a
+   swing foot's noises, so it neither drags the base estimate nor keeps its old position, and
+   it is re-anchored where it comes to rest (unless no stance foot is inside the gate, then
+   none is gated). Without it a foot that slides while still pressing on the wall (its
+   low-passed force above the contact threshold) moves the base estimate by a share of its
+   slide, and the offset stays for the rest of the walk (docs/robustness.md, "Why the pushes
+   fell").
 
 The estimate is the kinematic estimator's :class:`EstimatedState` with the base position and
 velocity (and the CoM and feet that depend on them) from the filter, the filtered torques, the
@@ -54,13 +63,16 @@ SWING_NOISE_FACTOR = 1000.0
 @njit(cache=True)
 def _base_filter_terms(
     R, acc_b, g, dt, p_feet_w, p_contacts_w, p_base_w, v_feet_b, omega_w, stance, sigma_a,
-    sigma_drift, sigma_p, sigma_v, swing_factor, F, Q, u, z, Rn,
+    sigma_drift, sigma_p, sigma_v, swing_factor, x, gate, gated, F, Q, u, z, Rn,
 ):  # fmt: skip
     """Fill the base filter's ``F``, ``Q``, ``u`` and its measurements ``z``, ``Rn`` in place.
 
     The feet and contact points are the kinematic kernel's, relative to its own base
     ``p_base_w``; ``v_feet_b`` (4, 3) are the contact points' velocities relative to the base,
-    base axes (module doc, item 4, for the equations).
+    base axes (module doc, item 4, for the equations). With ``gate > 0`` a stance foot whose
+    base-velocity measurement differs from the predicted velocity ``x[3:6] + a dt`` by more
+    than ``gate`` (m/s) is taken as slipping (module doc, item 5) and ``gated[i]`` set; with
+    no stance foot inside the gate none is gated.
     """
     a = np.empty(3)
     for r in range(3):
@@ -80,18 +92,30 @@ def _base_filter_terms(
         Q[3 + k, 3 + k] = qa * dt
     qf = sigma_drift * sigma_drift * dt
     wx, wy, wz = omega_w[0], omega_w[1], omega_w[2]
-    for i in range(stance.shape[0]):
-        f2 = 1.0 if stance[i] else swing_factor * swing_factor
+    n_legs = stance.shape[0]
+    n_inside = 0
+    for i in range(n_legs):
         rx = p_contacts_w[i, 0] - p_base_w[0]
         ry = p_contacts_w[i, 1] - p_base_w[1]
         rz = p_contacts_w[i, 2] - p_base_w[2]
         cross = (wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx)
+        r2 = 0.0
         for k in range(3):
-            j = 6 + 3 * i + k
-            Q[j, j] = qf * f2
             z[3 * i + k] = p_feet_w[i, k] - p_base_w[k]
             v_rel = R[k, 0] * v_feet_b[i, 0] + R[k, 1] * v_feet_b[i, 1] + R[k, 2] * v_feet_b[i, 2]
             z[12 + 3 * i + k] = -(cross[k] + v_rel)
+            d = z[12 + 3 * i + k] - (x[3 + k] + a[k] * dt)
+            r2 += d * d
+        gated[i] = gate > 0.0 and stance[i] and r2 > gate * gate
+        if stance[i] and not gated[i]:
+            n_inside += 1
+    if n_inside == 0:
+        gated[:] = False
+    for i in range(n_legs):
+        f2 = 1.0 if stance[i] and not gated[i] else swing_factor * swing_factor
+        for k in range(3):
+            j = 6 + 3 * i + k
+            Q[j, j] = qf * f2
             Rn[3 * i + k, 3 * i + k] = sigma_p * sigma_p * f2
             Rn[12 + 3 * i + k, 12 + 3 * i + k] = sigma_v * sigma_v * f2
 
@@ -112,6 +136,8 @@ class FusedStateEstimator:
         kf: the base :class:`LinearKalmanFilter`.
         kinematic: the wrapped kinematic estimator (kinematics, forces, CoM).
         tau_filtered_nm: the low-passed joint torques (12,), Nm.
+        gated: (4,) bool: the stance feet the last update took as slipping (the gate).
+        gated_cycles: (4,) int: per foot, the updates that gated it.
     """
 
     def __init__(
@@ -145,6 +171,8 @@ class FusedStateEstimator:
         self.tau_filtered_nm: np.ndarray | None = None
         self.contact = np.zeros(N_LEGS, dtype=bool)
         self._stance_buf = np.zeros(N_LEGS, dtype=bool)
+        self.gated = np.zeros(N_LEGS, dtype=bool)
+        self.gated_cycles = np.zeros(N_LEGS, dtype=np.int64)
         self._time_prev_s: float | None = None
         R0 = np.asarray(R0_base_to_world, dtype=float)
         p0 = np.asarray(p_base0_in_world, dtype=float)
@@ -184,8 +212,10 @@ class FusedStateEstimator:
             self.kinematic._v_feet_b, s.omega_base_in_world, stance,
             c.fused_accel_noise_m_s2, c.fused_foot_drift_m_sqrt_s,
             c.fused_foot_position_noise_m, c.fused_foot_velocity_noise_m_s, SWING_NOISE_FACTOR,
-            self._F, self._Q, self._u, self._z, self._Rn,
+            self.kf.x, c.fused_slip_gate_m_s, self.gated, self._F, self._Q, self._u, self._z,
+            self._Rn,
         )  # fmt: skip
+        self.gated_cycles += self.gated
         self.kf.predict(self._F, self._Q, self._u)
         self.kf.update(self._H, self._z, self._Rn)
 

@@ -127,6 +127,7 @@ class ControllerConfig:
     fused_foot_position_noise_m: float = EstimatorConfig.fused_foot_position_noise_m
     fused_foot_velocity_noise_m_s: float = EstimatorConfig.fused_foot_velocity_noise_m_s
     fused_foot_drift_m_sqrt_s: float = EstimatorConfig.fused_foot_drift_m_sqrt_s
+    fused_slip_gate_m_s: float = EstimatorConfig.fused_slip_gate_m_s
     stance_from_contact: bool = WbcConfig.stance_from_contact
     terrain_model: str = TerrainBeliefConfig.terrain_model
     map_resolution_m: float = TerrainBeliefConfig.map_resolution_m

@@ -28,7 +28,10 @@ and ``com_tracking_rms_est_m`` (desired vs the controller's own estimate: the tr
 controller is responsible for), ``odometry_error_m``, ``max_stance_foot_displacement_m``,
 ``saturated_joint_cycles``, ``loop_faults`` (the software faults the loop met and survived,
 :mod:`~steepwalk.experiments.loop_guard`), ``terrain_belief`` (what the controller's terrain
-belief learnt: touches and the conditioning of their fits).
+belief learnt: touches and the conditioning of their fits), ``stance_reanchors`` (stance feet
+the planner re-planned where they stood, ``gait.stance_reanchor_m``) and
+``estimator_slip_gated_cycles`` (per foot, the updates the ``fused`` estimator's slip gate took
+it as slipping; empty for the ``kinematic`` estimator).
 """
 
 from __future__ import annotations
@@ -473,6 +476,10 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
         "qp_counts": ctrl.qp_counts(),
         "loop_faults": dict(stack.guard.counts),
+        "stance_reanchors": len(getattr(getattr(stack.task, "planner", None), "reanchors", ())),
+        "estimator_slip_gated_cycles": getattr(
+            stack.estimator, "gated_cycles", np.zeros(0)
+        ).tolist(),
         "terrain_belief": (
             {"model": "given"} if stack.terrain_belief is None else stack.terrain_belief.summary()
         ),

@@ -67,6 +67,7 @@ RULES: dict[str, dict[str, tuple[float, float]]] = {
         "stance_width_m": POSTURE,
         "search_speed_m_s": _SPEED,
         "min_singular_value": _LENGTH,
+        "stance_reanchor_m": _LENGTH,
     },
     "controller": {
         "kp_com_n_m": _K_LIN,

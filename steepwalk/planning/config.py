@@ -60,6 +60,12 @@ class GaitConfig:
             ``min_torque`` (replaced, before the run, by the posture that minimises the peak
             ``|tau| / tau_max`` of static equilibrium in every support of the walk, from the
             values above: :mod:`steepwalk.experiments.posture`, docs/torque-frontier.md).
+        stance_reanchor_m: at the start of every move-CoM phase, a stance foot whose estimated
+            centre is farther than this from where the plan holds it (its touchdown point) is
+            re-planned where it is: a foot that slid (a push, a slippery patch) then bounds
+            the support triangle the CoM moves into, and its stance reference and its next
+            swing start from where it stands, m. 0 (the default, the paper's planner): the
+            plan keeps every touchdown point until the foot lifts (docs/robustness.md).
     """
 
     sequence: tuple[str, ...] = ("RH", "RF", "LH", "LF")
@@ -81,6 +87,7 @@ class GaitConfig:
     n_cycles: int = 0
     reference_rate_hz: float = 1000.0
     posture: str = "given"
+    stance_reanchor_m: float = 0.0
 
     def __post_init__(self) -> None:
         p = "gait."
@@ -110,6 +117,7 @@ class GaitConfig:
         check_range(p + "n_cycles", self.n_cycles, 0, 10_000)
         check_range(p + "reference_rate_hz", self.reference_rate_hz, 1.0, 1e6)
         check_choice(p + "posture", self.posture, POSTURES)
+        check_range(p + "stance_reanchor_m", self.stance_reanchor_m, 0.0, 1.0)
 
 
 __all__ = ["POSTURES", "GaitConfig"]

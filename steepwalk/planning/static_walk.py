@@ -137,6 +137,8 @@ class StaticWalkPlanner:
         machine: the gait's state machine.
         com_in_base: the CoM in the base frame, ``q_joints -> (3,)``, m.
         com_varies: ``com_in_base`` depends on the joint angles.
+        reanchors: the stance feet re-planned where they stood (``gait.stance_reanchor_m``),
+            as ``(time s, leg index, distance from the plan m)``.
     """
 
     def __init__(
@@ -204,6 +206,7 @@ class StaticWalkPlanner:
         self._blend_start = 0.0
         self.explore_across_m = float(explore_across_m)
         self._explored = [False] * N_LEGS  # each leg's last foothold was moved down the face
+        self.reanchors: list[tuple[float, int, float]] = []  # (time s, leg, distance m)
 
     # -- set-up ---------------------------------------------------------------------------------
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
@@ -364,6 +367,8 @@ class StaticWalkPlanner:
         leg = m.swing_leg
         i = LEG_INDEX[leg]
         if s is State.MOVE_COM:
+            if g.stance_reanchor_m > 0.0 and p_feet_in_world is not None:
+                self._reanchor(t_s, p_feet_in_world)
             tri = support_triangle(plan.feet_stance_in_world, leg)
             target = com_target(project_xy(tri), g.stability_margin_m)
             x, y = target.point_xy
@@ -425,6 +430,14 @@ class StaticWalkPlanner:
         elif s is State.DONE:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
+
+    def _reanchor(self, t_s: float, p_feet_in_world: np.ndarray) -> None:
+        """Re-plan each foot farther than ``gait.stance_reanchor_m`` from its plan where it is."""
+        held = self.plan.feet_stance_in_world
+        moved = np.linalg.norm(np.asarray(p_feet_in_world) - held, axis=1)
+        for i in np.flatnonzero(moved > self.gait.stance_reanchor_m):
+            held[i] = p_feet_in_world[i]
+            self.reanchors.append((float(t_s), int(i), float(moved[i])))
 
     def _set_yaw(self, yaw_rad: float, yaw_rate_rad_s: float) -> None:
         """Desired trunk attitude: ``yaw_rad`` about z, the gait's pitch; its yaw rate."""

@@ -93,3 +93,37 @@ def test_config_rejects_an_unknown_estimator():
 
     with pytest.raises(ConfigError, match=r"controller.estimator = 'ekf' is invalid: must be one"):
         EstimatorConfig(estimator="ekf")
+
+
+def _slide_leg0(est, n=200, rate_rad_s=0.5):
+    """Leg 0's foot sliding while declared in stance; the last estimate.
+
+    0.1 s of rest, then ``n`` ms of leg 0's HFE turning at ``rate_rad_s`` (the other three feet
+    hold the base still), then 0.2 s of rest.
+    """
+    _rest(est, 100)
+    q, qd = Q0.copy(), np.zeros(12)
+    acc, planned = np.array([0.0, 0.0, G]), np.ones(4, bool)
+    t = 0.1
+    for k in range(n + 200):
+        qd[1] = rate_rad_s if k < n else 0.0
+        q[1] += qd[1] * 0.001
+        s = est.update(t, q, qd, np.zeros(12), np.eye(3), np.zeros(3), acc, planned, UP)
+        t += 0.001
+    return s
+
+
+def test_a_sliding_stance_foot_drags_the_base_estimate_without_the_slip_gate():
+    """Leg 0's foot slides ~4 cm while declared in stance: the ungated estimate follows it."""
+    s = _slide_leg0(_fused())
+    assert np.linalg.norm(s.p_base_in_world - P0) > 5e-3
+
+
+def test_the_slip_gate_keeps_the_base_and_re_anchors_the_sliding_foot():
+    """With the gate the base estimate stays within 1 mm; the foot's state is where it stopped."""
+    est = _fused(fused_slip_gate_m_s=0.1)
+    s = _slide_leg0(est)
+    np.testing.assert_allclose(s.p_base_in_world, P0, atol=1e-3)
+    assert est.gated_cycles[0] > 100 and not est.gated_cycles[1:].any()
+    # The filter's foot state (x[6:9]) is the foot's kinematic position where it came to rest.
+    np.testing.assert_allclose(est.kf.x[6:9], s.p_feet_in_world[0], atol=1e-3)

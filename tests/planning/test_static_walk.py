@@ -550,3 +550,48 @@ def test_the_trunk_heading_follows_a_turning_axis(setup):
     d = [abs(turn.axis_coordinates(p[0], p[1])[1]) for p in contacts]
     d0 = [abs(turn.axis_coordinates(p[0], p[1])[1]) for p in start]
     np.testing.assert_allclose(d, d0, atol=2e-3)
+
+
+def _walk_with_slid_foot(setup, reanchor_m: float, slide_m: float):
+    """The planner at its second move-CoM (RH has stepped) with RF reported slid; RF's place.
+
+    Open loop, the estimate reporting RF ``slide_m`` down the wall from where it stands.
+    """
+    pl, _ = _planner(setup, GaitConfig(n_cycles=1, stance_reanchor_m=reanchor_m))
+    i = LEG_INDEX["RF"]
+    down = np.cross(GROOVE.normal_at(pl.plan.feet_stance_in_world[i]), [1.0, 0.0, 0.0])
+    down *= -np.sign(down[2])  # along the wall, downward
+    slid = pl.plan.feet_stance_in_world[i] + slide_m * down
+    pl.start(0.0)
+    r, t, moves = pl.ref, 0.0, 0
+    while moves < 1:  # start() entered the first move-CoM; this is the second
+        t += DT
+        feet = r.p_feet_des_in_world.copy()
+        feet[i] = slid
+        contact = np.array([GROOVE.signed_distance(p) <= 0.03 for p in r.p_feet_des_in_world])
+        before = pl.machine.state
+        pl.update(t, r.p_base_in_world.copy(), r.R_base_to_world_des.copy(),
+                  r.com_in_world.copy(), feet, contact)  # fmt: skip
+        moves += before is not State.MOVE_COM and pl.machine.state is State.MOVE_COM
+    return pl, i, slid
+
+
+def test_a_slid_stance_foot_is_re_planned_where_it_stands(setup):
+    """gait.stance_reanchor_m: RF reported 5 cm down the wall is re-planned there, once.
+
+    At the next move-CoM; the CoM's support triangle is then the one with RF where it stands.
+    """
+    pl, i, slid = _walk_with_slid_foot(setup, 0.02, 0.05)
+    np.testing.assert_array_equal(pl.plan.feet_stance_in_world[i], slid)
+    assert [(leg, round(d, 6)) for _, leg, d in pl.reanchors] == [(i, 0.05)]
+    tri = support_triangle(pl.plan.feet_stance_in_world, pl.machine.swing_leg)
+    goal_xy = pl.ref.com_target.point_xy
+    assert margin(goal_xy, project_xy(tri)) > 0.03
+
+
+@pytest.mark.parametrize(("reanchor_m", "slide_m"), [(0.0, 0.05), (0.02, 0.01)])
+def test_the_plan_keeps_its_footholds_when_off_or_within_the_threshold(setup, reanchor_m, slide_m):
+    """Off (0, the paper's planner) or a slide under the threshold: the touchdown point stays."""
+    pl, i, slid = _walk_with_slid_foot(setup, reanchor_m, slide_m)
+    assert not pl.reanchors
+    assert np.linalg.norm(pl.plan.feet_stance_in_world[i] - slid) == pytest.approx(slide_m)
