@@ -529,6 +529,39 @@ class CampaignResult:
         return sum(len(s.records) for s in (*self.sweeps.values(), *self.probes.values()))
 
 
+def _run_conditions(specs, seeds: int, out_dir: Path, sweep_args: dict[str, Any]):
+    """Each condition's sweep, its seeds 0 and 1 first (see :func:`same_run`).
+
+    Returns:
+        The sweeps and probes run (by condition), each condition's records and the names of
+        the deterministic conditions (whose records are their seed 0 alone).
+    """
+    sweeps: dict[str, SweepResult] = {}
+    records: dict[str, list[dict[str, Any]]] = {}
+    deterministic: set[str] = set()
+    probes: dict[str, SweepResult] = {}
+    progress = sweep_args["progress"]
+    for cond, spec in specs:
+        sub = out_dir / CONDITIONS_DIR / cond.name
+        # Seeds 0 and 1 first: when they give the same run the seed acts on nothing in this
+        # condition (no noise, no random push), and the other seeds would repeat that run.
+        probe = dataclasses.replace(spec, seeds=min(seeds, PROBE_SEEDS))
+        if seeds > PROBE_SEEDS:
+            if progress:
+                print(f"condition {cond.name}: seeds 0 and 1 first", flush=True)
+            probes[cond.name] = run_sweep(probe, sub, **sweep_args)
+            first = _records(sub, probe)
+            if len(first) == PROBE_SEEDS and same_run(*first):
+                deterministic.add(cond.name)
+                records[cond.name] = first[:1]
+                continue
+        if progress:
+            print(f"condition {cond.name}: {seeds} runs", flush=True)
+        sweeps[cond.name] = run_sweep(spec, sub, **sweep_args)
+        records[cond.name] = _records(sub, spec)
+    return sweeps, records, deterministic, probes
+
+
 def run_campaign(
     scenario: str,
     campaign: Campaign,
@@ -565,30 +598,9 @@ def run_campaign(
         "duration_s": duration_s,
     }
     (out_dir / CAMPAIGN_FILE).write_text(json.dumps(asked, indent=2) + "\n")
-    sweeps: dict[str, SweepResult] = {}
-    records: dict[str, list[dict[str, Any]]] = {}
-    deterministic: set[str] = set()
-    probes: dict[str, SweepResult] = {}
     sweep_args = {"workers": workers, "address": address, "run_timeout_s": run_timeout_s,
                   "run_fn": run_fn, "progress": progress}  # fmt: skip
-    for cond, spec in specs:
-        sub = out_dir / CONDITIONS_DIR / cond.name
-        # Seeds 0 and 1 first: when they give the same run the seed acts on nothing in this
-        # condition (no noise, no random push), and the other seeds would repeat that run.
-        probe = dataclasses.replace(spec, seeds=min(seeds, PROBE_SEEDS))
-        if seeds > PROBE_SEEDS:
-            if progress:
-                print(f"condition {cond.name}: seeds 0 and 1 first", flush=True)
-            probes[cond.name] = run_sweep(probe, sub, **sweep_args)
-            first = _records(sub, probe)
-            if len(first) == PROBE_SEEDS and same_run(*first):
-                deterministic.add(cond.name)
-                records[cond.name] = first[:1]
-                continue
-        if progress:
-            print(f"condition {cond.name}: {seeds} runs", flush=True)
-        sweeps[cond.name] = run_sweep(spec, sub, **sweep_args)
-        records[cond.name] = _records(sub, spec)
+    sweeps, records, deterministic, probes = _run_conditions(specs, seeds, out_dir, sweep_args)
     shortened = duration_s is not None
     min_distance_m = None
     if shortened and campaign.reference is not None:
