@@ -56,7 +56,9 @@ def _cell(summary: dict, run_dir: Path) -> dict:
     names = _joint_names(robot)
     tau = np.abs(np.load(run_dir / "log.npz")["tau_cmd_nm"])
     ratio = tau / limit
-    peak_j = int(np.argmax(ratio.max(axis=0)))
+    peaks = ratio.max(axis=0)
+    peak_j = int(np.argmax(peaks))
+    n_at_limit = int((peaks >= 1.0 - 1e-9).sum())
     at_limit = ratio >= 1.0 - 1e-9
     first = None
     if cfg["robot"].get("torque_limits", "on") == "on" and at_limit.any():
@@ -71,7 +73,8 @@ def _cell(summary: dict, run_dir: Path) -> dict:
         "slip_mm": 1e3 * summary["max_stance_slip_m"],
         "saturation": summary["torque_saturation_fraction"],
         "peak_ratio": float(ratio[:, peak_j].max()),
-        "peak_joint": names[peak_j],
+        # Several joints at their limits: how many (the first to get there is first_saturated).
+        "peak_joint": names[peak_j] if n_at_limit <= 1 else f"{n_at_limit} joints",
         "first_saturated": first,
         "distance_m": summary["distance_m"],
         "sim_s": summary["sim_time_s"],
@@ -110,8 +113,9 @@ def first_saturating_joint(cells: dict, robot: str) -> str:
 def cell_table(limits: dict, nolimits: dict) -> str:
     """Markdown: one row per robot and angle, both sweeps side by side."""
     rows = [
-        "| robot | theta deg | limits: outcome | walked | slip mm | saturated | peak \\|tau\\|/limit"
-        " | first saturated | no limits: outcome | walked | slip mm | peak \\|tau\\|/limit |",
+        "| robot | theta deg | limits: outcome | walked | slip mm | saturated"
+        " | peak \\|tau\\|/limit | first saturated | no limits: outcome | walked | slip mm"
+        " | peak \\|tau\\|/limit |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for key in sorted(set(limits) | set(nolimits), key=lambda k: (ORDER.index(k[0]), k[1])):
@@ -202,7 +206,7 @@ def plot(limits: dict, nolimits: dict, values: dict, path: Path) -> None:
     ax.set_yticks(y, robots)
     ax.set_ylim(len(robots) - 0.5, -0.5)
     ax.set_xlim(thetas[0] - 5, thetas[-1] + 2)
-    ax.set_xlabel("theta_max, deg (the grid ends at %g: a bar there is '>=')" % thetas[-1])
+    ax.set_xlabel(f"theta_max, deg (the grid ends at {thetas[-1]:g}: a bar there is '>=')")
     ax.set_title("steepest groove walked, whole walks, one run per cell", fontsize=9)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
