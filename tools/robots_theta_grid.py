@@ -208,7 +208,7 @@ def plot(limits: dict, nolimits: dict, values: dict, path: Path) -> None:
     ax.set_xlim(thetas[0] - 5, thetas[-1] + 2)
     ax.set_xlabel(f"theta_max, deg (the grid ends at {thetas[-1]:g}: a bar there is '>=')")
     ax.set_title("steepest groove walked, whole walks, one run per cell", fontsize=9)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
