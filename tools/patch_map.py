@@ -15,6 +15,7 @@ yellow where it completed sliding more, red where it did not complete.
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import matplotlib
@@ -32,7 +33,7 @@ def collect(sweep: Path) -> dict[tuple[float, float, str], dict]:
     """(patch mu, patch length m, recovery) -> the run's summary."""
     cells = {}
     for rec in load_results(sweep):
-        s = rec["summary"]
+        s = json.loads((sweep / "runs" / rec["run_id"] / "summary.json").read_text())
         t = s["config"]["terrain"]
         length = round(t["patch_to_m"] - t["patch_from_m"], 6)
         cells[float(t["patch_mu"]), length, s["config"]["controller"]["slip_recovery"]] = s
