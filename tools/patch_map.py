@@ -23,10 +23,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from steepwalk.experiments.metrics import CLEAN_SLIP_M  # noqa: E402
 from steepwalk.experiments.sweep import load_results  # noqa: E402
-
-SLIP_LIMIT_M = 0.005
-"""A clean walk's largest stance slip (the robots page's and the ice page's rule)."""
 
 
 def collect(sweep: Path) -> dict[tuple[float, float, str], dict]:
@@ -43,7 +41,7 @@ def collect(sweep: Path) -> dict[tuple[float, float, str], dict]:
 def _colour(s: dict) -> str:
     if s["outcome"] != "completed":
         return "#e57373"
-    return "#4caf50" if s["max_stance_slip_m"] <= SLIP_LIMIT_M else "#fff176"
+    return "#4caf50" if s["max_stance_slip_m"] <= CLEAN_SLIP_M else "#fff176"
 
 
 def _text(s: dict) -> str:

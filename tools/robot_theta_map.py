@@ -22,12 +22,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from steepwalk.experiments.metrics import CLEAN_SLIP_M  # noqa: E402
 from steepwalk.experiments.sweep import load_results  # noqa: E402
-from steepwalk.robot.description import robot_description  # noqa: E402
-
-ORDER = ("hyq", "go2", "go1", "a1", "anymal_c", "b1")
-SLIP_LIMIT_M = 0.005
-"""A completed walk whose stance feet slid more than this is a failure (the robots page's rule)."""
+from steepwalk.robot.description import ROBOT_NAMES, robot_description  # noqa: E402
 
 
 def _cell(summary: dict, run_dir: Path | None) -> dict:
@@ -38,7 +35,7 @@ def _cell(summary: dict, run_dir: Path | None) -> dict:
     if log is not None and log.is_file():
         tau = np.abs(np.load(log)["tau_cmd_nm"]).max(axis=0)
         peak = float((tau / robot_description(robot).torque_limit_nm).max())
-    ok = summary["outcome"] == "completed" and summary["max_stance_slip_m"] <= SLIP_LIMIT_M
+    ok = summary["outcome"] == "completed" and summary["max_stance_slip_m"] <= CLEAN_SLIP_M
     return {
         "robot": robot,
         "theta_deg": float(cfg["terrain"]["theta_deg"]),
@@ -63,7 +60,7 @@ def collect(sweeps: list[Path], runs: list[Path]) -> list[dict]:
     for d in runs:
         c = _cell(json.loads((d / "summary.json").read_text()), d)
         cells[c["robot"], c["theta_deg"]] = c
-    return sorted(cells.values(), key=lambda c: (ORDER.index(c["robot"]), c["theta_deg"]))
+    return sorted(cells.values(), key=lambda c: (ROBOT_NAMES.index(c["robot"]), c["theta_deg"]))
 
 
 def table(cells: list[dict]) -> str:
@@ -82,7 +79,7 @@ def table(cells: list[dict]) -> str:
 
 def plot(cells: list[dict], path: Path) -> None:
     """The map: robots down, angles across; green walked, red not; slip in each cell."""
-    robots = [r for r in ORDER if any(c["robot"] == r for c in cells)]
+    robots = [r for r in ROBOT_NAMES if any(c["robot"] == r for c in cells)]
     thetas = sorted({c["theta_deg"] for c in cells})
     fig, ax = plt.subplots(figsize=(1.1 * len(thetas) + 2.0, 0.6 * len(robots) + 1.4))
     for c in cells:

@@ -33,12 +33,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from steepwalk.experiments.metrics import CLEAN_SLIP_M  # noqa: E402
 from steepwalk.experiments.sweep import load_results  # noqa: E402
-from steepwalk.robot.description import robot_description  # noqa: E402
+from steepwalk.robot.description import ROBOT_NAMES, robot_description  # noqa: E402
 
-ORDER = ("hyq", "go2", "go1", "a1", "anymal_c", "b1")
-SLIP_LIMIT_M = 0.005
-"""A completed walk whose stance feet slid more than this is a failure (the robots page's rule)."""
 CONTROLLER_MU = 0.5
 """The controller's friction coefficient, the static prediction's cones."""
 
@@ -69,7 +67,7 @@ def _cell(summary: dict, run_dir: Path) -> dict:
         "theta_deg": float(cfg["terrain"]["theta_deg"]),
         "outcome": summary["outcome"],
         "walked": summary["outcome"] == "completed"
-        and summary["max_stance_slip_m"] <= SLIP_LIMIT_M,
+        and summary["max_stance_slip_m"] <= CLEAN_SLIP_M,
         "slip_mm": 1e3 * summary["max_stance_slip_m"],
         "saturation": summary["torque_saturation_fraction"],
         "peak_ratio": float(ratio[:, peak_j].max()),
@@ -118,7 +116,7 @@ def cell_table(limits: dict, nolimits: dict) -> str:
         " | peak \\|tau\\|/limit |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for key in sorted(set(limits) | set(nolimits), key=lambda k: (ORDER.index(k[0]), k[1])):
+    for key in sorted(set(limits) | set(nolimits), key=lambda k: (ROBOT_NAMES.index(k[0]), k[1])):
         a, b = limits.get(key), nolimits.get(key)
         left = (
             " - | - | - | - | - | - |"
@@ -149,7 +147,7 @@ def summary_table(limits: dict, nolimits: dict, static: dict | None) -> tuple[st
     rows = [head + (" static prediction (mu 0.5) |" if static else ""), "|---|---|---|---|"]
     rows[1] += "---|" if static else ""
     values = {}
-    for robot in [r for r in ORDER if any(k[0] == r for k in limits)]:
+    for robot in [r for r in ROBOT_NAMES if any(k[0] == r for k in limits)]:
         grid = sorted(t for r, t in limits if r == robot)
         tl, tn = theta_max(limits, robot), theta_max(nolimits, robot)
         values[robot] = (tl, tn, None if static is None else static[robot])
@@ -167,13 +165,13 @@ def static_prediction(grid: list[float]) -> dict[str, float | None]:
 
     return {
         robot: predicted_theta_max([static_ratio(robot, t, CONTROLLER_MU) for t in grid])
-        for robot in ORDER
+        for robot in ROBOT_NAMES
     }
 
 
 def plot(limits: dict, nolimits: dict, values: dict, path: Path) -> None:
     """Two maps (limits, no limits) and theta_max per robot."""
-    robots = [r for r in ORDER if r in values]
+    robots = [r for r in ROBOT_NAMES if r in values]
     thetas = sorted({t for _, t in limits} | {t for _, t in nolimits})
     fig, axes = plt.subplots(1, 3, figsize=(17, 0.55 * len(robots) + 2.2))
     for ax, cells, title in (

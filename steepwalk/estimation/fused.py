@@ -63,7 +63,7 @@ SWING_NOISE_FACTOR = 1000.0
 @njit(cache=True)
 def _base_filter_terms(
     R, acc_b, g, dt, p_feet_w, p_contacts_w, p_base_w, v_feet_b, omega_w, stance, sigma_a,
-    sigma_drift, sigma_p, sigma_v, swing_factor, x, gate, gated, F, Q, u, z, Rn,
+    sigma_drift, sigma_p, sigma_v, swing_factor, x, gate, gated, gated_cycles, F, Q, u, z, Rn,
 ):  # fmt: skip
     """Fill the base filter's ``F``, ``Q``, ``u`` and its measurements ``z``, ``Rn`` in place.
 
@@ -71,8 +71,8 @@ def _base_filter_terms(
     ``p_base_w``; ``v_feet_b`` (4, 3) are the contact points' velocities relative to the base,
     base axes (module doc, item 4, for the equations). With ``gate > 0`` a stance foot whose
     base-velocity measurement differs from the predicted velocity ``x[3:6] + a dt`` by more
-    than ``gate`` (m/s) is taken as slipping (module doc, item 5) and ``gated[i]`` set; with
-    no stance foot inside the gate none is gated.
+    than ``gate`` (m/s) is taken as slipping (module doc, item 5): ``gated[i]`` set and
+    ``gated_cycles[i]`` counted; with no stance foot inside the gate none is gated.
     """
     a = np.empty(3)
     for r in range(3):
@@ -112,6 +112,8 @@ def _base_filter_terms(
     if n_inside == 0:
         gated[:] = False
     for i in range(n_legs):
+        if gated[i]:
+            gated_cycles[i] += 1
         f2 = 1.0 if stance[i] and not gated[i] else swing_factor * swing_factor
         for k in range(3):
             j = 6 + 3 * i + k
@@ -212,10 +214,9 @@ class FusedStateEstimator:
             self.kinematic._v_feet_b, s.omega_base_in_world, stance,
             c.fused_accel_noise_m_s2, c.fused_foot_drift_m_sqrt_s,
             c.fused_foot_position_noise_m, c.fused_foot_velocity_noise_m_s, SWING_NOISE_FACTOR,
-            self.kf.x, c.fused_slip_gate_m_s, self.gated, self._F, self._Q, self._u, self._z,
-            self._Rn,
+            self.kf.x, c.fused_slip_gate_m_s, self.gated, self.gated_cycles, self._F, self._Q,
+            self._u, self._z, self._Rn,
         )  # fmt: skip
-        self.gated_cycles += self.gated
         self.kf.predict(self._F, self._Q, self._u)
         self.kf.update(self._H, self._z, self._Rn)
 

@@ -60,6 +60,9 @@ SUMMARY_FIELDS = (
 FALL_DROP_M = 0.15
 FALL_TILT_DEG = 30.0
 SLIP_LIMIT_M = 0.05
+CLEAN_SLIP_M = 0.005
+"""A completed walk whose stance feet slid at most this walked cleanly (the docs' tables); the
+run itself ends only at :data:`SLIP_LIMIT_M`."""
 LOADED_FRACTION = 0.05
 
 

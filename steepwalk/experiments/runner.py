@@ -49,6 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
+from steepwalk.estimation.fused import FusedStateEstimator
 from steepwalk.estimation.slip import SlipMonitor
 from steepwalk.experiments.config import Scenario
 from steepwalk.experiments.metrics import RunMetrics
@@ -476,10 +477,12 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "saturated_joint_cycles": ctrl.saturation.saturated_per_joint.tolist(),
         "qp_counts": ctrl.qp_counts(),
         "loop_faults": dict(stack.guard.counts),
-        "stance_reanchors": len(getattr(getattr(stack.task, "planner", None), "reanchors", ())),
-        "estimator_slip_gated_cycles": getattr(
-            stack.estimator, "gated_cycles", np.zeros(0)
-        ).tolist(),
+        "stance_reanchors": len(stack.task.planner.reanchors),
+        "estimator_slip_gated_cycles": (
+            stack.estimator.gated_cycles.tolist()
+            if isinstance(stack.estimator, FusedStateEstimator)
+            else []
+        ),
         "terrain_belief": (
             {"model": "given"} if stack.terrain_belief is None else stack.terrain_belief.summary()
         ),

@@ -253,19 +253,9 @@ def legs_drift_kernel(
 def drift_rates_kernel(J, M, R, v_swing, swing_leg, vcx, vcy, vcz, dcx, dcy, dcz, qd) -> None:
     """:func:`rates_kernel` for the base at ``v_base = v_com - R dc``: the CoM's drift removed.
 
-    Args:
-        J: (n_legs, 9) foot Jacobians from :func:`legs_kernel`.
-        M: (n_legs, 6) their damped inverses from :func:`legs_kernel`.
-        R: (9,) desired base-to-world rotation, row-major.
-        v_swing: (3,) the swing foot's velocity, m/s, world frame.
-        swing_leg: index of the moving foot, or -1 (every foot at rest).
-        vcx: the desired CoM velocity's x, m/s, world frame.
-        vcy: its y, m/s.
-        vcz: its z, m/s.
-        dcx: the CoM's drift in the base ``dc_b/dq qd``, x, m/s, base axes.
-        dcy: its y, m/s.
-        dcz: its z, m/s.
-        qd: (3 n_legs,) written: joint rates, rad/s.
+    ``J``, ``M``, ``R``, ``v_swing``, ``swing_leg`` and ``qd`` are :func:`rates_kernel`'s;
+    ``vcx, vcy, vcz`` the desired CoM velocity (m/s, world frame) and ``dcx, dcy, dcz`` the
+    CoM's drift in the base, ``dc_b/dq qd`` (m/s, base axes).
     """
     rates_kernel(
         J, M, R, v_swing, swing_leg,
