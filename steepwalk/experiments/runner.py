@@ -29,7 +29,9 @@ controller is responsible for), ``odometry_error_m``, ``max_stance_foot_displace
 ``saturated_joint_cycles``, ``loop_faults`` (the software faults the loop met and survived,
 :mod:`~steepwalk.experiments.loop_guard`), ``terrain_belief`` (what the controller's terrain
 belief learnt: touches and the conditioning of their fits), ``stance_reanchors`` (stance feet
-the planner re-planned where they stood, ``gait.stance_reanchor_m``) and
+the planner re-planned where they stood, ``gait.stance_reanchor_m``), ``foothold_retreats``
+(the footholds moved along their face into reach, ``gait.foothold_retreat_m``: time s, leg index,
+distance m each) and
 ``estimator_slip_gated_cycles`` (per foot, the updates the ``fused`` estimator's slip gate took
 it as slipping; empty for the ``kinematic`` estimator).
 """
@@ -478,6 +480,7 @@ def _summary(run: _Run, wall_time_s: float) -> dict:
         "qp_counts": ctrl.qp_counts(),
         "loop_faults": dict(stack.guard.counts),
         "stance_reanchors": len(stack.task.planner.reanchors),
+        "foothold_retreats": [[t, int(i), m] for t, i, m in stack.task.planner.retreats],
         "estimator_slip_gated_cycles": (
             stack.estimator.gated_cycles.tolist()
             if isinstance(stack.estimator, FusedStateEstimator)

@@ -68,6 +68,7 @@ RULES: dict[str, dict[str, tuple[float, float]]] = {
         "search_speed_m_s": _SPEED,
         "min_singular_value": _LENGTH,
         "stance_reanchor_m": _LENGTH,
+        "foothold_retreat_m": _LENGTH,
     },
     "controller": {
         "kp_com_n_m": _K_LIN,

@@ -66,6 +66,13 @@ class GaitConfig:
             the support triangle the CoM moves into, and its stance reference and its next
             swing start from where it stands, m. 0 (the default, the paper's planner): the
             plan keeps every touchdown point until the foot lifts (docs/robustness.md).
+        foothold_retreat_m: on a shaped terrain (rough, diverging, steepening, turning), a
+            foothold beyond the swing leg's reach (in a dip, or on walls that moved apart) is
+            moved across the walking direction along its face toward the hip, on the surface,
+            in 1 cm steps up to this far until the leg reaches it (2 cm more, as a margin);
+            beyond that the walk ends with outcome ``error`` and the reason, m.
+            0 (the default): no search, the walk ends at the first foothold out of reach
+            (:func:`~steepwalk.planning.terrain_steps.retreat_into_reach`, docs/terrain.md).
     """
 
     sequence: tuple[str, ...] = ("RH", "RF", "LH", "LF")
@@ -88,6 +95,7 @@ class GaitConfig:
     reference_rate_hz: float = 1000.0
     posture: str = "given"
     stance_reanchor_m: float = 0.0
+    foothold_retreat_m: float = 0.0
 
     def __post_init__(self) -> None:
         p = "gait."
@@ -118,6 +126,7 @@ class GaitConfig:
         check_range(p + "reference_rate_hz", self.reference_rate_hz, 1.0, 1e6)
         check_choice(p + "posture", self.posture, POSTURES)
         check_range(p + "stance_reanchor_m", self.stance_reanchor_m, 0.0, 1.0)
+        check_range(p + "foothold_retreat_m", self.foothold_retreat_m, 0.0, 0.3)
 
 
 __all__ = ["POSTURES", "GaitConfig"]

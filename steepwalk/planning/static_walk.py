@@ -81,7 +81,12 @@ from steepwalk.planning.swing import (
     foothold,
     workspace_limit_reached_xyz,
 )
-from steepwalk.planning.terrain_steps import check_reach, exploration_offset, yaw_spline
+from steepwalk.planning.terrain_steps import (
+    check_reach,
+    exploration_offset,
+    retreat_into_reach,
+    yaw_spline,
+)
 from steepwalk.robot.leg_kinematics import LegKinematics, pitch_rotation
 from steepwalk.robot.legs import FOOT_RADIUS_M, LEG_INDEX, LEGS
 from steepwalk.shaped_terrain import AxisTerrain
@@ -139,6 +144,8 @@ class StaticWalkPlanner:
         com_varies: ``com_in_base`` depends on the joint angles.
         reanchors: the stance feet re-planned where they stood (``gait.stance_reanchor_m``),
             as ``(time s, leg index, distance from the plan m)``.
+        retreats: the footholds moved along their face toward the hip into the leg's reach
+            (``gait.foothold_retreat_m``), as ``(time s, leg index, distance moved m)``.
     """
 
     def __init__(
@@ -207,6 +214,7 @@ class StaticWalkPlanner:
         self.explore_across_m = float(explore_across_m)
         self._explored = [False] * N_LEGS  # each leg's last foothold was moved down the face
         self.reanchors: list[tuple[float, int, float]] = []  # (time s, leg, distance m)
+        self.retreats: list[tuple[float, int, float]] = []  # (time s, leg, distance m)
 
     # -- set-up ---------------------------------------------------------------------------------
     def normal_at(self, p_in_world: np.ndarray) -> np.ndarray:
@@ -406,7 +414,14 @@ class StaticWalkPlanner:
                     self.explore_across_m, self._explored, i, normal, R[:, 0], hip - target
                 )
             if isinstance(self.terrain, AxisTerrain):
-                check_reach(self.terrain, self.kin, self.ref, self.gait, t_s, leg, i, target)
+                moved = retreat_into_reach(
+                    self.terrain, self.kin, self.ref, g, i, target, normal, R[:, 0],
+                    hip - target, self.foot_radius_m - self.penetration_m,
+                )  # fmt: skip
+                if moved is not None:
+                    target, normal = moved[0], moved[1]
+                    self.retreats.append((float(t_s), int(i), moved[2]))
+                check_reach(self.terrain, self.kin, self.ref, g, t_s, leg, i, target)
             plan.swing = SwingTrajectory(
                 plan.feet_stance_in_world[i],
                 target,

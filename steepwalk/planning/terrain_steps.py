@@ -6,7 +6,9 @@ the planner's state it is given:
 * :func:`exploration_offset`: active haptic exploration, footholds alternately moved down a
   wall and back, so that the touchdowns of a wall determine its inclination (``touch``);
 * :func:`yaw_spline`: on a groove with an axis, each move-CoM turns the trunk to the axis;
-* :func:`check_reach`: a foothold out of the leg's reach ends the walk with a reason.
+* :func:`check_reach`: a foothold out of the leg's reach ends the walk with a reason;
+* :func:`retreat_into_reach`: a foothold out of reach moved along its face toward the hip,
+  on the surface, until the leg reaches it (``gait.foothold_retreat_m``).
 """
 
 from __future__ import annotations
@@ -45,12 +47,22 @@ def exploration_offset(
     load phase of the first cycle, open loop; 8 cm down fails too, 5 cm down does not).
     ``explored[i]`` (each leg's last foothold went down) is toggled.
     """
-    across = np.cross(normal, forward_on_face(heading, normal))
-    if across[2] > 1e-9 or (across[2] > -1e-9 and across @ to_hip < 0.0):
-        across = -across  # down the face; on a level one, toward the hip
+    across = down_the_face(normal, heading, to_hip)
     inward = not explored[i]
     explored[i] = inward
     return (explore_across_m if inward else -explore_across_m) * across
+
+
+def down_the_face(normal: np.ndarray, heading: np.ndarray, to_hip: np.ndarray) -> np.ndarray:
+    """The unit direction on a face across the walking direction, downhill (3,), world.
+
+    On a level face (no downhill) the direction toward the hip (``to_hip``, from the
+    foothold).
+    """
+    across = np.cross(normal, forward_on_face(heading, normal))
+    if across[2] > 1e-9 or (across[2] > -1e-9 and across @ to_hip < 0.0):
+        across = -across  # down the face; on a level one, toward the hip
+    return across
 
 
 def yaw_spline(
@@ -91,9 +103,8 @@ def check_reach(
     desired base of the swing (``ref``: the CoM holds still while a foot is in the air) with
     the search's own workspace test.
     """
-    p = ref.R_base_to_world_des.T @ (np.asarray(target) - ref.p_base_in_world)
-    x, y, z = (float(c) for c in p)
-    if workspace_limit_reached_xyz(kin, i, x, y, z, gait.min_singular_value):
+    p = _in_base(ref, target)
+    if _out_of_reach(kin, i, p, gait):
         s = terrain.axis_coordinates(float(target[0]), float(target[1]))[0]
         raise FootholdOutOfReachError(
             f"t={t_s:.2f}s: the {leg} foothold at {s:.2f} m along the axis is beyond the "
@@ -105,4 +116,74 @@ def check_reach(
         )
 
 
-__all__ = ["check_reach", "exploration_offset", "yaw_spline"]
+def retreat_into_reach(
+    terrain: Terrain,
+    kin: LegKinematics,
+    ref: MotionReference,
+    gait: GaitConfig,
+    i: int,
+    target: np.ndarray,
+    normal: np.ndarray,
+    heading: np.ndarray,
+    to_hip: np.ndarray,
+    lift_m: float,
+) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """A foothold out of the swing leg's reach moved along its face toward the hip, into reach.
+
+    On a rough wall a foothold in a dip, or on diverging walls one far out, is farther than
+    the leg reaches from the desired base of the swing (:func:`check_reach`'s test). The
+    foothold is moved across the walking direction along the face, to the side of the hip
+    (``to_hip``, from the foothold: on the groove's walls, with the feet 0.45 m out and below
+    the hips, up the wall), in steps of :data:`RETREAT_STEP_M`, each candidate put back on the
+    surface (its foot centre ``lift_m`` above the plane under it along that plane's normal, two
+    tangent-plane steps),
+    up to ``gait.foothold_retreat_m``; the first candidate in reach is taken
+    :data:`RETREAT_MARGIN_STEPS` steps further (within the budget), because the base moves on
+    after the swing. Returns ``(target (3,), normal (3,), moved m)``, or None if no candidate
+    is in reach, the foothold already is, or ``gait.foothold_retreat_m`` is 0.
+    """
+    if gait.foothold_retreat_m <= 0.0 or not _out_of_reach(kin, i, _in_base(ref, target), gait):
+        return None
+    across = np.cross(normal, forward_on_face(heading, normal))
+    if across @ to_hip < 0.0:
+        across = -across
+    n_steps = int(gait.foothold_retreat_m / RETREAT_STEP_M + 1e-9)
+    found = None
+    for k in range(1, n_steps + 1):
+        c = np.asarray(target, dtype=float) + (k * RETREAT_STEP_M) * across
+        for _ in range(2):  # onto the tangent plane under it, twice (a curved surface)
+            face = terrain.face_at(c)
+            c = c - (float(face.normal @ c) - face.offset_m - lift_m) * face.normal
+        if found is None and not _out_of_reach(kin, i, _in_base(ref, c), gait):
+            found = k
+        if found is not None and (k == found + RETREAT_MARGIN_STEPS or k == n_steps):
+            return c, face.normal.copy(), k * RETREAT_STEP_M
+    return None
+
+
+RETREAT_STEP_M = 0.01
+"""The step of :func:`retreat_into_reach`'s search along the face, m."""
+
+RETREAT_MARGIN_STEPS = 2
+"""Steps :func:`retreat_into_reach` goes past the first candidate in reach."""
+
+
+def _in_base(ref: MotionReference, target: np.ndarray) -> np.ndarray:
+    """A world point (3,) in the desired base frame of ``ref``, m."""
+    return ref.R_base_to_world_des.T @ (np.asarray(target) - ref.p_base_in_world)
+
+
+def _out_of_reach(kin: LegKinematics, i: int, p_in_base: np.ndarray, gait: GaitConfig) -> bool:
+    x, y, z = (float(c) for c in p_in_base)
+    return workspace_limit_reached_xyz(kin, i, x, y, z, gait.min_singular_value)
+
+
+__all__ = [
+    "RETREAT_MARGIN_STEPS",
+    "RETREAT_STEP_M",
+    "check_reach",
+    "down_the_face",
+    "exploration_offset",
+    "retreat_into_reach",
+    "yaw_spline",
+]

@@ -13,7 +13,13 @@ from steepwalk.planning.gait import Event, State
 from steepwalk.planning.open_loop import run_open_loop
 from steepwalk.planning.static_walk import StaticWalkPlanner
 from steepwalk.planning.support import margin, project_xy, support_triangle
-from steepwalk.planning.swing import FootholdOutOfReachError
+from steepwalk.planning.swing import FootholdOutOfReachError, workspace_limit_reached_xyz
+from steepwalk.planning.terrain_steps import (
+    RETREAT_MARGIN_STEPS,
+    RETREAT_STEP_M,
+    down_the_face,
+    retreat_into_reach,
+)
 from steepwalk.robot.leg_chain import ChainCom
 from steepwalk.robot.leg_kinematics import LegKinematics, nominal_stance, pitch_rotation
 from steepwalk.robot.legs import LEG_INDEX, LEGS
@@ -522,6 +528,53 @@ def test_walk_ends_with_a_reason_when_the_groove_is_wider_than_the_legs_span(set
     with pytest.raises(FootholdOutOfReachError, match="wider than the legs span") as info:
         _shaped_walk(setup, wide, n_cycles=3)
     assert info.value.leg in LEGS and "along the axis" in str(info.value)
+
+
+def test_a_foothold_out_of_reach_retreats_along_its_wall_onto_the_surface(setup):
+    """gait.foothold_retreat_m: a foothold far down a rough wall is moved toward the hip.
+
+    From the start stance (feet 0.45 m out), RF's foothold is put 25 cm down its wall, where
+    the leg does not reach it; the search moves it back up the wall in 1 cm steps until the
+    leg does, plus the 2-step margin: the result is on the surface (its normal the surface's
+    there), in reach, nearer the hip, at most the key's distance away; with 0 (the default), or
+    too short a search, there is none.
+    """
+    _, kin, _ = setup
+    rough = terrain_from_config(
+        TerrainConfig(roughness_m=0.015, roughness_wavelength_m=0.5, seed=1)
+    )
+    gait = replace(load_scenario("groove50").gait, foothold_retreat_m=0.25)
+    pl, st = _planner(setup, gait, terrain=rough)
+    i = LEG_INDEX["RF"]
+    lift = pl.foot_radius_m - pl.penetration_m
+    ref, heading = pl.ref, np.array([1.0, 0.0, 0.0])
+    hip = ref.p_base_in_world + ref.R_base_to_world_des @ kin.hip_in_base[i]
+    foot = st.p_feet_in_world[i]
+    low = foot + 0.25 * down_the_face(rough.normal_at(foot), heading, hip - foot)
+    face = rough.face_at(low)
+    low = low - (face.normal @ low - face.offset_m - lift) * face.normal
+
+    def out_of_reach(p):
+        x, y, z = ref.R_base_to_world_des.T @ (p - ref.p_base_in_world)
+        return workspace_limit_reached_xyz(kin, i, x, y, z, gait.min_singular_value)
+
+    assert out_of_reach(low) and not out_of_reach(foot)
+    args = (i, low, face.normal, heading, hip - low, lift)
+    target, normal, moved = retreat_into_reach(rough, kin, ref, gait, *args)
+    assert not out_of_reach(target)
+    assert rough.signed_distance(target) == pytest.approx(lift, abs=5e-4)
+    np.testing.assert_allclose(normal, rough.normal_at(target), atol=1e-4)
+    assert np.linalg.norm(target - hip) < np.linalg.norm(low - hip)
+    assert target[2] > low[2]  # back up the wall
+    assert 0.0 < moved <= 0.25 and moved / RETREAT_STEP_M == pytest.approx(round(moved * 100))
+    # The first step in reach is RETREAT_MARGIN_STEPS before the one taken.
+    back = target - RETREAT_MARGIN_STEPS * RETREAT_STEP_M * (target - low) / np.linalg.norm(
+        target - low
+    )
+    assert not out_of_reach(rough.project_to_surface(back) + lift * rough.normal_at(back))
+    for retreat_m in (0.0, RETREAT_STEP_M):
+        short = replace(gait, foothold_retreat_m=retreat_m)
+        assert retreat_into_reach(rough, kin, ref, short, *args) is None
 
 
 def test_the_trunk_heading_follows_a_turning_axis(setup):
