@@ -69,6 +69,9 @@ RULES: dict[str, dict[str, tuple[float, float]]] = {
         "min_singular_value": _LENGTH,
         "stance_reanchor_m": _LENGTH,
         "foothold_retreat_m": _LENGTH,
+        "probe_radius_m": _LENGTH,
+        "t_probe_s": _TIME,
+        "probe_height_m": _LENGTH,
     },
     "controller": {
         "kp_com_n_m": _K_LIN,

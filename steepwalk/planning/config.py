@@ -73,6 +73,15 @@ class GaitConfig:
             beyond that the walk ends with outcome ``error`` and the reason, m.
             0 (the default): no search, the walk ends at the first foothold out of reach
             (:func:`~steepwalk.planning.terrain_steps.retreat_into_reach`, docs/terrain.md).
+        probe_touches: active haptic exploration (the paper's conclusion: touch three points
+            and fit a plane): each swing first touches this many probe points near its
+            foothold, ``probe_radius_m`` from it behind and to either side, before it lands
+            on the foothold; each probe is a short swing of ``t_probe_s`` with its own
+            searching motion, the leg unloaded. 0 (the default, the paper's swing): none
+            (:mod:`steepwalk.planning.gait`, docs/terrain.md).
+        probe_radius_m: distance of each probe point from the foothold, m.
+        t_probe_s: duration of the swing from one probe touch to the next point, s.
+        probe_height_m: clearance of that swing along the normal, m.
     """
 
     sequence: tuple[str, ...] = ("RH", "RF", "LH", "LF")
@@ -96,6 +105,10 @@ class GaitConfig:
     posture: str = "given"
     stance_reanchor_m: float = 0.0
     foothold_retreat_m: float = 0.0
+    probe_touches: int = 0
+    probe_radius_m: float = 0.04
+    t_probe_s: float = 0.8
+    probe_height_m: float = 0.02
 
     def __post_init__(self) -> None:
         p = "gait."
@@ -127,6 +140,10 @@ class GaitConfig:
         check_choice(p + "posture", self.posture, POSTURES)
         check_range(p + "stance_reanchor_m", self.stance_reanchor_m, 0.0, 1.0)
         check_range(p + "foothold_retreat_m", self.foothold_retreat_m, 0.0, 0.3)
+        check_range(p + "probe_touches", self.probe_touches, 0, 2)
+        check_range(p + "probe_radius_m", self.probe_radius_m, 0.005, 0.2)
+        check_range(p + "t_probe_s", self.t_probe_s, 0.05, 10.0)
+        check_range(p + "probe_height_m", self.probe_height_m, 0.0, 0.2)
 
 
 __all__ = ["POSTURES", "GaitConfig"]

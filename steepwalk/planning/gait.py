@@ -21,7 +21,17 @@ SWING       SWING_TIME_ELAPSED  SEARCH      t_sw elapsed without contact: search
 SEARCH      TOUCHDOWN           LOAD        contact found
 SEARCH      WORKSPACE_LIMIT     LOAD        workspace / singularity limit: stop there, load
 LOAD        TIMER_ELAPSED       MOVE_COM    t_load elapsed: next leg of the sequence
+SWING       PROBE_TOUCH         SWING       a probe touched (``gait.probe_touches``): a short
+                                            swing to the next probe point or the foothold
+SEARCH      PROBE_TOUCH         SWING       the same, found by the searching motion
 ==========  ==================  ==========  =================================================
+
+Probing (``GaitConfig.probe_touches`` > 0, active haptic exploration: the paper's conclusion,
+"touching three points on the terrain and fitting a plane"): the swing leg first touches that
+many probe points near its foothold; each detected contact there is a PROBE_TOUCH, which starts
+a short swing (``GaitConfig.t_probe_s``, its own pre-touchdown window) to the next probe point or,
+after the last, to the foothold, whose contact is the TOUCHDOWN. The leg stays unloaded
+throughout; what the touches are for is the terrain belief's (``steepwalk.estimation``).
 
 Invalid pairs are ignored rather than errors because events come from the world every cycle
 (contact flags in every phase, timers, a STOP request while a leg is in the air); a state that
@@ -63,6 +73,7 @@ class Event(enum.Enum):
     SWING_TIME_ELAPSED = "swing_time_elapsed"
     WORKSPACE_LIMIT = "workspace_limit"
     STOP = "stop"
+    PROBE_TOUCH = "probe_touch"
 
 
 TRANSITIONS: dict[tuple[State, Event], State] = {
@@ -76,6 +87,8 @@ TRANSITIONS: dict[tuple[State, Event], State] = {
     (State.SEARCH, Event.TOUCHDOWN): State.LOAD,
     (State.SEARCH, Event.WORKSPACE_LIMIT): State.LOAD,
     (State.LOAD, Event.TIMER_ELAPSED): State.MOVE_COM,
+    (State.SWING, Event.PROBE_TOUCH): State.SWING,
+    (State.SEARCH, Event.PROBE_TOUCH): State.SWING,
 }
 """The table of Fig. 4: ``(state, event) -> next state``."""
 
@@ -143,6 +156,11 @@ class GaitStateMachine:
         phase_start_s: time the current state was entered, s.
         step_index: steps completed (a step ends when its LOAD ends); it indexes the sequence.
         history: every transition taken, oldest first.
+        probes_left: probe touches still to come in this swing (``gait.probe_touches`` when a
+            swing starts).
+        swing_duration_s: duration of the current swing, s: ``t_sw``, or ``t_probe_s`` after a
+            probe touch.
+        swing_window_s: time into the current swing from which a contact counts, s.
     """
 
     def __init__(self, gait: GaitConfig, touchdown_window_start_s: float | None = None) -> None:
@@ -155,6 +173,9 @@ class GaitStateMachine:
         self.step_index = 0
         self.stop_requested = False
         self.history: list[TransitionRecord] = []
+        self.probes_left = 0
+        self.swing_duration_s = gait.t_swing_s
+        self.swing_window_s = self.touchdown_window_start_s
 
     @property
     def swing_leg(self) -> str:
@@ -172,18 +193,37 @@ class GaitStateMachine:
         return t_s - self.phase_start_s
 
     def dispatch(self, event: Event, t_s: float, strict: bool = False) -> bool:
-        """Apply one event at time ``t_s``; return True if the state changed."""
-        nxt = transition(self.state, event, strict=strict)
-        if nxt is self.state:
+        """Apply one event at time ``t_s``; return True if a transition was taken.
+
+        A PROBE_TOUCH is a transition from SWING to SWING (a new swing): it is taken and
+        recorded like any other.
+        """
+        nxt = TRANSITIONS.get((self.state, event))
+        if nxt is None:
+            transition(self.state, event, strict=strict)  # raises with strict
             return False
         if self.state is State.LOAD and nxt is State.MOVE_COM:
             self.step_index += 1
+        if nxt is State.SWING:
+            g = self.gait
+            if event is Event.PROBE_TOUCH:
+                self.probes_left -= 1
+                self.swing_duration_s = g.t_probe_s
+                self.swing_window_s = (1.0 - g.swing_touchdown_fraction) * g.t_probe_s
+            else:
+                self.probes_left = g.probe_touches
+                self.swing_duration_s = g.t_swing_s
+                self.swing_window_s = self.touchdown_window_start_s
         self.history.append(TransitionRecord(t_s, event, self.state, nxt))
         self.state = nxt
         self.phase_start_s = t_s
         if nxt is State.MOVE_COM and self._should_stop():
             self.dispatch(Event.STOP, t_s)
         return True
+
+    def _contact_event(self) -> Event:
+        """The swing foot's contact: a probe's touch while probes are left, else the touchdown."""
+        return Event.PROBE_TOUCH if self.probes_left > 0 else Event.TOUCHDOWN
 
     def _should_stop(self) -> bool:
         n = self.gait.n_cycles
@@ -216,13 +256,13 @@ class GaitStateMachine:
         if s in (State.UNLOAD, State.LOAD) and tau >= g.t_load_s:
             return self.dispatch(Event.TIMER_ELAPSED, t_s)
         if s is State.SWING:
-            if swing_foot_contact and tau >= self.touchdown_window_start_s:
-                return self.dispatch(Event.TOUCHDOWN, t_s)
-            if tau >= g.t_swing_s:
+            if swing_foot_contact and tau >= self.swing_window_s:
+                return self.dispatch(self._contact_event(), t_s)
+            if tau >= self.swing_duration_s:
                 return self.dispatch(Event.SWING_TIME_ELAPSED, t_s)
         if s is State.SEARCH:
             if swing_foot_contact:
-                return self.dispatch(Event.TOUCHDOWN, t_s)
+                return self.dispatch(self._contact_event(), t_s)
             if workspace_limit:
                 return self.dispatch(Event.WORKSPACE_LIMIT, t_s)
         return False

@@ -54,6 +54,9 @@ class PhasePlan:
         feet_stance_in_world: (4, 3) where each stance foot is held, m, world frame.
         yaw_spline: on a shaped groove's axis (a turn), the trunk's yaw in move-CoM, rad
             (None: the yaw holds).
+        probe_targets: the swing's targets after the current one, each ``(foot centre (3,),
+            normal (3,))`` in world: the remaining probe points, then the foothold
+            (``gait.probe_touches``; empty without probes or at the last).
     """
 
     phase_start_s: float = 0.0
@@ -67,6 +70,7 @@ class PhasePlan:
     R_des: np.ndarray = field(default_factory=lambda: np.eye(3))
     feet_stance_in_world: np.ndarray = field(default_factory=lambda: np.zeros((N_LEGS, 3)))
     yaw_spline: QuinticSpline | None = None
+    probe_targets: list = field(default_factory=list)
 
 
 __all__ = ["PhasePlan"]

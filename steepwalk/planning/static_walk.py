@@ -84,6 +84,7 @@ from steepwalk.planning.swing import (
 from steepwalk.planning.terrain_steps import (
     check_reach,
     exploration_offset,
+    probe_points,
     retreat_into_reach,
     yaw_spline,
 )
@@ -396,43 +397,22 @@ class StaticWalkPlanner:
             plan.f_spline = min_jerk(g.t_load_s, r.f_max_n[i], 0.0)
         elif s is State.SWING:
             plan.f_spline = None
-            p_base, R = est if est is not None else (r.p_base_in_world, plan.R_des)
-            hip = p_base + R @ self.kin.hip_in_base[i]
-            target, _, normal = foothold(
-                hip,
-                self.terrain,
-                g.step_length_offset_m,
-                heading_in_world=R[:, 0],
-                p_lift_in_world=plan.feet_stance_in_world[i] if self.keep_stance_width else None,
-                foot_radius_m=self.foot_radius_m,
-                penetration_m=self.penetration_m,
-                hip_projection=g.foothold_hip_projection,
-                plane=g.foothold_plane if self.keep_stance_width else "terrain",
-            )
-            if self.explore_across_m > 0.0:
-                target = target + exploration_offset(
-                    self.explore_across_m, self._explored, i, normal, R[:, 0], hip - target
+            if m.history[-1].event is Event.PROBE_TOUCH:  # a probe touched: on to the next
+                target, normal = plan.probe_targets.pop(0)
+                plan.swing = SwingTrajectory(
+                    np.array(p_feet_in_world[i], dtype=float),
+                    target,
+                    normal,
+                    g.t_probe_s,
+                    g.probe_height_m,
+                    g.swing_touchdown_fraction,
+                    g.search_speed_m_s,
                 )
-            if isinstance(self.terrain, AxisTerrain):
-                moved = retreat_into_reach(
-                    self.terrain, self.kin, self.ref, g, i, target, normal, R[:, 0],
-                    hip - target, self.foot_radius_m - self.penetration_m,
-                )  # fmt: skip
-                if moved is not None:
-                    target, normal = moved[0], moved[1]
-                    self.retreats.append((float(t_s), int(i), moved[2]))
-                check_reach(self.terrain, self.kin, self.ref, g, t_s, leg, i, target)
-            plan.swing = SwingTrajectory(
-                plan.feet_stance_in_world[i],
-                target,
-                normal,
-                g.t_swing_s,
-                g.step_height_m,
-                g.swing_touchdown_fraction,
-                g.search_speed_m_s,
-            )
+            else:
+                plan.swing = self._new_swing(t_s, est, leg, i)
             plan.swing_start_s = t_s
             plan.hold_from_s = None
+            plan.workspace_hit = False
         elif s is State.LOAD:
             plan.swing = None
             plan.f_spline = min_jerk(g.t_load_s, 0.0, self.f_max_nominal_n)
@@ -445,6 +425,57 @@ class StaticWalkPlanner:
         elif s is State.DONE:
             plan.com_spline = plan.f_spline = plan.swing = None
         plan.phase_start_s = t_s
+
+    def _new_swing(self, t_s: float, est, leg: str, i: int) -> SwingTrajectory:
+        """The swing of leg ``i`` from its stance point to its foothold (or first probe point).
+
+        The foothold of :func:`~steepwalk.planning.swing.foothold` from the estimated (or
+        desired) trunk, moved by the exploration, into reach on a shaped terrain; with
+        ``gait.probe_touches`` the swing goes to the first probe point and
+        ``plan.probe_targets`` holds the rest, the foothold last.
+        """
+        g, plan = self.gait, self.plan
+        lift_m = self.foot_radius_m - self.penetration_m
+        p_base, R = est if est is not None else (self.ref.p_base_in_world, plan.R_des)
+        hip = p_base + R @ self.kin.hip_in_base[i]
+        target, _, normal = foothold(
+            hip,
+            self.terrain,
+            g.step_length_offset_m,
+            heading_in_world=R[:, 0],
+            p_lift_in_world=plan.feet_stance_in_world[i] if self.keep_stance_width else None,
+            foot_radius_m=self.foot_radius_m,
+            penetration_m=self.penetration_m,
+            hip_projection=g.foothold_hip_projection,
+            plane=g.foothold_plane if self.keep_stance_width else "terrain",
+        )
+        if self.explore_across_m > 0.0:
+            target = target + exploration_offset(
+                self.explore_across_m, self._explored, i, normal, R[:, 0], hip - target
+            )
+        if isinstance(self.terrain, AxisTerrain):
+            moved = retreat_into_reach(
+                self.terrain, self.kin, self.ref, g, i, target, normal, R[:, 0],
+                hip - target, lift_m,
+            )  # fmt: skip
+            if moved is not None:
+                target, normal = moved[0], moved[1]
+                self.retreats.append((float(t_s), int(i), moved[2]))
+            check_reach(self.terrain, self.kin, self.ref, g, t_s, leg, i, target)
+        first = target
+        if g.probe_touches > 0:
+            probes = probe_points(self.terrain, target, normal, R[:, 0], g, lift_m)
+            plan.probe_targets = probes[1:] + [(target, normal)]
+            first, normal = probes[0]
+        return SwingTrajectory(
+            plan.feet_stance_in_world[i],
+            first,
+            normal,
+            g.t_swing_s,
+            g.step_height_m,
+            g.swing_touchdown_fraction,
+            g.search_speed_m_s,
+        )
 
     def _reanchor(self, t_s: float, p_feet_in_world: np.ndarray) -> None:
         """Re-plan each foot farther than ``gait.stance_reanchor_m`` from its plan where it is."""

@@ -8,10 +8,13 @@ the planner's state it is given:
 * :func:`yaw_spline`: on a groove with an axis, each move-CoM turns the trunk to the axis;
 * :func:`check_reach`: a foothold out of the leg's reach ends the walk with a reason;
 * :func:`retreat_into_reach`: a foothold out of reach moved along its face toward the hip,
-  on the surface, until the leg reaches it (``gait.foothold_retreat_m``).
+  on the surface, until the leg reaches it (``gait.foothold_retreat_m``);
+* :func:`probe_points`: where a swing touches before its foothold (``gait.probe_touches``).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -161,6 +164,40 @@ def retreat_into_reach(
     return None
 
 
+def probe_points(
+    terrain: Terrain,
+    target: np.ndarray,
+    normal: np.ndarray,
+    heading: np.ndarray,
+    gait: GaitConfig,
+    lift_m: float,
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The probe points of a swing (active haptic exploration), each ``(foot centre, normal)``.
+
+    ``gait.probe_touches`` points at ``gait.probe_radius_m`` from the foothold ``target``
+    (a foot centre (3,), world, on the face of unit ``normal``): the first up the face and
+    behind (120 deg from the walking direction), the second straight behind, so that with the
+    foothold they form an equilateral triangle on the surface of side ``probe_radius_m``:
+    three touches that determine the local plane (the conditioning of a fit through them is 1
+    on a plane). None is down the face: from feet 0.45 m out on the 50 deg walls a point 3.5
+    cm down is beyond HyQ's hind legs (open loop, the IK fails). Each is put on the believed
+    surface as :func:`retreat_into_reach` puts its candidates (``lift_m`` above the plane
+    under it). The swing goes lift-off, up-behind, behind, foothold.
+    """
+    fwd = forward_on_face(heading, normal)
+    up = -down_the_face(normal, heading, np.zeros(3))
+    r = gait.probe_radius_m
+    offsets = (r * (-0.5 * fwd + 0.5 * math.sqrt(3.0) * up), -r * fwd)
+    points = []
+    for d in offsets[: gait.probe_touches]:
+        c = np.asarray(target, dtype=float) + d
+        for _ in range(2):
+            face = terrain.face_at(c)
+            c = c - (float(face.normal @ c) - face.offset_m - lift_m) * face.normal
+        points.append((c, face.normal.copy()))
+    return points
+
+
 RETREAT_STEP_M = 0.01
 """The step of :func:`retreat_into_reach`'s search along the face, m."""
 
@@ -184,6 +221,7 @@ __all__ = [
     "check_reach",
     "down_the_face",
     "exploration_offset",
+    "probe_points",
     "retreat_into_reach",
     "yaw_spline",
 ]

@@ -153,3 +153,32 @@ def test_machine_stops_after_n_cycles_and_on_request():
     assert m2.state is State.SWING  # a leg in the air: deferred
     _run_to(m2, State.DONE, t, swing_foot_contact=True)
     assert m2.history[-1].source is State.MOVE_COM
+
+
+def test_probe_touches_restart_the_swing_then_the_last_contact_lands():
+    """gait.probe_touches = 2: two contacts are PROBE_TOUCH (SWING -> SWING), the third lands.
+
+    After a probe touch the swing lasts ``t_probe_s`` with its own pre-touchdown window (a
+    contact before it, the probing foot still down, is ignored); its time elapsing starts the
+    search, where a contact is the next probe touch; after the last probe the contact is the
+    TOUCHDOWN, and the next swing has its probes again.
+    """
+    g = GaitConfig(probe_touches=2, t_probe_s=0.8)
+    m = GaitStateMachine(g)
+    m.start(0.0)
+    t = _run_to(m, State.SWING, 0.0)
+    assert m.probes_left == 2 and m.swing_duration_s == g.t_swing_s
+    t += m.swing_window_s + 0.01
+    assert m.update(t, swing_foot_contact=True)
+    assert m.state is State.SWING and m.history[-1].event is Event.PROBE_TOUCH
+    assert m.probes_left == 1 and m.swing_duration_s == pytest.approx(0.8)
+    assert m.swing_window_s == pytest.approx((1.0 - g.swing_touchdown_fraction) * 0.8)
+    assert not m.update(t + 0.01, swing_foot_contact=True)  # still down: ignored
+    assert m.update(t + 0.81) and m.state is State.SEARCH  # t_probe elapsed: search
+    assert m.update(t + 0.9, swing_foot_contact=True)
+    assert m.state is State.SWING and m.probes_left == 0
+    t2 = t + 0.9 + m.swing_window_s + 0.01
+    assert m.update(t2, swing_foot_contact=True) and m.state is State.LOAD
+    assert m.history[-1].event is Event.TOUCHDOWN
+    _run_to(m, State.SWING, t2)
+    assert m.probes_left == 2 and m.swing_duration_s == g.t_swing_s

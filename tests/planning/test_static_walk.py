@@ -577,6 +577,50 @@ def test_a_foothold_out_of_reach_retreats_along_its_wall_onto_the_surface(setup)
         assert retreat_into_reach(rough, kin, ref, short, *args) is None
 
 
+def test_probing_touches_two_points_near_each_foothold_before_landing(setup):
+    """gait.probe_touches = 2: each swing touches two points on the surface, then its foothold.
+
+    Open loop on a 1.5 cm rough groove, one cycle: every step has two PROBE_TOUCH transitions
+    before its TOUCHDOWN; each probe touch is on the surface, ``probe_radius_m`` from that
+    step's foothold (to 1 cm: the search stops where the rough surface is, not on its tangent
+    plane), and the three touches of a step span a triangle (they fit a plane); the leg is not
+    loaded before its touchdown; the walk ends as without probes, each step later by the probes.
+    """
+    rough = terrain_from_config(
+        TerrainConfig(roughness_m=0.015, roughness_wavelength_m=0.5, seed=1)
+    )
+    base = replace(load_scenario("groove50").gait, n_cycles=1)
+    gait = replace(base, probe_touches=2)
+    pl, _, refs = _shaped_walk(setup, rough, n_cycles=1)
+    probed, _ = _planner(setup, gait, terrain=rough)
+    refs_p = run_open_loop(probed, 200.0, DT)
+    assert refs_p[-1].state is State.DONE and all(r.ik_ok.all() for r in refs_p)
+    events = [h.event for h in probed.machine.history]
+    touches = [k for k, e in enumerate(events) if e in (Event.PROBE_TOUCH, Event.TOUCHDOWN)]
+    assert [events[k] for k in touches] == [Event.PROBE_TOUCH] * 2 + [Event.TOUCHDOWN] * 1 + [
+        Event.PROBE_TOUCH
+    ] * 2 + [Event.TOUCHDOWN] + [Event.PROBE_TOUCH] * 2 + [Event.TOUCHDOWN] + [
+        Event.PROBE_TOUCH
+    ] * 2 + [Event.TOUCHDOWN]
+    lift = probed.foot_radius_m - probed.penetration_m
+    t_of = {round(r.t_s, 6): r for r in refs_p}
+    for step in range(4):
+        ks = touches[3 * step : 3 * step + 3]
+        recs = [t_of[round(probed.machine.history[k].t_s, 6)] for k in ks]
+        leg = LEG_INDEX[recs[0].swing_leg]
+        points = np.array([r.p_feet_des_in_world[leg] for r in recs])
+        assert np.abs(rough.signed_distances(points) - lift).max() < 2e-3
+        for p in points[:2]:
+            assert np.linalg.norm(p - points[2]) == pytest.approx(gait.probe_radius_m, abs=0.01)
+        s = np.linalg.svd(points - points.mean(axis=0), compute_uv=False)
+        assert s[1] > 0.5 * s[0]  # a triangle, not a line
+        # unloaded (f_max 0) from the swing's start until its touchdown
+        k0, k1 = int(round(recs[0].t_s / DT)), int(round(recs[2].t_s / DT))
+        assert max(r.f_max_n[leg] for r in refs_p[k0 - 50 : k1]) == 0.0
+    assert len(probed.machine.history) == len(pl.machine.history) + 8
+    assert refs_p[-1].t_s > refs[-1].t_s
+
+
 def test_the_trunk_heading_follows_a_turning_axis(setup):
     """A groove turning right: the desired yaw follows the axis, the feet keep their place.
 
