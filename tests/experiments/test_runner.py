@@ -8,6 +8,7 @@ import pytest
 from steepwalk.experiments.config import load_scenario
 from steepwalk.experiments.run_log import load_log
 from steepwalk.experiments.runner import run_scenario
+from steepwalk.robot.legs import LEG_INDEX
 
 pytestmark = pytest.mark.slow
 
@@ -278,3 +279,22 @@ def test_a_shaped_scenario_builds_height_fields_and_starts_on_them():
         np.testing.assert_allclose(gaps, radius - lift, atol=2e-4)
     finally:
         stack.backend.close()
+
+
+def test_touch_with_probes_walks_the_rough_groove_on_local_fits(tmp_path):
+    """groove50-irregular, closed loop, its first step (RH, with two probe touches; 15 s).
+
+    The belief records the start stance and RH's three touches (two probes, the touchdown);
+    the touchdown's fit is through those three (a triangle: conditioning > 0.5); the normals the
+    QP used stay within 8 deg of the true rough surface's, and nothing slides or tilts.
+    """
+    s = load_scenario("groove50-irregular")
+    summary = run_scenario(s, out_dir=tmp_path, duration_s=15.0, progress=False, plots=False)
+    assert summary["outcome"] == "timeout" and summary["steps_completed"] == 1
+    belief = summary["terrain_belief"]
+    assert belief["touches"] == 4 + 3
+    fits = np.load(tmp_path / "terrain_belief.npz")
+    assert fits["n_points"][-1] == 3 and fits["conditioning"][-1] > 0.5
+    assert fits["leg"][-1] == LEG_INDEX["RH"]
+    assert summary["normal_error_deg"]["max"] < 8.0
+    assert summary["max_stance_slip_m"] < 2e-3 and summary["max_base_tilt_deg"] < 2.0
