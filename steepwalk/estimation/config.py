@@ -145,6 +145,12 @@ class TerrainBeliefConfig:
             is moved this far across the walking direction toward the trunk (down the
             groove's walls), and the next one back, so that the touch points of a wall
             walked at constant height are not collinear (0 turns it off).
+        touch_bottom_anchor: ``touch`` on a groove: the prior's groove bottom (the line where
+            its walls meet, about which the paper's slope error rotates them) enters every fit
+            as a point in each touch's cross-section, so the start stance's touches fix both
+            walls' inclinations before the first step
+            (:class:`~steepwalk.estimation.touch_terrain.TouchTerrain`). False (the default):
+            the touches alone, with the prior's tilt where they do not determine it.
     """
 
     terrain_model: str = "given"
@@ -154,6 +160,7 @@ class TerrainBeliefConfig:
     touch_prior_weight_m2: float = 2.5e-5
     touch_fit_radius_m: float = 0.8
     touch_explore_m: float = 0.05
+    touch_bottom_anchor: bool = False
 
     def __post_init__(self) -> None:
         p = SECTION

@@ -120,6 +120,7 @@ def make_terrain_belief(
             contact_offset_m,
             prior_weight_m2=config.touch_prior_weight_m2,
             fit_radius_m=config.touch_fit_radius_m,
+            bottom_anchor=config.touch_bottom_anchor,
         )
     else:
         return None

@@ -22,6 +22,17 @@ wall's inclination (the rotation about the walking direction) to the prior. The 
 active exploration (``controller.touch_explore_m``, every other foothold moved down the wall)
 gives each fit a spread across that direction; :attr:`TouchTerrain.fits` records each
 touchdown's fit with its conditioning (:class:`~steepwalk.estimation.plane_fit.PlaneFit`).
+
+The bottom anchor (``bottom_anchor``, ``controller.touch_bottom_anchor``): on a groove, the
+prior's line where its walls meet (the groove's bottom; where a diverging groove's floor meets
+the wall) can be trusted more than its inclination: the slope error of the paper's experiment
+(section 4.2) rotates each wall about it. With the anchor, each touch point brings a second,
+virtual point into the fits: the point of that line in its cross-section (raised by
+``contact_offset_m`` along the normal, as a foot centre would be: the prior's, then the fit's,
+and fitted again). Two footholds of a
+wall and the line fix the wall's plane, so the start stance's four touches already give both
+walls' inclinations, before any foot lifts. It assumes planar walls down to the bottom: on a
+rough or curved wall it averages the wall's slope between the foot and the bottom.
 """
 
 from __future__ import annotations
@@ -129,6 +140,11 @@ class TouchTerrain(PlaneQueries):
         min_touch_spacing_m: a leg's contact detected again within this distance of its last
             touch point is the same touch (contact chatter), m.
         capacity: initial number of touch slots (grown as needed).
+        bottom_anchor: each touch point's fits also take the prior's groove bottom in its
+            cross-section as a point (see the module docstring); the prior must be a groove.
+
+    Raises:
+        ValueError: with ``bottom_anchor`` on a prior that is not a groove.
     """
 
     def __init__(
@@ -140,7 +156,10 @@ class TouchTerrain(PlaneQueries):
         same_wall_deg: float = 30.0,
         min_touch_spacing_m: float = 0.01,
         capacity: int = 256,
+        bottom_anchor: bool = False,
     ) -> None:
+        if bottom_anchor and prior.kind != "groove":
+            raise ValueError(f"bottom_anchor needs a groove prior, got a {prior.kind!r} terrain")
         if not prior_weight_m2 >= 0.0:
             raise ValueError(f"prior_weight_m2 = {prior_weight_m2}: must be >= 0")
         if not fit_radius_m > 0.0:
@@ -152,6 +171,7 @@ class TouchTerrain(PlaneQueries):
         self.fit_radius_m = float(fit_radius_m)
         self.cos_same_wall = math.cos(math.radians(same_wall_deg))
         self.min_touch_spacing_m = float(min_touch_spacing_m)
+        self.bottom_anchor = bool(bottom_anchor)
         self.count = 0
         self._alloc(capacity)
         self.touch_leg: list[int] = []
@@ -162,16 +182,18 @@ class TouchTerrain(PlaneQueries):
 
     def _alloc(self, capacity: int) -> None:
         old = self.count
-        grown = (np.zeros((capacity, 3)) for _ in range(3))
-        centres, prior_normals, normals = grown
+        grown = (np.zeros((capacity, 3)) for _ in range(4))
+        centres, prior_normals, normals, anchors = grown
         offsets = np.zeros(capacity)
         if old:
             centres[:old] = self.centres[:old]
             prior_normals[:old] = self.patch_prior_normals[:old]
             normals[:old] = self.patch_normals[:old]
             offsets[:old] = self.patch_offsets_m[:old]
+            anchors[:old] = self.anchors[:old]
         self.centres, self.patch_prior_normals = centres, prior_normals
         self.patch_normals, self.patch_offsets_m = normals, offsets
+        self.anchors = anchors  # each touch point's groove bottom, on the surface (bottom_anchor)
 
     # -- learning -------------------------------------------------------------------------------
     def update(
@@ -220,6 +242,8 @@ class TouchTerrain(PlaneQueries):
         k = self.count
         self.centres[k] = p
         self.patch_prior_normals[k] = self.prior.normal_at(p)
+        if self.bottom_anchor:
+            self.anchors[k] = self._bottom_point(p)
         self.count += 1
         self.touch_leg.append(int(leg))
         fit = self._refit(k)
@@ -239,12 +263,40 @@ class TouchTerrain(PlaneQueries):
         same = self.patch_prior_normals[:n] @ self.patch_prior_normals[k] >= self.cos_same_wall
         return np.flatnonzero(near & same)
 
+    def _bottom_point(self, p: np.ndarray) -> np.ndarray:
+        """The prior's groove bottom in the cross-section of ``p`` (3,), on its surface, m.
+
+        On a groove with an axis (a shaped one) the wall's lower edge at ``p``'s arc length
+        (the axis, or where a diverging groove's floor meets the wall); on the planar groove
+        the line ``y = 0``.
+        """
+        x, y = float(p[0]), float(p[1])
+        if hasattr(self.prior, "axis_coordinates"):
+            s_m, d_m, _ = self.prior.axis_coordinates(x, y)
+            x, y = self.prior.point_from_axis(
+                s_m, math.copysign(self.prior.wall_offset_at_s(s_m), d_m)
+            )
+        else:
+            y = 0.0
+        return np.array([x, y, self.prior.height_at(x, y)])
+
     def _refit(self, k: int):
         """Fit patch k through its neighbours (the prior's normal at touch k as the prior)."""
         idx = self._neighbours(k)
         # The prior weighs as much as each point (it is compared with the points' RMS spread).
         w0 = self.prior_weight_m2 * len(idx)
-        fit = fit_plane(self.centres[idx], self.patch_prior_normals[k], w0)
+        points, n0 = self.centres[idx], self.patch_prior_normals[k]
+        fit = None
+        if self.bottom_anchor:
+            # The anchors are raised to the foot centres' plane along the normal: the prior's,
+            # then the fit's (once more: the offset's error is then second order).
+            for _ in range(2):
+                raised = self.anchors[idx] + self.contact_offset_m * (
+                    n0 if fit is None else fit.normal
+                )
+                fit = fit_plane(np.vstack((points, raised)), n0, w0)
+        else:
+            fit = fit_plane(points, n0, w0)
         self.patch_normals[k] = fit.normal
         self.patch_offsets_m[k] = float(fit.normal @ fit.point) - self.contact_offset_m
         return fit

@@ -136,6 +136,7 @@ class ControllerConfig:
     touch_prior_weight_m2: float = TerrainBeliefConfig.touch_prior_weight_m2
     touch_fit_radius_m: float = TerrainBeliefConfig.touch_fit_radius_m
     touch_explore_m: float = TerrainBeliefConfig.touch_explore_m
+    touch_bottom_anchor: bool = TerrainBeliefConfig.touch_bottom_anchor
     # Slip detection, the online friction estimate and recovery (docs/ice.md).
     slip_recovery: str = SlipConfig.slip_recovery
     slip_speed_threshold_m_s: float = SlipConfig.slip_speed_threshold_m_s
@@ -439,6 +440,13 @@ def for_robot(scenario: Scenario, overrides: list[str] | tuple[str, ...] = ()) -
         from steepwalk.experiments.terrain_reach import check_terrain_for_robot
 
         check_terrain_for_robot(final)
+    if final.controller.touch_bottom_anchor and final.terrain.kind != "groove":
+        fail(
+            "controller.touch_bottom_anchor",
+            True,
+            "needs terrain.kind = 'groove' (the groove's bottom line), "
+            f"here {final.terrain.kind!r}",
+        )
     return final
 
 

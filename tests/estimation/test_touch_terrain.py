@@ -155,3 +155,30 @@ def test_update_and_queries_cost_under_10_us_per_cycle():
         belief.normals_at(feet, out)
         times.append(time.perf_counter_ns() - t0)
     assert np.median(times) * 1e-3 < 10.0
+
+
+@pytest.mark.parametrize("error_deg", [-20.0, 20.0])
+def test_the_bottom_anchor_gives_both_walls_from_the_start_stance(error_deg):
+    """bottom_anchor: four start-stance touches on a prior 20 deg off give the true walls.
+
+    The footholds of each wall are collinear, so without the anchor the walls keep the prior's
+    inclination (the error stays); with the groove's bottom line as a point in each fit the
+    plane through the two feet and the line is the wall (noise-free: to 0.01 deg, the residue of
+    the prior's small weight in the fit).
+    """
+    prior = TerrainGeometry("groove", THETA + math.radians(error_deg))
+    feet = _four_feet(0.37, -0.37)
+    plain, anchored = TouchTerrain(prior, R_EFF), TouchTerrain(prior, R_EFF, bottom_anchor=True)
+    for belief in (plain, anchored):
+        for leg, p in enumerate(feet):
+            belief.add_touch(leg, p)
+    assert min(_errors_deg(plain, feet)) == pytest.approx(abs(error_deg), abs=0.1)
+    assert max(_errors_deg(anchored, feet)) < 0.01
+    heights = [anchored.height_at(p[0], p[1]) for p in feet]
+    np.testing.assert_allclose(heights, np.abs(feet[:, 1]) * math.tan(THETA), atol=1e-4)
+
+
+def test_the_bottom_anchor_needs_a_groove():
+    """A prior without a bottom line (a slope) is refused, naming the reason."""
+    with pytest.raises(ValueError, match="bottom_anchor needs a groove prior"):
+        TouchTerrain(TerrainGeometry("slope", THETA), R_EFF, bottom_anchor=True)

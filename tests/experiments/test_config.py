@@ -138,14 +138,14 @@ CONTROLLER_KEYS = (
     "fused_accel_noise_m_s2 fused_foot_position_noise_m fused_foot_velocity_noise_m_s "
     "fused_foot_drift_m_sqrt_s fused_slip_gate_m_s stance_from_contact terrain_model "
     "map_resolution_m map_noise_m "
-    "map_fit_radius_m touch_prior_weight_m2 touch_fit_radius_m touch_explore_m "
+    "map_fit_radius_m touch_prior_weight_m2 touch_fit_radius_m touch_explore_m touch_bottom_anchor "
     "slip_recovery slip_speed_threshold_m_s slip_filter_hz slip_hold_s "
     "slip_settle_s slip_min_normal_n slip_mu_safety slip_cell_m slip_alignment_min slip_mu_min"
 ).split()
 
 
 def test_controller_section_is_flat_in_its_order_and_split_by_concern():
-    """[controller] keeps its 68 keys in order; each is a field of one part, same type/default."""
+    """[controller] keeps its 69 keys in order; each is a field of one part, same type/default."""
     flat = ControllerConfig()
     assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
     assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS
@@ -247,3 +247,12 @@ def test_terrain_model_keys_and_normal_error_only_with_given():
     assert load_scenario("groove50").controller.terrain_belief.terrain_model == "given"
     with pytest.raises(ConfigError, match=r"controller.normal_error_deg = 5.0.*terrain_model"):
         load_scenario("groove50", ["controller.terrain_model=map", "controller.normal_error_deg=5"])
+
+
+def test_the_touch_bottom_anchor_is_refused_without_a_groove():
+    """controller.touch_bottom_anchor on a slope: refused at load, naming the key and the kind."""
+    with pytest.raises(ConfigError, match="controller.touch_bottom_anchor.*'slope'"):
+        load_scenario("slope20", ["controller.touch_bottom_anchor=true"])
+    assert load_scenario(
+        "groove50", ["controller.touch_bottom_anchor=true"]
+    ).controller.touch_bottom_anchor
