@@ -151,6 +151,9 @@ class TerrainBeliefConfig:
             walls' inclinations before the first step
             (:class:`~steepwalk.estimation.touch_terrain.TouchTerrain`). False (the default):
             the touches alone, with the prior's tilt where they do not determine it.
+        touch_fit_same_leg: ``touch``: a fit takes only the touch points of its own leg (not
+            another leg's, touched long before at the same place: the leg odometry drifts in
+            between). False (the default): every leg's points within the radius.
     """
 
     terrain_model: str = "given"
@@ -161,6 +164,7 @@ class TerrainBeliefConfig:
     touch_fit_radius_m: float = 0.8
     touch_explore_m: float = 0.05
     touch_bottom_anchor: bool = False
+    touch_fit_same_leg: bool = False
 
     def __post_init__(self) -> None:
         p = SECTION

@@ -121,6 +121,7 @@ def make_terrain_belief(
             prior_weight_m2=config.touch_prior_weight_m2,
             fit_radius_m=config.touch_fit_radius_m,
             bottom_anchor=config.touch_bottom_anchor,
+            same_leg=config.touch_fit_same_leg,
         )
     else:
         return None

@@ -142,6 +142,10 @@ class TouchTerrain(PlaneQueries):
         capacity: initial number of touch slots (grown as needed).
         bottom_anchor: each touch point's fits also take the prior's groove bottom in its
             cross-section as a point (see the module docstring); the prior must be a groove.
+        same_leg: a fit takes only the touch points of its own leg: points that another leg
+            touched much earlier (a hind foot stepping where a front foot stood, about 250 s
+            later on groove50) carry the leg odometry's drift in between (centimetres), which
+            tilts a fit through points a few centimetres apart by many degrees.
 
     Raises:
         ValueError: with ``bottom_anchor`` on a prior that is not a groove.
@@ -157,6 +161,7 @@ class TouchTerrain(PlaneQueries):
         min_touch_spacing_m: float = 0.01,
         capacity: int = 256,
         bottom_anchor: bool = False,
+        same_leg: bool = False,
     ) -> None:
         if bottom_anchor and prior.kind != "groove":
             raise ValueError(f"bottom_anchor needs a groove prior, got a {prior.kind!r} terrain")
@@ -172,6 +177,7 @@ class TouchTerrain(PlaneQueries):
         self.cos_same_wall = math.cos(math.radians(same_wall_deg))
         self.min_touch_spacing_m = float(min_touch_spacing_m)
         self.bottom_anchor = bool(bottom_anchor)
+        self.same_leg = bool(same_leg)
         self.count = 0
         self._alloc(capacity)
         self.touch_leg: list[int] = []
@@ -194,6 +200,10 @@ class TouchTerrain(PlaneQueries):
         self.centres, self.patch_prior_normals = centres, prior_normals
         self.patch_normals, self.patch_offsets_m = normals, offsets
         self.anchors = anchors  # each touch point's groove bottom, on the surface (bottom_anchor)
+        legs = np.zeros(capacity, dtype=np.int64)
+        if old:
+            legs[:old] = self._legs[:old]
+        self._legs = legs  # each touch point's leg
 
     # -- learning -------------------------------------------------------------------------------
     def update(
@@ -244,6 +254,7 @@ class TouchTerrain(PlaneQueries):
         self.patch_prior_normals[k] = self.prior.normal_at(p)
         if self.bottom_anchor:
             self.anchors[k] = self._bottom_point(p)
+        self._legs[k] = leg
         self.count += 1
         self.touch_leg.append(int(leg))
         fit = self._refit(k)
@@ -261,6 +272,8 @@ class TouchTerrain(PlaneQueries):
         d = self.centres[:n, :2] - self.centres[k, :2]
         near = np.einsum("ij,ij->i", d, d) <= self.fit_radius_m**2
         same = self.patch_prior_normals[:n] @ self.patch_prior_normals[k] >= self.cos_same_wall
+        if self.same_leg:
+            same &= self._legs[:n] == self._legs[k]
         return np.flatnonzero(near & same)
 
     def _bottom_point(self, p: np.ndarray) -> np.ndarray:

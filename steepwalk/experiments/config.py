@@ -137,6 +137,7 @@ class ControllerConfig:
     touch_fit_radius_m: float = TerrainBeliefConfig.touch_fit_radius_m
     touch_explore_m: float = TerrainBeliefConfig.touch_explore_m
     touch_bottom_anchor: bool = TerrainBeliefConfig.touch_bottom_anchor
+    touch_fit_same_leg: bool = TerrainBeliefConfig.touch_fit_same_leg
     # Slip detection, the online friction estimate and recovery (docs/ice.md).
     slip_recovery: str = SlipConfig.slip_recovery
     slip_speed_threshold_m_s: float = SlipConfig.slip_speed_threshold_m_s

@@ -182,3 +182,27 @@ def test_the_bottom_anchor_needs_a_groove():
     """A prior without a bottom line (a slope) is refused, naming the reason."""
     with pytest.raises(ValueError, match="bottom_anchor needs a groove prior"):
         TouchTerrain(TerrainGeometry("slope", THETA), R_EFF, bottom_anchor=True)
+
+
+def test_same_leg_fits_ignore_another_legs_drifted_touches():
+    """same_leg: a leg's three probe touches fit alone, not with another leg's shifted ones.
+
+    LF touches a triangle of side 4 cm on the wall; LH touched the same place earlier, but its
+    points carry 1 cm of odometry drift along the normal (as after 250 s of walking). Mixed,
+    the six points tilt the fit; with ``same_leg`` LF's plane is the wall's.
+    """
+    n = WORLD.normal_at(_centre(0.5, 0.45))
+    fwd = np.array([1.0, 0.0, 0.0])
+    up = np.cross(n, fwd)
+    tri = [np.zeros(3), 0.04 * fwd, 0.04 * (0.5 * fwd + 0.866 * up)]
+    base = _centre(0.5, 0.45)
+    mixed = TouchTerrain(WORLD, R_EFF, fit_radius_m=0.1)
+    own = TouchTerrain(WORLD, R_EFF, fit_radius_m=0.1, same_leg=True)
+    for belief in (mixed, own):
+        for d in tri:  # LH, earlier, drifted 1 cm along the normal at one corner
+            belief.add_touch(2, base + d + (0.01 * n if d is tri[1] else 0.0))
+        for d in tri:
+            belief.add_touch(0, base + d + 0.002 * fwd)
+    at = base + 0.01 * fwd
+    assert _angle_deg(mixed.normal_at(at), n) > 3.0
+    assert _angle_deg(own.normal_at(at), n) < 1e-6

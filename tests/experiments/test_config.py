@@ -139,13 +139,14 @@ CONTROLLER_KEYS = (
     "fused_foot_drift_m_sqrt_s fused_slip_gate_m_s stance_from_contact terrain_model "
     "map_resolution_m map_noise_m "
     "map_fit_radius_m touch_prior_weight_m2 touch_fit_radius_m touch_explore_m touch_bottom_anchor "
+    "touch_fit_same_leg "
     "slip_recovery slip_speed_threshold_m_s slip_filter_hz slip_hold_s "
     "slip_settle_s slip_min_normal_n slip_mu_safety slip_cell_m slip_alignment_min slip_mu_min"
 ).split()
 
 
 def test_controller_section_is_flat_in_its_order_and_split_by_concern():
-    """[controller] keeps its 69 keys in order; each is a field of one part, same type/default."""
+    """[controller] keeps its 70 keys in order; each is a field of one part, same type/default."""
     flat = ControllerConfig()
     assert [f.name for f in dataclasses.fields(flat)] == CONTROLLER_KEYS
     assert list(Scenario().to_dict()["controller"]) == CONTROLLER_KEYS
