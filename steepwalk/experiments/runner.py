@@ -590,6 +590,7 @@ def _sample_terrain_errors(errors: TerrainErrors, gt, ref, ctrl) -> None:
         gt.R_base_to_world,
         ref.stance & gt.foot_in_contact,
         normals_used(ref, ctrl),
+        gt.p_base_in_world,
     )
 
 

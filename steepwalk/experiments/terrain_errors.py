@@ -7,8 +7,10 @@ from ground truth, after the step, as the log row is):
   planner's stance intent) of the angle between the normal the QP used for that foot (the
   planner's reference normal, or the vertical one of the ``wbc_flat`` baseline) and the true
   surface normal at the foot; None when no foot was in stance.
-* ``heading_error_deg``: the largest absolute yaw of the true trunk from the walking axis
-  (world +x: the straight terrains' axis), deg.
+* ``heading_error_deg``: the largest absolute yaw of the true trunk from the walking axis, deg:
+  on a terrain with an axis (a shaped groove, :class:`~steepwalk.shaped_terrain.AxisTerrain`)
+  the axis heading at the trunk's place (a turn's arc), elsewhere world +x (the straight
+  terrains' axis).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ class TerrainErrors:
         self._used = np.empty((capacity, 4, 3))
         self._n = 0
         self.max_heading_error_deg = 0.0
+        self._axis = getattr(world, "axis_coordinates", None)  # (x, y) -> (s, d, heading)
 
     def update(
         self,
@@ -44,6 +47,7 @@ class TerrainErrors:
         R_base_to_world: np.ndarray,
         stance: np.ndarray,
         normals_used_in_world: np.ndarray,
+        p_base_in_world: np.ndarray | None = None,
     ) -> None:
         """Add one sample (kept; the angles are taken at once, off the loop, when asked for).
 
@@ -52,9 +56,16 @@ class TerrainErrors:
             R_base_to_world: true trunk orientation (3, 3).
             stance: (4,) the feet the QP loaded (the planner's stance intent).
             normals_used_in_world: (4, 3) the normals the QP used, world.
+            p_base_in_world: the true trunk's place (3,), m: where the axis heading is read
+                on a terrain with an axis (None: its heading at the axis' start).
         """
         R = R_base_to_world
-        yaw = abs(math.degrees(math.atan2(R[1, 0], R[0, 0])))
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        if self._axis is not None:
+            x, y = (0.0, 0.0) if p_base_in_world is None else p_base_in_world[:2]
+            yaw -= self._axis(float(x), float(y))[2]
+            yaw = math.atan2(math.sin(yaw), math.cos(yaw))
+        yaw = abs(math.degrees(yaw))
         if yaw > self.max_heading_error_deg:
             self.max_heading_error_deg = yaw
         n = self._n

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from steepwalk.experiments.terrain_errors import TerrainErrors, normals_used
-from steepwalk.terrain import TerrainGeometry
+from steepwalk.shaped_terrain import terrain_from_config
+from steepwalk.terrain import TerrainConfig, TerrainGeometry
 
 GROOVE = TerrainGeometry.from_degrees("groove", 50.0)
 FEET = np.array(
@@ -48,6 +49,22 @@ def test_heading_error_is_the_largest_yaw_from_x():
     for deg in (1.0, -3.5, 2.0):
         e.update(FEET, _yaw(deg), np.zeros(4, dtype=bool), GROOVE.normals_at(FEET))
     assert e.max_heading_error_deg == pytest.approx(3.5)
+
+
+def test_heading_error_on_a_turn_is_from_the_axis_heading_there():
+    """On a turning groove the heading error is the yaw from the axis' heading at the trunk.
+
+    A 30 deg left turn: a trunk turned 30 deg past the arc is on the axis heading (no error),
+    one still pointing along world x is 30 deg off; before the turn, x is the axis.
+    """
+    turn = terrain_from_config(TerrainConfig(turn_deg=30.0, turn_radius_m=2.0))
+    end = turn.point_from_axis(3.0, 0.0)
+    e = TerrainErrors(turn)
+    e.update(FEET, _yaw(30.0), np.zeros(4, dtype=bool), GROOVE.normals_at(FEET), [*end, 0.6])
+    e.update(FEET, _yaw(0.0), np.zeros(4, dtype=bool), GROOVE.normals_at(FEET), [0.1, 0.0, 0.6])
+    assert e.max_heading_error_deg == pytest.approx(0.0, abs=1e-6)
+    e.update(FEET, _yaw(0.0), np.zeros(4, dtype=bool), GROOVE.normals_at(FEET), [*end, 0.6])
+    assert e.max_heading_error_deg == pytest.approx(30.0, abs=1e-6)
 
 
 def test_baseline_two_uses_vertical_normals():
