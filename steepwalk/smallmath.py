@@ -13,7 +13,9 @@ here, so that a run's summary and log stayed bit-identical when they moved into 
 machine's AVX-512 kernels) accumulate fused multiply-adds in index order; a C-ordered matrix
 times a vector (OpenBLAS's ``gemv_n``) starts from the middle product; ``np.einsum``'s row sum
 adds the first and last products before the middle one. On another CPU NumPy may round
-differently; the formulas then agree with it to an ulp.
+differently (on the host of 2026-12-24 ``np.dot`` rounded a cancelling sum 4e-14 apart from
+this order); each formula is tested within the 3-term dot product's forward error bound of
+the exact value, as NumPy's result is.
 """
 
 from __future__ import annotations

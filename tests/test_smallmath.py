@@ -1,7 +1,6 @@
 """The closed-form helpers agree with NumPy."""
 
 import numpy as np
-import pytest
 from numba import njit
 
 from steepwalk.smallmath import cross, dot3, dot3_einsum, dot3_gemv, fma, rotate_by_exp
@@ -29,19 +28,34 @@ def test_fma_rounds_once():
     assert _fma(3.0, 4.0, 5.0) == 17.0
 
 
-def test_dot3_agrees_with_numpy_dot_matmul_and_einsum():
-    """dot3, dot3_gemv, dot3_einsum equal np.dot, A @ x, einsum rows to an ulp (here: exactly)."""
+def test_dot3_variants_are_within_the_dot_products_error_bound():
+    """dot3, dot3_gemv, dot3_einsum: within 3 eps sum|a_i b_i| of the exact a . b, as NumPy is.
+
+    Each is a rounding order of NumPy's (``np.dot`` and ``@`` with fused multiply-adds, a row of
+    a matrix product, ``einsum``'s rows); which one NumPy takes depends on the machine's kernels
+    (on some hosts ``np.dot`` is not fused), so the test holds each to the forward error bound
+    of a 3-term dot product against the exact value (rational arithmetic), with cancellation
+    (operands over 7 decades), not to bit equality with this machine's NumPy.
+    """
+    from fractions import Fraction
+
     rng = np.random.default_rng(1)
+    eps = np.finfo(float).eps
     for _ in range(2000):
         a = rng.normal(size=(4, 3)) * 10.0 ** rng.integers(-3, 4)
         b = rng.normal(size=(4, 3))
         rows = np.einsum("ij,ij->i", a, b)
-        Ax = a[:3] @ b[0]
         for i in range(4):
-            assert dot3(*a[i], *b[i]) == pytest.approx(float(a[i] @ b[i]), rel=1e-15, abs=1e-300)
-            assert dot3_einsum(*a[i], *b[i]) == pytest.approx(rows[i], rel=1e-15, abs=1e-300)
-        for i in range(3):
-            assert dot3_gemv(*a[i], *b[0]) == pytest.approx(Ax[i], rel=1e-15, abs=1e-300)
+            exact = float(sum(Fraction(x) * Fraction(y) for x, y in zip(a[i], b[i], strict=True)))
+            bound = 3.0 * eps * float(np.abs(a[i] * b[i]).sum()) + 1e-300
+            for value in (
+                dot3(*a[i], *b[i]),
+                dot3_gemv(*a[i], *b[i]),
+                dot3_einsum(*a[i], *b[i]),
+                float(a[i] @ b[i]),
+                float(rows[i]),
+            ):
+                assert abs(value - exact) <= bound
 
 
 def test_rotate_by_exp_matches_rodrigues():

@@ -132,7 +132,9 @@ def test_run_with_the_viewer_on_a_virtual_display(xvfb_display, tmp_path):
     pytest.importorskip("PIL.ImageGrab")
     out = tmp_path / "run"
     env = os.environ | {"DISPLAY": xvfb_display, "MUJOCO_GL": "egl"}
-    argv = ["run", "stand50", "--viewer", "--duration", "4", "--out", str(out), "-q"]
+    # 30 s of simulation: several screenshots of the window at any real-time factor (at 4 s
+    # a fast machine ended the run within one screenshot's interval, a window half drawn).
+    argv = ["run", "stand50", "--viewer", "--duration", "30", "--out", str(out), "-q"]
     proc = subprocess.Popen([sys.executable, "-m", "steepwalk.cli", *argv], env=env)
     blank = _screenshot(xvfb_display)
     best = None
