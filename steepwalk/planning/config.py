@@ -82,6 +82,11 @@ class GaitConfig:
         probe_radius_m: distance of each probe point from the foothold, m.
         t_probe_s: duration of the swing from one probe touch to the next point, s.
         probe_height_m: clearance of that swing along the normal, m.
+        heading_from_footholds: the trunk's yaw reference of each move-CoM is the groove's
+            heading as the feet found it (from the midpoint of the hind feet to that of the
+            front feet, each pair across the two walls) rather than the told terrain's axis;
+            False (the default): the told axis, world +x on the paper's terrains
+            (:func:`~steepwalk.planning.terrain_steps.yaw_spline`).
     """
 
     sequence: tuple[str, ...] = ("RH", "RF", "LH", "LF")
@@ -109,6 +114,7 @@ class GaitConfig:
     probe_radius_m: float = 0.04
     t_probe_s: float = 0.8
     probe_height_m: float = 0.02
+    heading_from_footholds: bool = False
 
     def __post_init__(self) -> None:
         p = "gait."

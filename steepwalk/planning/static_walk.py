@@ -384,7 +384,9 @@ class StaticWalkPlanner:
             z = self.terrain.footing_height_at(plan.feet_stance_in_world, x, y) + g.height_m
             goal = np.array([x, y, z])
             plan.com_spline = min_jerk(g.t_move_com_s, r.com_in_world.copy(), goal)
-            plan.yaw_spline = yaw_spline(self.terrain, self.gait, self.plan.R_des, goal)
+            plan.yaw_spline = yaw_spline(
+                self.terrain, self.gait, self.plan.R_des, goal, plan.feet_stance_in_world
+            )
             r.com_target = target
             plan.f_spline = None
             plan.workspace_hit = False

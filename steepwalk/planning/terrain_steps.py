@@ -27,6 +27,7 @@ from steepwalk.planning.swing import (
     workspace_limit_reached_xyz,
 )
 from steepwalk.robot.leg_kinematics import LegKinematics
+from steepwalk.robot.legs import LEG_INDEX
 from steepwalk.shaped_terrain import AxisTerrain
 from steepwalk.terrain import Terrain
 
@@ -69,18 +70,32 @@ def down_the_face(normal: np.ndarray, heading: np.ndarray, to_hip: np.ndarray) -
 
 
 def yaw_spline(
-    terrain: Terrain, gait: GaitConfig, R_des: np.ndarray, com_goal: np.ndarray
+    terrain: Terrain,
+    gait: GaitConfig,
+    R_des: np.ndarray,
+    com_goal: np.ndarray,
+    p_feet_in_world: np.ndarray | None = None,
 ) -> QuinticSpline | None:
     """The trunk's yaw from now (``R_des``) to the axis heading at the CoM's goal, or None.
 
     On a terrain with an axis (:class:`~steepwalk.shaped_terrain.AxisTerrain`) the heading
     follows the axis: each move-CoM turns the trunk, by a minimum-jerk spline over
-    ``t_move_com``, to the axis heading at its CoM goal. None on a straight axis, on the
-    paper's terrains, or when the heading is already there.
+    ``t_mcom``, to the axis heading at its CoM goal. With ``gait.heading_from_footholds`` the
+    heading is the groove's as the feet found it instead: the direction from the midpoint of
+    the hind feet to that of the front feet (``p_feet_in_world``, (4, 3), the stance points;
+    each pair has a foot on either wall, so its midpoint is on the axis, and on an arc the chord
+    between two of its points has the tangent's direction at its middle, near the CoM). None on
+    a straight axis, on the paper's terrains, or when the heading is already there.
     """
-    if not isinstance(terrain, AxisTerrain):
+    if gait.heading_from_footholds and p_feet_in_world is not None:
+        p = np.asarray(p_feet_in_world)
+        front = 0.5 * (p[LEG_INDEX["LF"]] + p[LEG_INDEX["RF"]])
+        hind = 0.5 * (p[LEG_INDEX["LH"]] + p[LEG_INDEX["RH"]])
+        goal = float(np.arctan2(front[1] - hind[1], front[0] - hind[0]))
+    elif isinstance(terrain, AxisTerrain):
+        goal = terrain.axis_coordinates(float(com_goal[0]), float(com_goal[1]))[2]
+    else:
         return None
-    goal = terrain.axis_coordinates(float(com_goal[0]), float(com_goal[1]))[2]
     x = R_des[:, 0]
     now = float(np.arctan2(x[1], x[0]))
     if goal == now:

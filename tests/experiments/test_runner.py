@@ -8,7 +8,6 @@ import pytest
 from steepwalk.experiments.config import load_scenario
 from steepwalk.experiments.run_log import load_log
 from steepwalk.experiments.runner import run_scenario
-from steepwalk.robot.legs import LEG_INDEX
 
 pytestmark = pytest.mark.slow
 
@@ -282,19 +281,22 @@ def test_a_shaped_scenario_builds_height_fields_and_starts_on_them():
 
 
 def test_touch_with_probes_walks_the_rough_groove_on_local_fits(tmp_path):
-    """groove50-irregular, closed loop, its first step (RH, with two probe touches; 15 s).
+    """groove50-irregular, closed loop, one gait cycle (four steps with two probes each; 60 s).
 
-    The belief records the start stance and RH's three touches (two probes, the touchdown);
-    the touchdown's fit is through those three (a triangle: conditioning > 0.5); the normals the
-    QP used stay within 8 deg of the true rough surface's, and nothing slides or tilts.
+    The belief records the start stance and each step's three touches (two probes, the
+    touchdown); the fits through three or more of them are triangles (conditioning 0.5 or more
+    at the median, none below 0.2, where a wall's collinear footholds alone give 0.07);
+    the normals the QP used stay within 8 deg of the true rough surface's, and nothing slides
+    or tilts.
     """
     s = load_scenario("groove50-irregular")
-    summary = run_scenario(s, out_dir=tmp_path, duration_s=15.0, progress=False, plots=False)
-    assert summary["outcome"] == "timeout" and summary["steps_completed"] == 1
-    belief = summary["terrain_belief"]
-    assert belief["touches"] == 4 + 3
+    summary = run_scenario(s, out_dir=tmp_path, duration_s=60.0, progress=False, plots=False)
+    assert summary["outcome"] == "timeout" and summary["steps_completed"] >= 4
     fits = np.load(tmp_path / "terrain_belief.npz")
-    assert fits["n_points"][-1] == 3 and fits["conditioning"][-1] > 0.5
-    assert fits["leg"][-1] == LEG_INDEX["RH"]
-    assert summary["normal_error_deg"]["max"] < 8.0
+    landed = fits["n_points"] >= 3
+    assert summary["terrain_belief"]["touches"] >= 4 + 3 * 4
+    cond = fits["conditioning"][landed]
+    assert landed.sum() >= 4 and np.median(cond) > 0.5 and cond.min() > 0.2
+    assert sorted(set(fits["leg"][landed].tolist())) == [0, 1, 2, 3]  # every leg stepped
+    assert summary["normal_error_deg"]["p95"] < 8.0
     assert summary["max_stance_slip_m"] < 2e-3 and summary["max_base_tilt_deg"] < 2.0

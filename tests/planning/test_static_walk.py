@@ -649,6 +649,33 @@ def test_the_trunk_heading_follows_a_turning_axis(setup):
     np.testing.assert_allclose(d, d0, atol=2e-3)
 
 
+def test_the_heading_from_the_footholds_follows_a_turning_axis(setup):
+    """gait.heading_from_footholds: the yaw comes from the feet's midpoints, not the told axis.
+
+    The same 60 deg turn open loop: after each move-CoM the desired yaw (the chord from the
+    hind feet's midpoint to the front feet's) is within 3 deg of the axis heading at the CoM,
+    and the trunk does turn (17 deg in these seven cycles, 1 m along the axis).
+    """
+    theta = np.deg2rad(50.0)
+    turn = ShapedTerrain("groove", theta, theta, axis=Axis(np.deg2rad(-60.0), 2.0, start_m=0.3))
+    gait = replace(load_scenario("groove50").gait, n_cycles=7, heading_from_footholds=True)
+    pl, st = _planner(setup, gait, terrain=turn)
+    refs = run_open_loop(pl, 420.0, DT)
+    assert refs[-1].state is State.DONE and all(r.ik_ok.all() for r in refs)
+    ends = [
+        refs[k - 1] for k in range(1, len(refs))
+        if refs[k - 1].state is State.MOVE_COM and refs[k].state is not State.MOVE_COM
+    ]  # fmt: skip
+    errors = []
+    for r in ends:
+        _, _, heading = turn.axis_coordinates(r.com_in_world[0], r.com_in_world[1])
+        x = r.R_base_to_world_des[:, 0]
+        errors.append(np.degrees(abs(np.arctan2(x[1], x[0]) - heading)))
+    assert max(errors) < 3.0
+    x = ends[-1].R_base_to_world_des[:, 0]
+    assert np.degrees(np.arctan2(x[1], x[0])) < -10.0
+
+
 def _walk_with_slid_foot(setup, reanchor_m: float, slide_m: float):
     """The planner at its second move-CoM (RH has stepped) with RF reported slid; RF's place.
 
