@@ -131,14 +131,16 @@ def test_sigterm_also_leaves_summary_and_log(tmp_path):
     import time
 
     out = tmp_path / "run"
-    # 600 s of simulation: still running when the signal comes, however fast the loop is.
+    # 600 s of the walk (it completes at about 800 s): still running when the signal comes 8 s
+    # after the start at any real-time factor below 75 (stand50 completes its task at 82 s,
+    # which a fast machine reached within the 8 s).
     proc = subprocess.Popen(
         [
             sys.executable,
             "-m",
             "steepwalk.cli",
             "run",
-            "stand50",
+            "groove50",
             "--duration",
             "600",
             "--out",
