@@ -25,6 +25,19 @@ def test_wilson_interval_matches_known_values():
         wilson_interval(3, 2)
 
 
+def test_wilson_interval_holds_the_proportion_and_ends_exactly_at_0_and_1():
+    """lo <= k/n <= hi for every k and n up to 60; no success: lo is 0, all: hi is 1, exactly.
+
+    (At 0/10 rounding once left the lower end at 1e-17, above the proportion, and the
+    robustness figure's error bars failed on the negative length.)
+    """
+    for n in range(1, 61):
+        for k in range(n + 1):
+            lo, hi = wilson_interval(k, n)
+            assert 0.0 <= lo <= k / n <= hi <= 1.0
+        assert wilson_interval(0, n)[0] == 0.0 and wilson_interval(n, n)[1] == 1.0
+
+
 def _record(theta, limits, seed, outcome, slip, ratio=0.3):
     return {
         "run_id": f"{theta}-{limits}-{seed}",
