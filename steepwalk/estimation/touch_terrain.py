@@ -180,7 +180,6 @@ class TouchTerrain(PlaneQueries):
         self.same_leg = bool(same_leg)
         self.count = 0
         self._alloc(capacity)
-        self.touch_leg: list[int] = []
         self.fits: list[TouchFit] = []
         self._in_contact: list[bool] | None = None
         self._last_touch: dict[int, np.ndarray] = {}
@@ -256,7 +255,6 @@ class TouchTerrain(PlaneQueries):
             self.anchors[k] = self._bottom_point(p)
         self._legs[k] = leg
         self.count += 1
-        self.touch_leg.append(int(leg))
         fit = self._refit(k)
         self.fits.append(
             TouchFit(k, int(leg), p, fit.normal, fit.conditioning, fit.spread_m, fit.n_points)
@@ -265,6 +263,11 @@ class TouchTerrain(PlaneQueries):
             if j != k:
                 self._refit(j)
         return 1
+
+    @property
+    def touch_leg(self) -> list[int]:
+        """Each touch point's leg, in the order they were touched."""
+        return self._legs[: self.count].tolist()
 
     def _neighbours(self, k: int) -> np.ndarray:
         """Indices of the touch points within the fit radius of touch k, on its wall."""

@@ -487,8 +487,7 @@ def plot(report: dict[str, Any], path: Path) -> None:
             ax.annotate("same run\nevery seed", (i, p), textcoords="offset points",
                         xytext=(0, 6), ha="center", fontsize=7)  # fmt: skip
             continue
-        err = [[max(0.0, p - lo)], [max(0.0, hi - p)]]
-        ax.errorbar([i], [p], yerr=err, fmt="o", capsize=5, color="C0")
+        ax.errorbar([i], [p], yerr=[[p - lo], [hi - p]], fmt="o", capsize=5, color="C0")
         ax.annotate(
             f"{c['successes']}/{c['judged']}",
             (i, hi),

@@ -168,14 +168,11 @@ def retreat_into_reach(
     n_steps = int(gait.foothold_retreat_m / RETREAT_STEP_M + 1e-9)
     found = None
     for k in range(1, n_steps + 1):
-        c = np.asarray(target, dtype=float) + (k * RETREAT_STEP_M) * across
-        for _ in range(2):  # onto the tangent plane under it, twice (a curved surface)
-            face = terrain.face_at(c)
-            c = c - (float(face.normal @ c) - face.offset_m - lift_m) * face.normal
+        c, normal_c = _onto_surface(terrain, target + (k * RETREAT_STEP_M) * across, lift_m)
         if found is None and not _out_of_reach(kin, i, _in_base(ref, c), gait):
             found = k
         if found is not None and (k == found + RETREAT_MARGIN_STEPS or k == n_steps):
-            return c, face.normal.copy(), k * RETREAT_STEP_M
+            return c, normal_c, k * RETREAT_STEP_M
     return None
 
 
@@ -205,11 +202,7 @@ def probe_points(
     offsets = (r * (-0.5 * fwd + 0.5 * math.sqrt(3.0) * up), -r * fwd)
     points = []
     for d in offsets[: gait.probe_touches]:
-        c = np.asarray(target, dtype=float) + d
-        for _ in range(2):
-            face = terrain.face_at(c)
-            c = c - (float(face.normal @ c) - face.offset_m - lift_m) * face.normal
-        points.append((c, face.normal.copy()))
+        points.append(_onto_surface(terrain, target + d, lift_m))
     return points
 
 
@@ -218,6 +211,21 @@ RETREAT_STEP_M = 0.01
 
 RETREAT_MARGIN_STEPS = 2
 """Steps :func:`retreat_into_reach` goes past the first candidate in reach."""
+
+
+def _onto_surface(
+    terrain: Terrain, p_in_world: np.ndarray, lift_m: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """A foot centre ``lift_m`` above the surface under ``p`` (3,), and the normal there.
+
+    Two tangent-plane steps (the plane under the point, then under the projected point: on a
+    curved surface the second moves it by the first's error squared).
+    """
+    c = np.asarray(p_in_world, dtype=float)
+    for _ in range(2):
+        face = terrain.face_at(c)
+        c = c - (float(face.normal @ c) - face.offset_m - lift_m) * face.normal
+    return c, face.normal.copy()
 
 
 def _in_base(ref: MotionReference, target: np.ndarray) -> np.ndarray:
